@@ -6,6 +6,7 @@
 #include "auvgrav/engine/time_offset.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
+#include "../support/quiet_scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,22 +18,7 @@ using namespace auvgrav::scenarios;
 
 namespace {
 
-Scenario quiet() {
-  Scenario s;
-  s.trajectory.origin_lat_deg = 45.0;
-  s.trajectory.origin_lon_deg = -125.0;
-  s.trajectory.start_time_utc = "2015-04-23T00:00:00Z";
-  s.motion.heave.enabled = s.motion.pitch.enabled = s.motion.roll.enabled = s.motion.heading_wander.enabled = false;
-  Sensor& n = s.sensor;
-  n.clipping_enabled = false;
-  n.quantum_mps2 = 0;
-  n.bias_enabled = n.scale_enabled = n.misalignment_enabled = n.mount_enabled = false;
-  n.drift_enabled = n.thermal_enabled = n.noise_enabled = false;
-  n.lever_arm_m[0] = n.lever_arm_m[1] = n.lever_arm_m[2] = 0;
-  s.navigation.errors_enabled = false;
-  s.ties.errors_enabled = false;
-  return s;
-}
+Scenario quiet() { return test::quiet_scenario(); }
 
 Leg leg(Leg::Kind kind, double heading, double speed, double depth, double duration) {
   Leg l;
