@@ -39,6 +39,19 @@ std::mt19937_64 make_rng(std::uint64_t seed, Stream s) {
   return std::mt19937_64(seq);
 }
 
+// A normal stream owns its engine and its distribution: std::normal_distribution caches the second value
+// of each pair, so one distribution shared by several engines would hand one stream's draw to another and
+// switching a source off would reshuffle the others.
+class Gauss {
+ public:
+  Gauss(std::uint64_t seed, Stream s) : rng_(make_rng(seed, s)) {}
+  double operator()() { return normal_(rng_); }
+
+ private:
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_;
+};
+
 // Band-limited random signal: Σ A sin(2π f_k t + φ_k), K sinusoids with f uniform in [f_min, f_max],
 // A = amplitude/√K so the RMS is amplitude/√2 (the RMS of a sinusoid of that peak amplitude).
 class BandLimited {
@@ -344,8 +357,7 @@ SimulationStats Simulator::run(SimulationSink& sink) {
   const Vector3d lever(sn.lever_arm_m[0], sn.lever_arm_m[1], sn.lever_arm_m[2]);
   const double fs_limit = sn.full_scale_g * kStandardGravity_mps2;
 
-  std::mt19937_64 rng_white = make_rng(sc.seed, kWhite);
-  std::normal_distribution<double> normal;
+  Gauss g_white(sc.seed, kWhite);
   const double white_sigma = sn.noise_enabled ? sn.white_mps2_per_rthz * std::sqrt(0.5 * sn.internal_rate_hz) : 0.0;
   Flicker flicker(sn.noise_enabled ? sn.flicker_mps2_per_rthz_at_1mhz : 0.0, sc.seed);
 
@@ -361,18 +373,17 @@ SimulationStats Simulator::run(SimulationSink& sink) {
   }
 
   // --- navigation error model ---
-  std::mt19937_64 rng_pos = make_rng(sc.seed, kNavPos), rng_vel = make_rng(sc.seed, kNavVel),
-                  rng_att = make_rng(sc.seed, kNavAtt), rng_dep = make_rng(sc.seed, kNavDepth),
-                  rng_drop = make_rng(sc.seed, kNavDrop);
+  Gauss g_pos(sc.seed, kNavPos), g_vel(sc.seed, kNavVel), g_att(sc.seed, kNavAtt), g_dep(sc.seed, kNavDepth);
+  std::mt19937_64 rng_drop = make_rng(sc.seed, kNavDrop);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const bool nav_err = nv.errors_enabled;
   Vector3d vel_bias = Vector3d::Zero();
   double head_bias = 0, pitch_bias = 0, roll_bias = 0;
   if (nav_err) {
-    vel_bias = Vector3d(normal(rng_vel), normal(rng_vel), 0.2 * normal(rng_vel)) * nv.velocity_bias_mps;
-    head_bias = nv.heading_bias_deg * normal(rng_att);
-    pitch_bias = nv.pitch_roll_bias_deg * normal(rng_att);
-    roll_bias = nv.pitch_roll_bias_deg * normal(rng_att);
+    vel_bias = Vector3d(g_vel(), g_vel(), 0.2 * g_vel()) * nv.velocity_bias_mps;
+    head_bias = nv.heading_bias_deg * g_att();
+    pitch_bias = nv.pitch_roll_bias_deg * g_att();
+    roll_bias = nv.pitch_roll_bias_deg * g_att();
   }
   double pos_err_e = 0, pos_err_n = 0, last_fix_s = 0, dist_since = 0;
   const std::int64_t nav_dt_ns = static_cast<std::int64_t>(std::llround(1e9 / nv.rate_hz));
@@ -388,7 +399,7 @@ SimulationStats Simulator::run(SimulationSink& sink) {
   const double temp_alpha = 1.0 - std::exp(-dt / sn.housing_time_constant_s);
 
   // --- ties: accumulate true |g| over each tie leg ---
-  std::mt19937_64 rng_ties = make_rng(sc.seed, kTies);
+  Gauss g_ties(sc.seed, kTies);
   const LegTiming* cur_leg = nullptr;
   double tie_sum = 0, tie_lat = 0, tie_lon = 0, tie_depth = 0;
   std::int64_t tie_n = 0, tie_last_ns = 0, tie_first_ns = 0;
@@ -402,7 +413,7 @@ SimulationStats Simulator::run(SimulationSink& sink) {
       tie.depth_m = tie_depth;
       tie.sigma_mps2 = mps2_from_mgal(sc.ties.sigma_mgal);
       tie.g_mps2 = tie_sum / static_cast<double>(tie_n) +
-                   (sc.ties.errors_enabled ? tie.sigma_mps2 * normal(rng_ties) : 0.0);
+                   (sc.ties.errors_enabled ? tie.sigma_mps2 * g_ties() : 0.0);
       sink.on_tie(tie);
       ++st.ties;
     }
@@ -577,7 +588,7 @@ SimulationStats Simulator::run(SimulationSink& sink) {
     const Vector3d e_thermal = thermal * (temp - sn.t_ref_degC);
     Vector3d e_noise = Vector3d::Zero();
     if (sn.noise_enabled) {
-      e_noise = Vector3d(normal(rng_white), normal(rng_white), normal(rng_white)) * white_sigma;
+      e_noise = Vector3d(g_white(), g_white(), g_white()) * white_sigma;
       if (!flicker.empty()) {
         if (rel_ns % kNsPerSecond < m.dt_ns) flicker.step_one_second();
         e_noise += flicker.value();
@@ -677,11 +688,11 @@ SimulationStats Simulator::run(SimulationSink& sink) {
           const double ds = speed * nav_dt;
           dist_since += ds;
           const double sd = nv.position_drift_fraction * std::sqrt(1000.0 * ds);
-          pos_err_e += sd * normal(rng_pos);
-          pos_err_n += sd * normal(rng_pos);
+          pos_err_e += sd * g_pos();
+          pos_err_n += sd * g_pos();
           if (nv.fix_interval_s > 0 && t - last_fix_s >= nv.fix_interval_s) {
-            pos_err_e = nv.fix_sigma_m * normal(rng_pos);
-            pos_err_n = nv.fix_sigma_m * normal(rng_pos);
+            pos_err_e = nv.fix_sigma_m * g_pos();
+            pos_err_n = nv.fix_sigma_m * g_pos();
             last_fix_s = t;
             dist_since = 0;
           }
@@ -694,13 +705,13 @@ SimulationStats Simulator::run(SimulationSink& sink) {
           ns.t_ns = m.t0_ns + next_nav_ns + nav_offset_ns;
           ns.lat_deg = lat_deg + (nav_err ? deg_from_rad(pos_err_n / rm(lat, h.v)) : 0.0);
           ns.lon_deg = lon_deg + (nav_err ? deg_from_rad(pos_err_e / (rn(lat, h.v) * std::cos(lat))) : 0.0);
-          ns.depth_m = depth.v + (nav_err ? nv.depth_noise_m * normal(rng_dep) : 0.0);
-          ns.v_east_mps = vE.v + (nav_err ? vel_bias.x() + nv.velocity_noise_mps * normal(rng_vel) : 0.0);
-          ns.v_north_mps = vN.v + (nav_err ? vel_bias.y() + nv.velocity_noise_mps * normal(rng_vel) : 0.0);
-          ns.v_up_mps = -depth.d1 + (nav_err ? vel_bias.z() + nv.velocity_noise_mps * normal(rng_vel) : 0.0);
-          ns.heading_deg = wrap_360(deg_from_rad(heading.v) + (nav_err ? head_bias + nv.heading_noise_deg * normal(rng_att) : 0.0));
-          ns.pitch_deg = deg_from_rad(pitch.v) + (nav_err ? pitch_bias + nv.pitch_roll_noise_deg * normal(rng_att) : 0.0);
-          ns.roll_deg = deg_from_rad(rollj.v) + (nav_err ? roll_bias + nv.pitch_roll_noise_deg * normal(rng_att) : 0.0);
+          ns.depth_m = depth.v + (nav_err ? nv.depth_noise_m * g_dep() : 0.0);
+          ns.v_east_mps = vE.v + (nav_err ? vel_bias.x() + nv.velocity_noise_mps * g_vel() : 0.0);
+          ns.v_north_mps = vN.v + (nav_err ? vel_bias.y() + nv.velocity_noise_mps * g_vel() : 0.0);
+          ns.v_up_mps = -depth.d1 + (nav_err ? vel_bias.z() + nv.velocity_noise_mps * g_vel() : 0.0);
+          ns.heading_deg = wrap_360(deg_from_rad(heading.v) + (nav_err ? head_bias + nv.heading_noise_deg * g_att() : 0.0));
+          ns.pitch_deg = deg_from_rad(pitch.v) + (nav_err ? pitch_bias + nv.pitch_roll_noise_deg * g_att() : 0.0);
+          ns.roll_deg = deg_from_rad(rollj.v) + (nav_err ? roll_bias + nv.pitch_roll_noise_deg * g_att() : 0.0);
           sink.on_nav(ns);
           ++st.nav_samples;
         }

@@ -153,6 +153,42 @@ TEST(Simulator, SwitchingASourceOffRemovesExactlyItsTerm) {
   EXPECT_GT(max_thermal, mps2_from_mgal(0.1));  // the term was really there
 }
 
+// Each random source has its own stream: switching the tie or navigation errors off leaves the sensor
+// noise bit for bit, and switching the sensor noise off leaves the navigation errors and the tie values.
+// (A std::normal_distribution shared by several engines caches the second value of a pair and hands it
+// to whichever stream draws next: this test failed that way.)
+TEST(Simulator, RandomStreamsAreIndependentAcrossSources) {
+  Scenario all = quiet();
+  all.sensor.noise_enabled = true;
+  all.navigation.errors_enabled = true;
+  all.ties.errors_enabled = true;
+  all.trajectory.legs = {static_leg(0.0, 120.0, true), static_leg(0.0, 60.0), static_leg(0.0, 120.0, true)};
+  Scenario no_ties = all, no_nav = all, no_noise = all;
+  no_ties.ties.errors_enabled = false;
+  no_nav.navigation.errors_enabled = false;
+  no_noise.sensor.noise_enabled = false;
+  const Collect a = run(all), t = run(no_ties), n = run(no_nav), q = run(no_noise);
+  ASSERT_EQ(a.truth.size(), t.truth.size());
+  ASSERT_EQ(a.truth.size(), n.truth.size());
+  ASSERT_EQ(a.nav.size(), q.nav.size());
+  ASSERT_EQ(a.ties.size(), 2u);
+  ASSERT_EQ(q.ties.size(), 2u);
+  for (std::size_t i = 0; i < a.truth.size(); ++i) {
+    ASSERT_EQ(a.truth[i].noise_mps2, t.truth[i].noise_mps2) << i;
+    ASSERT_EQ(a.truth[i].noise_mps2, n.truth[i].noise_mps2) << i;
+  }
+  bool nav_err = false;
+  for (std::size_t i = 0; i < a.nav.size(); ++i) {
+    ASSERT_EQ(a.nav[i].depth_m, q.nav[i].depth_m) << i;
+    ASSERT_EQ(a.nav[i].v_east_mps, q.nav[i].v_east_mps) << i;
+    ASSERT_EQ(a.nav[i].heading_deg, q.nav[i].heading_deg) << i;
+    nav_err = nav_err || a.nav[i].depth_m != n.nav[i].depth_m;
+  }
+  EXPECT_TRUE(nav_err);  // the navigation errors were really drawn
+  for (std::size_t k = 0; k < 2; ++k) EXPECT_EQ(a.ties[k].g_mps2, q.ties[k].g_mps2) << k;
+  EXPECT_NE(a.ties[0].g_mps2, t.ties[0].g_mps2);  // the tie error was really drawn
+}
+
 // The error terms in truth.csv add up to the measured error of V.
 TEST(Simulator, TruthErrorTermsExplainTheOutput) {
   Scenario s = quiet();
