@@ -4,6 +4,8 @@
 // EngineConfig::validate(), whose message is turned into an error at the offending key.
 #include "auvgrav/io/process_config.hpp"
 
+#include "auvgrav/io/csv_reader.hpp"
+#include "auvgrav/models/time.hpp"
 #include "process_config_internal.hpp"
 #include "yaml_strict.hpp"
 
@@ -39,7 +41,21 @@ const std::vector<std::string> kFilterKeys = {"kind", "length_s", "mode", "outpu
 const std::vector<std::string> kNoiseKeys = {"sensor_white_mps2_per_rthz", "velocity_noise_mps"};
 const std::vector<std::string> kCalibrationKeys = {"fit",          "prior_file", "prior_scenario", "drift_rate",
                                                    "thermal",      "thermal_rate", "settling",     "average_s",
-                                                   "tie_margin_s"};
+                                                   "tie_margin_s", "static"};
+const std::vector<std::string> kStaticKeys = {"detect",
+                                              "block_s",
+                                              "min_duration_s",
+                                              "max_speed_mps",
+                                              "max_depth_range_m",
+                                              "max_heading_range_deg",
+                                              "max_gravity_std_mgal",
+                                              "max_position_drift_m",
+                                              "site_radius_m",
+                                              "site_depth_tolerance_m",
+                                              "margin_s",
+                                              "offsets",
+                                              "windows",
+                                              "windows_file"};
 
 /// EngineConfig field names that are not key names here: refused with the key to write instead.
 const std::map<std::string, std::string> kTopHints = {
@@ -66,7 +82,10 @@ const std::vector<Choice<FilterKind>> kKinds = {{"blackman", FilterKind::kBlackm
 const std::vector<Choice<FilterMode>> kFilterModes = {{"zero_phase", FilterMode::kZeroPhase},
                                                       {"causal", FilterMode::kCausal}};
 const std::vector<Choice<CalibrationPlan::Fit>> kFits = {{"none", CalibrationPlan::Fit::kNone},
-                                                         {"ties", CalibrationPlan::Fit::kTies}};
+                                                         {"ties", CalibrationPlan::Fit::kTies},
+                                                         {"static", CalibrationPlan::Fit::kStatic},
+                                                         {"ties+static", CalibrationPlan::Fit::kTiesStatic}};
+const std::vector<Choice<bool>> kOffsets = {{"site", true}, {"period", false}};
 
 template <typename E>
 std::string choice_text(const std::vector<Choice<E>>& choices, E value) {
@@ -101,6 +120,8 @@ class Reader {
     }
     return get(m, key, out);
   }
+
+  void note_key(const MapView& m, const std::string& key) { note(m, key); }
 
   template <typename E>
   bool choice(const MapView& m, const std::string& key, E& out, const std::vector<Choice<E>>& choices) {
@@ -254,6 +275,53 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
   r.get(cal, "tie_margin_s", p.tie_margin_s);
   non_negative(cal, "tie_margin_s", p.tie_margin_s);
 
+  auto& st = p.static_periods;
+  const MapView stat(ctx, cal.node("static"), cal.path("static"), kStaticKeys);
+  r.get(stat, "detect", st.detect);
+  auto& d = st.detector;
+  for (const auto& [key, value] : {std::pair<const char*, double*>{"block_s", &d.block_s},
+                                    {"min_duration_s", &d.min_duration_s},
+                                    {"max_speed_mps", &d.max_speed_mps},
+                                    {"max_depth_range_m", &d.max_depth_range_m},
+                                    {"max_heading_range_deg", &d.max_heading_range_deg},
+                                    {"max_gravity_std_mgal", &d.max_gravity_std_mgal},
+                                    {"max_position_drift_m", &d.max_position_drift_m},
+                                    {"site_radius_m", &d.site_radius_m},
+                                    {"site_depth_tolerance_m", &d.site_depth_tolerance_m}}) {
+    r.get(stat, key, *value);
+    positive(stat, key, *value);
+  }
+  stat.check_pair("min_duration_s", "block_s", d.min_duration_s >= d.block_s, "min_duration_s must be >= block_s");
+  r.get(stat, "margin_s", st.margin_s);
+  non_negative(stat, "margin_s", st.margin_s);
+  r.choice(stat, "offsets", st.per_site, kOffsets);
+  if (stat.has("windows")) {
+    st.windows.clear();
+    const std::string wpath = stat.path("windows");
+    const auto items = list_items(ctx, stat.node("windows"), wpath);
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string ip = index_path(wpath, i);
+      if (!items[i].IsSequence() || items[i].size() != 2)
+        ctx.fail(ip, items[i].Mark(), "a window is [start, end] (ISO 8601 UTC text or Unix seconds), got " + describe(items[i]));
+      std::int64_t t[2];
+      for (std::size_t k = 0; k < 2; ++k) {
+        const YAML::Node n = items[i][k];
+        const std::string kp = index_path(ip, k);
+        const std::string text = read_text(ctx, n, kp);
+        try {
+          t[k] = parse_time_field(text);
+        } catch (const std::invalid_argument& bad_time) {
+          ctx.fail(kp, n.Mark(), std::string("not a time: ") + bad_time.what());
+        }
+      }
+      if (t[1] <= t[0]) ctx.fail(ip, items[i].Mark(), "the window's end must be after its start");
+      st.windows.emplace_back(t[0], t[1]);
+    }
+    r.note_key(stat, "windows");
+  }
+  if (r.path(stat, "windows_file", st.windows_file))
+    st.windows_file = resolve_existing(stat, "windows_file", st.windows_file, paths);
+
   try {
     e.validate();
   } catch (const std::invalid_argument& err) {
@@ -328,6 +396,27 @@ void write_process_keys(const ProcessConfig& c, std::ostream& out, int indent,
   write_bool(out, sub, "settling", p.settling);
   write_num(out, sub, "average_s", p.average_s);
   write_num(out, sub, "tie_margin_s", p.tie_margin_s);
+  const auto& st = p.static_periods;
+  const std::string sub2 = sub + "  ";
+  out << sub << "static:\n";
+  write_bool(out, sub2, "detect", st.detect);
+  write_num(out, sub2, "block_s", st.detector.block_s);
+  write_num(out, sub2, "min_duration_s", st.detector.min_duration_s);
+  write_num(out, sub2, "max_speed_mps", st.detector.max_speed_mps);
+  write_num(out, sub2, "max_depth_range_m", st.detector.max_depth_range_m);
+  write_num(out, sub2, "max_heading_range_deg", st.detector.max_heading_range_deg);
+  write_num(out, sub2, "max_gravity_std_mgal", st.detector.max_gravity_std_mgal);
+  write_num(out, sub2, "max_position_drift_m", st.detector.max_position_drift_m);
+  write_num(out, sub2, "site_radius_m", st.detector.site_radius_m);
+  write_num(out, sub2, "site_depth_tolerance_m", st.detector.site_depth_tolerance_m);
+  write_num(out, sub2, "margin_s", st.margin_s);
+  out << sub2 << "offsets: " << choice_text(kOffsets, st.per_site) << "\n";
+  out << sub2 << "windows: [";
+  for (std::size_t i = 0; i < st.windows.size(); ++i)
+    out << (i ? ", " : "") << "[" << quoted(models::format_iso8601_utc_ns(st.windows[i].first)) << ", "
+        << quoted(models::format_iso8601_utc_ns(st.windows[i].second)) << "]";
+  out << "]\n";
+  write_text(out, sub2, "windows_file", st.windows_file);
 }
 
 }  // namespace yaml_strict
@@ -338,13 +427,26 @@ bool ProcessConfig::was_set(const std::string& key) const {
   return std::find(keys_set.begin(), keys_set.end(), key) != keys_set.end();
 }
 
+std::string to_string(CalibrationPlan::Fit fit) { return choice_text(kFits, fit); }
+
 const std::vector<std::string>& process_config_keys() {
+  static const std::vector<std::string> kCalibrationKeysFlat = [] {
+    std::vector<std::string> keys;
+    for (const std::string& k : kCalibrationKeys) {
+      if (k != "static") {
+        keys.push_back(k);
+        continue;
+      }
+      for (const std::string& s : kStaticKeys) keys.push_back("static." + s);
+    }
+    return keys;
+  }();
   static const std::vector<std::string> kKeys = [] {
     std::vector<std::string> keys;
     for (const std::string& k : kTopKeys) {
       const std::vector<std::string>* sub = k == "filter"        ? &kFilterKeys
                                             : k == "noise"       ? &kNoiseKeys
-                                            : k == "calibration" ? &kCalibrationKeys
+                                            : k == "calibration" ? &kCalibrationKeysFlat
                                                                  : nullptr;
       if (sub == nullptr) {
         keys.push_back(k);

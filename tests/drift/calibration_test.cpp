@@ -644,3 +644,146 @@ TEST(Calibration, RejectsBadInputNamingTheField) {
   o[1].t_ns = std::numeric_limits<std::int64_t>::min() + 1;  // span of centuries: refused, no overflow
   expect_field(o, FitOptions{}, "observations");
 }
+
+// ------------------------------------------------------------------------------------------------
+// Static periods (physics.md §5, issue #4): the vehicle rests at a site of unknown gravity; each
+// period's (or site's) gravity is a free nuisance offset. Within-period and across-revisit variation
+// determine b1, c (and a, τ); b0 is absorbed by the offsets unless a tie fixes the level.
+
+namespace {
+
+/// Six 3-hour rests over 3 days at 3 sites (site 0 revisited at the start, the middle and the end),
+/// 60-s bins, temperature following a daily cycle plus a slower wander. Returns the observations with
+/// group = site (per_site) or group = period.
+std::vector<Obs> static_periods(const Truth& truth, bool per_site, unsigned seed, double sigma_mgal = 0.03) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma_mgal);
+  const double site_mgal[3] = {12.0, -37.5, 4.25};  // the unknown site anomalies
+  const int site_of[6] = {0, 1, 0, 2, 1, 0};
+  const double start_day[6] = {0.0, 0.45, 1.1, 1.6, 2.2, 2.85};
+  TempProfile tp;
+  tp.amp_daily = 0.8, tp.amp_slow = 1.5;
+  std::vector<Obs> out;
+  for (int p = 0; p < 6; ++p) {
+    for (int k = 0; k < 180; ++k) {
+      Obs o;
+      o.t_ns = kT0 + static_cast<std::int64_t>(std::llround((start_day[p] * 86400.0 + 60.0 * k) * 1e9));
+      const double dt = static_cast<double>(o.t_ns - kT0) / kDayNs;
+      o.temp_degC = tp.temp(dt);
+      o.dtemp_dt_Kps = tp.rate_Kps(dt);
+      o.error_mps2 = mps2_from_mgal(site_mgal[site_of[p]] + truth.error_mgal(o.t_ns, o.temp_degC, o.dtemp_dt_Kps) +
+                                    noise(rng));
+      o.sigma_mps2 = mps2_from_mgal(sigma_mgal);
+      o.source = Obs::Source::kStatic;
+      o.group = per_site ? site_of[p] : 10 + p;
+      out.push_back(o);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(CalibrationStatic, PerPeriodOffsetsGiveDriftAndThermalButNotB0) {
+  Truth truth;
+  truth.b0_mgal = 3.0, truth.b1_mgal_per_day = 0.9, truth.c_mgal_per_K = 0.7;
+  const auto obs = static_periods(truth, false, 5u);
+  FitOptions opt;
+  opt.t_ref_degC = 20.0;
+  const CalibrationModel m = fit_calibration(obs, opt);
+  // b0: reported, not invented.
+  EXPECT_FALSE(m.parameter(Parameter::kB0).estimated);
+  EXPECT_EQ(m.parameter(Parameter::kB0).value, 0.0);
+  EXPECT_TRUE(has_warning(m, "b0 not observable: every observation has an unknown reference")) << all_warnings(m);
+  ASSERT_TRUE(m.parameter(Parameter::kB1).estimated);
+  ASSERT_TRUE(m.parameter(Parameter::kC).estimated);
+  // Two-sided, in units: the truth within 4σ, and σ small enough that this means something.
+  EXPECT_NEAR(mgal(m, Parameter::kB1), 0.9, 4 * sigma_mgal(m, Parameter::kB1));
+  EXPECT_NEAR(mgal(m, Parameter::kC), 0.7, 4 * sigma_mgal(m, Parameter::kC));
+  EXPECT_LT(sigma_mgal(m, Parameter::kB1), 0.1);
+  EXPECT_LT(sigma_mgal(m, Parameter::kC), 0.05);
+  EXPECT_NE(m.data_used().find("1080 observations (1080 static) in 6 unknown-reference groups"), std::string::npos)
+      << m.data_used();
+  // Strict mode refuses instead.
+  FitOptions strict = opt;
+  strict.strict = true;
+  try {
+    fit_calibration(obs, strict);
+    FAIL() << "strict accepted an unobservable b0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("parameter b0 not observable"), std::string::npos) << e.what();
+  }
+}
+
+// Revisits of a site (one offset per site) constrain the drift between visits: σ(b1) shrinks
+// compared with one offset per period, and the estimates stay right.
+TEST(CalibrationStatic, SiteRevisitsTightenTheDrift) {
+  Truth truth;
+  truth.b0_mgal = -1.0, truth.b1_mgal_per_day = 0.6, truth.c_mgal_per_K = 0.4;
+  FitOptions opt;
+  opt.t_ref_degC = 20.0;
+  const CalibrationModel per_period = fit_calibration(static_periods(truth, false, 9u), opt);
+  const CalibrationModel per_site = fit_calibration(static_periods(truth, true, 9u), opt);
+  EXPECT_NEAR(mgal(per_site, Parameter::kB1), 0.6, 4 * sigma_mgal(per_site, Parameter::kB1));
+  EXPECT_NEAR(mgal(per_site, Parameter::kC), 0.4, 4 * sigma_mgal(per_site, Parameter::kC));
+  EXPECT_LT(sigma_mgal(per_site, Parameter::kB1), 0.5 * sigma_mgal(per_period, Parameter::kB1))
+      << "per site " << sigma_mgal(per_site, Parameter::kB1) << ", per period " << sigma_mgal(per_period, Parameter::kB1);
+  EXPECT_FALSE(per_site.parameter(Parameter::kB0).estimated);
+}
+
+// The covariance of the real parameters accounts for the nuisance offsets: Monte-Carlo scatter of b1
+// and c over 40 noise seeds matches the reported σ (within the sampling error of a 40-sample std,
+// two-sided: ratio in [0.7, 1.4]). Without marginalising the offsets, σ(b1) would be far too small.
+TEST(CalibrationStatic, CovarianceIncludesTheOffsets) {
+  Truth truth;
+  truth.b1_mgal_per_day = 0.5, truth.c_mgal_per_K = 0.3;
+  FitOptions opt;
+  opt.t_ref_degC = 20.0;
+  std::vector<double> b1, c;
+  double sb1 = 0, sc = 0;
+  for (unsigned s = 0; s < 40; ++s) {
+    const CalibrationModel m = fit_calibration(static_periods(truth, false, 1000u + s, 0.05), opt);
+    b1.push_back(mgal(m, Parameter::kB1));
+    c.push_back(mgal(m, Parameter::kC));
+    sb1 = sigma_mgal(m, Parameter::kB1);
+    sc = sigma_mgal(m, Parameter::kC);
+  }
+  const auto stdev = [](const std::vector<double>& v) {
+    double mean = 0, ss = 0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    for (double x : v) ss += (x - mean) * (x - mean);
+    return std::sqrt(ss / static_cast<double>(v.size() - 1));
+  };
+  EXPECT_GT(stdev(b1) / sb1, 0.7);
+  EXPECT_LT(stdev(b1) / sb1, 1.4);
+  EXPECT_GT(stdev(c) / sc, 0.7);
+  EXPECT_LT(stdev(c) / sc, 1.4);
+}
+
+// Static periods plus one tie at a known station: b0 becomes observable and right.
+TEST(CalibrationStatic, OneTieFixesB0) {
+  Truth truth;
+  truth.b0_mgal = 3.0, truth.b1_mgal_per_day = 0.9, truth.c_mgal_per_K = 0.7;
+  auto obs = static_periods(truth, true, 21u);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  for (int k = 0; k < 30; ++k) {  // 30 min at the dock before the mission, 20 degC
+    Obs tie;
+    tie.t_ns = kT0 - static_cast<std::int64_t>((3600 - 60 * k) * 1e9);
+    tie.temp_degC = 20.0;
+    tie.error_mps2 = mps2_from_mgal(truth.error_mgal(tie.t_ns, 20.0, 0.0) + noise(rng));
+    tie.sigma_mps2 = mps2_from_mgal(0.03);
+    tie.source = Obs::Source::kTie;
+    obs.push_back(tie);
+  }
+  FitOptions opt;
+  opt.t_ref_degC = 20.0;
+  opt.t0_ns = kT0;  // b0 is the error at the truth's t0 (the tie is an hour before it)
+  const CalibrationModel m = fit_calibration(obs, opt);
+  ASSERT_TRUE(m.parameter(Parameter::kB0).estimated) << all_warnings(m);
+  EXPECT_NEAR(mgal(m, Parameter::kB0), 3.0, 4 * sigma_mgal(m, Parameter::kB0));
+  EXPECT_LT(sigma_mgal(m, Parameter::kB0), 0.1);
+  EXPECT_NEAR(mgal(m, Parameter::kB1), 0.9, 4 * sigma_mgal(m, Parameter::kB1));
+  EXPECT_NEAR(mgal(m, Parameter::kC), 0.7, 4 * sigma_mgal(m, Parameter::kC));
+}

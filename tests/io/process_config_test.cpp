@@ -71,6 +71,22 @@ void expect_same(const ProcessConfig& a, const ProcessConfig& b) {
   EXPECT_EQ(p.settling, q.settling);
   EXPECT_EQ(p.average_s, q.average_s);
   EXPECT_EQ(p.tie_margin_s, q.tie_margin_s);
+  const auto& ps = p.static_periods;
+  const auto& qs = q.static_periods;
+  EXPECT_EQ(ps.detect, qs.detect);
+  EXPECT_EQ(ps.detector.block_s, qs.detector.block_s);
+  EXPECT_EQ(ps.detector.min_duration_s, qs.detector.min_duration_s);
+  EXPECT_EQ(ps.detector.max_speed_mps, qs.detector.max_speed_mps);
+  EXPECT_EQ(ps.detector.max_depth_range_m, qs.detector.max_depth_range_m);
+  EXPECT_EQ(ps.detector.max_heading_range_deg, qs.detector.max_heading_range_deg);
+  EXPECT_EQ(ps.detector.max_gravity_std_mgal, qs.detector.max_gravity_std_mgal);
+  EXPECT_EQ(ps.detector.max_position_drift_m, qs.detector.max_position_drift_m);
+  EXPECT_EQ(ps.detector.site_radius_m, qs.detector.site_radius_m);
+  EXPECT_EQ(ps.detector.site_depth_tolerance_m, qs.detector.site_depth_tolerance_m);
+  EXPECT_EQ(ps.margin_s, qs.margin_s);
+  EXPECT_EQ(ps.per_site, qs.per_site);
+  EXPECT_EQ(ps.windows, qs.windows);
+  EXPECT_EQ(ps.windows_file, qs.windows_file);
 }
 
 // ---- files -------------------------------------------------------------------------------------------------
@@ -144,15 +160,32 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"calibration.settling", "true"},
       {"calibration.average_s", "120"},
       {"calibration.tie_margin_s", "0"},
+      {"calibration.static.detect", "false"},
+      {"calibration.static.block_s", "30"},
+      {"calibration.static.min_duration_s", "900"},
+      {"calibration.static.max_speed_mps", "0.2"},
+      {"calibration.static.max_depth_range_m", "2.5"},
+      {"calibration.static.max_heading_range_deg", "5"},
+      {"calibration.static.max_gravity_std_mgal", "20"},
+      {"calibration.static.max_position_drift_m", "50"},
+      {"calibration.static.site_radius_m", "250"},
+      {"calibration.static.site_depth_tolerance_m", "10"},
+      {"calibration.static.margin_s", "120"},
+      {"calibration.static.offsets", "period"},
+      {"calibration.static.windows", "[[2026-04-15T10:00:00Z, 2026-04-15T14:00:00Z], [1776261600, 1776268800.5]]"},
+      {"calibration.static.windows_file", "fits/windows.txt"},
   };
   return kValues;
 }
 
-/// "filter.length_s", "60" → "filter:\n  length_s: 60\n".
+/// "filter.length_s", "60" → "filter:\n  length_s: 60\n" (and "calibration.static.x" two levels down).
 std::string yaml_for(const std::string& key, const std::string& value) {
   const std::size_t dot = key.find('.');
   if (dot == std::string::npos) return key + ": " + value + "\n";
-  return key.substr(0, dot) + ":\n  " + key.substr(dot + 1) + ": " + value + "\n";
+  const std::size_t dot2 = key.find('.', dot + 1);
+  if (dot2 == std::string::npos) return key.substr(0, dot) + ":\n  " + key.substr(dot + 1) + ": " + value + "\n";
+  return key.substr(0, dot) + ":\n  " + key.substr(dot + 1, dot2 - dot - 1) + ":\n    " + key.substr(dot2 + 1) + ": " +
+         value + "\n";
 }
 
 /// The keys given, grouped into their sections (each section once, as YAML requires).
@@ -168,7 +201,14 @@ std::string yaml_for_all(const std::vector<std::pair<std::string, std::string>>&
     const std::string section = key.substr(0, dot);
     auto it = std::find_if(sections.begin(), sections.end(), [&](const auto& s) { return s.first == section; });
     if (it == sections.end()) it = sections.insert(sections.end(), {section, ""});
-    it->second += "  " + key.substr(dot + 1) + ": " + value + "\n";
+    const std::size_t dot2 = key.find('.', dot + 1);
+    if (dot2 == std::string::npos) {
+      it->second += "  " + key.substr(dot + 1) + ": " + value + "\n";
+    } else {  // one sub-section (calibration.static): written once, its keys below it
+      const std::string sub = "  " + key.substr(dot + 1, dot2 - dot - 1) + ":\n";
+      if (it->second.find(sub) == std::string::npos) it->second += sub;
+      it->second += "    " + key.substr(dot2 + 1) + ": " + value + "\n";
+    }
   }
   for (const auto& [section, lines] : sections) top += section + ":\n" + lines;
   return top;
@@ -176,6 +216,7 @@ std::string yaml_for_all(const std::vector<std::pair<std::string, std::string>>&
 
 void make_prior_files() {
   write_temp("fits/bench.json", "{}\n");
+  write_temp("fits/windows.txt", "2026-04-16T00:00:00Z,2026-04-16T03:00:00Z\n");
   write_temp("scenarios/bench.yaml", "name: bench\nplan: [{static: {duration_s: 60, tie: true}}]\n");
 }
 
@@ -267,6 +308,21 @@ calibration:
   settling: true
   average_s: 120
   tie_margin_s: 0
+  static:
+    detect: false
+    block_s: 30
+    min_duration_s: 900
+    max_speed_mps: 0.2
+    max_depth_range_m: 2.5
+    max_heading_range_deg: 5
+    max_gravity_std_mgal: 20
+    max_position_drift_m: 50
+    site_radius_m: 250
+    site_depth_tolerance_m: 10
+    margin_s: 120
+    offsets: period
+    windows: [[2026-04-15T10:00:00Z, 2026-04-15T14:00:00Z], [1776261600, 1776268800.5]]
+    windows_file: fits/windows.txt
 )";
   const ProcessConfig c = load_process_config(write_temp("all.yaml", yaml));
   const EngineConfig& e = c.engine;
@@ -304,6 +360,26 @@ calibration:
   EXPECT_TRUE(p.settling);
   EXPECT_EQ(p.average_s, 120.0);
   EXPECT_EQ(p.tie_margin_s, 0.0);
+  const auto& st = p.static_periods;
+  EXPECT_FALSE(st.detect);
+  EXPECT_EQ(st.detector.block_s, 30.0);
+  EXPECT_EQ(st.detector.min_duration_s, 900.0);
+  EXPECT_EQ(st.detector.max_speed_mps, 0.2);
+  EXPECT_EQ(st.detector.max_depth_range_m, 2.5);
+  EXPECT_EQ(st.detector.max_heading_range_deg, 5.0);
+  EXPECT_EQ(st.detector.max_gravity_std_mgal, 20.0);
+  EXPECT_EQ(st.detector.max_position_drift_m, 50.0);
+  EXPECT_EQ(st.detector.site_radius_m, 250.0);
+  EXPECT_EQ(st.detector.site_depth_tolerance_m, 10.0);
+  EXPECT_EQ(st.margin_s, 120.0);
+  EXPECT_FALSE(st.per_site);
+  // ISO 8601 and Unix seconds (2026-04-15T14:00:00Z = 1776261600 s).
+  ASSERT_EQ(st.windows.size(), 2u);
+  EXPECT_EQ(st.windows[0].first, 1776247200LL * 1000000000LL);
+  EXPECT_EQ(st.windows[0].second, 1776261600LL * 1000000000LL);
+  EXPECT_EQ(st.windows[1].first, 1776261600LL * 1000000000LL);
+  EXPECT_EQ(st.windows[1].second, 1776268800LL * 1000000000LL + 500000000LL);
+  EXPECT_EQ(st.windows_file, (dir() / "fits/windows.txt").string());
 
   // keys_set: every key but prior_scenario, in schema order.
   std::vector<std::string> expected = process_config_keys();
@@ -538,4 +614,34 @@ TEST(ProcessConfig, WriterSpellsTheChoicesAsTheReaderDoes) {
   }
   x.engine.filter_mode = FilterMode::kCausal;
   EXPECT_NE(written(x).find("  mode: causal\n"), std::string::npos);
+}
+
+TEST(ProcessConfig, StaticSectionRefusesBadValuesAtTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"calibration: {static: {max_speed_mps: 0}}\n", "calibration.static.max_speed_mps"},
+      {"calibration: {static: {block_s: 120, min_duration_s: 60}}\n", "calibration.static.min_duration_s"},
+      {"calibration: {static: {offsets: sites}}\n", "calibration.static.offsets"},
+      {"calibration: {static: {windows: [[2026-04-15T10:00:00Z]]}}\n", "calibration.static.windows[0]"},
+      {"calibration: {static: {windows: [[2026-04-15T10:00:00Z, 2026-04-15T09:00:00Z]]}}\n",
+       "calibration.static.windows[0]"},
+      {"calibration: {static: {windows: [[yesterday, 2026-04-15T09:00:00Z]]}}\n", "calibration.static.windows[0][0]"},
+      {"calibration: {static: {windows_file: no/such/file.txt}}\n", "calibration.static.windows_file"},
+      {"calibration: {static: {max_sped_mps: 1}}\n", "max_sped_mps"},
+      {"calibration: {fit: statics}\n", "calibration.fit"},
+  };
+  for (const auto& [yaml, key] : cases) {
+    SCOPED_TRACE(yaml);
+    try {
+      load_process_config(write_temp("bad_static.yaml", yaml));
+      ADD_FAILURE() << "accepted";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad_static.yaml:1"), std::string::npos) << e.what();
+    }
+  }
+  // The two new fit names.
+  EXPECT_EQ(load_process_config(write_temp("f1.yaml", "calibration: {fit: static}\n")).calibration.fit,
+            CalibrationPlan::Fit::kStatic);
+  EXPECT_EQ(load_process_config(write_temp("f2.yaml", "calibration: {fit: ties+static}\n")).calibration.fit,
+            CalibrationPlan::Fit::kTiesStatic);
 }

@@ -11,8 +11,13 @@
 ///   water_density_kgm3, geoid_height_m, tide
 ///   filter: {kind: blackman | boxcar, length_s, mode: zero_phase | causal, output_interval_s, emit_edges}
 ///   noise: {sensor_white_mps2_per_rthz, velocity_noise_mps}
-///   calibration: {fit: none | ties, prior_file, prior_scenario, drift_rate, thermal, thermal_rate,
-///                 settling, average_s, tie_margin_s}
+///   calibration: {fit: none | ties | static | ties+static, prior_file, prior_scenario, drift_rate, thermal,
+///                 thermal_rate, settling, average_s, tie_margin_s,
+///                 static: {detect, block_s, min_duration_s, max_speed_mps, max_depth_range_m,
+///                          max_heading_range_deg, max_gravity_std_mgal, max_position_drift_m, site_radius_m,
+///                          site_depth_tolerance_m, margin_s, offsets: site | period, windows, windows_file}}
+///   where windows is a list of [start, end] pairs (ISO 8601 UTC text or Unix seconds) and windows_file a text
+///   file with one "start,end" pair per line (# comments, blank lines ignored; same time forms).
 /// Every key is optional (defaults: engine/config.hpp and CalibrationPlan below); unknown keys (with the
 /// closest key suggested), wrong types, numbers with units, quoted numbers, non-finite numbers, booleans
 /// other than true/false and impossible values are refused with file, line and key path (ScenarioError, the
@@ -26,6 +31,10 @@
 /// existing file. An empty text, or nothing (`prior_file:`), means none.
 
 #include "auvgrav/engine/config.hpp"
+#include "auvgrav/engine/static_detector.hpp"
+
+#include <cstdint>
+#include <utility>
 
 #include <iosfwd>
 #include <string>
@@ -41,6 +50,8 @@ struct CalibrationPlan {
   enum class Fit {
     kNone,  ///< apply the prior calibration (if any) as it is
     kTies,  ///< fit the sensor-error model to the tie windows (ties.csv), with the prior's thermal terms
+    kStatic,      ///< fit it to static periods (detected and/or declared): b0 is not observable from them
+    kTiesStatic,  ///< both: the ties fix the level b0, the static periods add to b1, c, d, a, τ
   };
   Fit fit = Fit::kTies;
   std::string prior_file;      ///< calibration JSON from `auvgrav fit` (e.g. a bench fit); relative to the config file
@@ -51,7 +62,23 @@ struct CalibrationPlan {
   bool settling = false;       ///< estimate a, τ
   double average_s = 60.0;     ///< observations = averages over this long within each tie window
   double tie_margin_s = 60.0;  ///< skip this much at both ends of a tie window (settling, filter edges)
+
+  /// Static periods as calibration data (engine/static_detector.hpp): the vehicle at rest at a site of
+  /// unknown gravity; one free offset per site (periods within site_radius_m / site_depth_tolerance_m) or
+  /// per period.
+  struct Static {
+    bool detect = true;  ///< detect periods in the data (thresholds below); declared windows are used as well
+    engine::StaticDetectorConfig detector;
+    double margin_s = 300.0;  ///< skip this much at both ends of a period (the vehicle settling, filter edges)
+    bool per_site = true;     ///< one offset per site (revisits constrain the drift); false: per period
+    /// Declared windows [start, end], ns UTC; used as given, checked against the data.
+    std::vector<std::pair<std::int64_t, std::int64_t>> windows;
+    std::string windows_file;  ///< more declared windows, one "start,end" a line; resolved like prior_file
+  } static_periods;
 };
+
+/// "none", "ties", "static", "ties+static".
+std::string to_string(CalibrationPlan::Fit fit);
 
 struct ProcessConfig {
   engine::EngineConfig engine;
