@@ -56,7 +56,8 @@ set(AUVGRAV_SCENARIO_SEEDS_survey_lawnmower 20260601 2 3)
 set(AUVGRAV_SCENARIO_SEEDS_transit_eotvos 1975 2)
 set(AUVGRAV_SCENARIO_SEEDS_seafloor_tilt 7)
 set(AUVGRAV_SCENARIO_SEEDS_strong_motion 20110311 2)
-foreach(s bench_calibration survey_lawnmower transit_eotvos seafloor_tilt strong_motion)
+set(AUVGRAV_SCENARIO_SEEDS_seafloor_rests 20260415 2)
+foreach(s bench_calibration survey_lawnmower transit_eotvos seafloor_tilt strong_motion seafloor_rests)
   foreach(seed ${AUVGRAV_SCENARIO_SEEDS_${s}})
     add_test(NAME scenario_${s}_seed${seed}
              COMMAND auvgrav scenario run ${PROJECT_SOURCE_DIR}/scenarios/${s}.yaml --seed ${seed}

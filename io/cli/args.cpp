@@ -1,5 +1,8 @@
 #include "cli/args.hpp"
 
+#include "auvgrav/io/evaluation.hpp"
+#include "cli/report.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -65,6 +68,20 @@ std::vector<double> parse_number_list(const std::string& text, std::size_t n, st
 
 void add_json_flag(CLI::App& sub, bool& json) {
   sub.add_flag("--json", json, "Print one flat JSON object instead of aligned text");
+}
+
+void add_budget(Report& rep, const io::ErrorBudget& b, const std::vector<std::string>& sources_off) {
+  rep.add("total_rms_error_mgal", b.total.stats.rms, "mGal");
+  rep.add("total_matched_points", static_cast<double>(b.total.matched));
+  for (const auto& l : b.lines) {
+    rep.add("budget_" + l.source + "_diff_rms_mgal", l.diff_rms_mgal, "mGal");
+    rep.add("budget_" + l.source + "_diff_mean_mgal", l.diff_mean_mgal, "mGal");
+    rep.add("budget_" + l.source + "_rms_without_mgal", l.rms_without_mgal, "mGal");
+    rep.add("budget_" + l.source + "_compared_points", static_cast<double>(l.compared));
+  }
+  rep.add("budget_rss_mgal", b.rss_mgal, "mGal");
+  rep.add("budget_rss_over_total", b.rss_ratio);
+  for (const auto& s : sources_off) rep.add("budget_off_in_scenario", s);
 }
 
 }  // namespace auvgrav::cli

@@ -10,7 +10,13 @@
 #include <string_view>
 #include <vector>
 
+namespace auvgrav::io {
+struct ErrorBudget;
+}
+
 namespace auvgrav::cli {
+
+class Report;
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -23,6 +29,11 @@ CLI::Validator latitude_deg();
 
 /// Parses "a,b,c" into exactly n finite doubles; throws UsageError naming `option` otherwise.
 std::vector<double> parse_number_list(const std::string& text, std::size_t n, std::string_view option);
+
+/// Adds an error budget (evaluation.hpp) to a report: total_rms_error_mgal, per source
+/// budget_<name>_diff_rms_mgal / _diff_mean_mgal / _rms_without_mgal / _compared_points, budget_rss_mgal,
+/// budget_rss_over_total, and budget_off_in_scenario per source not run.
+void add_budget(Report& report, const io::ErrorBudget& budget, const std::vector<std::string>& sources_off = {});
 
 /// Adds --json (one flat JSON object instead of text) to a subcommand.
 void add_json_flag(CLI::App& sub, bool& json);

@@ -136,12 +136,16 @@ void add_process(CLI::App& app, Context& ctx) {
 void add_fit(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<InputOpts>();
   struct FitOpts {
-    std::string out, prior;
+    std::string out, prior, fit;
     bool settling = false, thermal_rate = false, no_thermal = false, no_drift_rate = false;
   };
   auto f = std::make_shared<FitOpts>();
-  auto* sub = app.add_subcommand("fit", "Fit the drift + thermal sensor-error model to the tie windows; write a calibration JSON");
-  add_input_options(*sub, *o, true);
+  auto* sub = app.add_subcommand("fit", "Fit the drift + thermal sensor-error model to the tie windows and/or static periods; write a calibration JSON");
+  add_input_options(*sub, *o, false);
+  sub->add_option("--fit", f->fit,
+                  "What to fit to: ties (default, unless the config's calibration.fit says static or ties+static), "
+                  "static (detected/declared static periods; b0 is then not observable), ties+static")
+      ->check(CLI::IsMember({"ties", "static", "ties+static"}));
   sub->add_option("--prior", f->prior, "Earlier calibration (e.g. a bench fit) whose thermal terms are a prior")
       ->check(CLI::ExistingFile);
   sub->add_option("--out", f->out, "Calibration file to write (JSON)")->required();
@@ -156,13 +160,31 @@ void add_fit(CLI::App& app, Context& ctx) {
     if (f->thermal_rate) cfg.calibration.thermal_rate = true;
     if (f->no_thermal) cfg.calibration.thermal = false;
     if (f->no_drift_rate) cfg.calibration.drift_rate = false;
+    using Fit = io::CalibrationPlan::Fit;
+    if (f->fit == "ties") cfg.calibration.fit = Fit::kTies;
+    else if (f->fit == "static") cfg.calibration.fit = Fit::kStatic;
+    else if (f->fit == "ties+static") cfg.calibration.fit = Fit::kTiesStatic;
+    else if (cfg.calibration.fit == Fit::kNone) cfg.calibration.fit = Fit::kTies;
+    if (cfg.calibration.fit != Fit::kStatic && o->ties.empty())
+      throw UsageError("--ties is required for fit " + io::to_string(cfg.calibration.fit) + " (or use --fit static)");
     Progress progress("fit");
-    const io::FitReport rep = io::fit_from_ties(cfg, make_inputs(*o), prior_from(f->prior, cfg), progress_for(progress));
+    const io::FitReport rep =
+        io::fit_mission_calibration(cfg, make_inputs(*o), prior_from(f->prior, cfg), progress_for(progress));
     progress.finish();
     io::write_calibration(rep.model, f->out);
     ctx.report.add("out", f->out);
+    ctx.report.add("fit", io::to_string(cfg.calibration.fit));
     ctx.report.add("ties", static_cast<double>(rep.ties.size()));
+    if (cfg.calibration.fit != Fit::kTies) {
+      int used = 0;
+      for (const auto& p : rep.static_periods) used += p.bins > 0 ? 1 : 0;
+      ctx.report.add("static_periods_found", static_cast<double>(rep.static_periods.size()));
+      ctx.report.add("static_periods_used", static_cast<double>(used));
+      ctx.report.add("static_groups", static_cast<double>(rep.static_groups));
+    }
     report_calibration(ctx.report, rep.model);
+    for (std::size_t k = 0; k < rep.parameter_sources.size(); ++k)
+      ctx.report.add("source_" + std::string(drift::parameter_name(drift::kAllParameters[k])), rep.parameter_sources[k]);
   });
 }
 
@@ -170,6 +192,7 @@ void add_evaluate(CLI::App& app, Context& ctx) {
   struct EvalOpts {
     std::string truth, track, summary, errors_out;
     double skip_first_s = 0;
+    std::vector<std::string> without;
   };
   auto o = std::make_shared<EvalOpts>();
   auto* sub = app.add_subcommand("evaluate", "Error of a track against the simulator's truth (same low-pass)");
@@ -178,6 +201,10 @@ void add_evaluate(CLI::App& app, Context& ctx) {
   sub->add_option("--summary", o->summary, "The track's summary.json (default: next to the track)");
   sub->add_option("--skip-first-s", o->skip_first_s, "Ignore the first seconds of the mission")->check(finite());
   sub->add_option("--errors-out", o->errors_out, "Write every compared point (time, track, truth, error) to this CSV");
+  sub->add_option("--without", o->without,
+                  "Error budget: NAME=anomaly.csv of the same mission processed the same way with one error source "
+                  "switched off; repeatable. Prints per source the RMS of (track - that track) and the RMS error "
+                  "without it, and the root-sum-square of the differences against the total");
   add_json_flag(*sub, ctx.json);
   sub->callback([o, &ctx] {
     const std::string summary =
@@ -200,6 +227,21 @@ void add_evaluate(CLI::App& app, Context& ctx) {
     rep.add("rms_detrended_mgal", s.rms_detrended, "mGal");
     rep.add("heading_correlated_mgal", s.heading_amplitude, "mGal");
     rep.add("speed_correlated_mgal", s.speed_rms, "mGal");
+    if (!o->without.empty()) {
+      std::vector<std::pair<std::string, std::string>> w;
+      for (const auto& text : o->without) {
+        const auto eq = text.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+          throw UsageError("--without " + text + ": expected NAME=anomaly.csv");
+        const std::string name = text.substr(0, eq), file = text.substr(eq + 1);
+        if (!std::filesystem::is_regular_file(file))
+          throw UsageError("--without " + text + ": '" + file + "' is not a file");
+        for (const auto& prev : w)
+          if (prev.first == name) throw UsageError("--without: source '" + name + "' given twice");
+        w.emplace_back(name, file);
+      }
+      add_budget(rep, io::error_budget(o->truth, o->track, w, spec, o->skip_first_s));
+    }
   });
 }
 

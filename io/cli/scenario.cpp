@@ -18,6 +18,7 @@ void add_scenario(CLI::App& app, Context& ctx) {
     std::string path, out;
     std::vector<std::string> overrides;
     std::optional<std::uint64_t> seed;
+    bool budget = false;
   };
   auto o = std::make_shared<Opts>();
   auto* run = scen->add_subcommand("run", "Simulate, process, evaluate; exit 1 if a bound of the scenario fails");
@@ -25,6 +26,9 @@ void add_scenario(CLI::App& app, Context& ctx) {
   run->add_option("--out", o->out, "Working folder (default: out/<scenario name>)");
   run->add_option("--seed", o->seed, "Random seed (overrides the scenario's)");
   run->add_option("--set", o->overrides, "Override a scenario or process value, KEY=VALUE; repeatable");
+  run->add_flag("--budget", o->budget,
+                 "Error budget: also run with each error source of the sensor/nav model switched off in turn "
+                 "(same seed) and print, per source, the RMS of the track difference and the RMS error without it");
   add_json_flag(*run, ctx.json);
   run->callback([o, &ctx] {
     io::ScenarioRunOptions opt;
@@ -37,7 +41,9 @@ void add_scenario(CLI::App& app, Context& ctx) {
     const std::string out = !o->out.empty()
                                 ? o->out
                                 : (std::filesystem::path("out") / std::filesystem::path(o->path).stem()).string();
-    const io::ScenarioRunResult r = io::run_scenario(o->path, out, opt);
+    std::optional<io::ScenarioBudgetResult> budget;
+    if (o->budget) budget = io::run_scenario_budget(o->path, out, opt);
+    const io::ScenarioRunResult r = budget ? budget->all : io::run_scenario(o->path, out, opt);
     auto& rep = ctx.report;
     rep.add("scenario", r.name);
     rep.add("out", r.out_dir);
@@ -52,6 +58,7 @@ void add_scenario(CLI::App& app, Context& ctx) {
       rep.add(m.metric + "_max", m.max);
       rep.add(m.metric + "_pass", m.pass ? "pass" : "FAIL");
     }
+    if (budget) add_budget(rep, budget->budget, budget->sources_off);
     rep.add("result", r.all_pass() ? "pass" : "FAIL");
     if (!r.all_pass()) ctx.exit_code = 1;
   });

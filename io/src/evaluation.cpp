@@ -194,4 +194,62 @@ EvaluationResult evaluate_track(const std::string& truth_csv, const std::string&
   return res;
 }
 
+ErrorBudget error_budget(const std::string& truth_csv, const std::string& all_track_csv,
+                         const std::vector<std::pair<std::string, std::string>>& without, const TrackFilterSpec& filter,
+                         double skip_first_s) {
+  ErrorBudget b;
+  b.total = evaluate_track(truth_csv, all_track_csv, filter, skip_first_s);
+  if (b.total.matched == 0) throw std::runtime_error("'" + all_track_csv + "': no track point matched the truth");
+  // The mission start (for skip_first_s): the truth's first row.
+  std::int64_t t_start = 0;
+  {
+    Table truth(truth_csv, {"time"});
+    std::vector<double> v;
+    if (!truth.next(v, t_start)) throw std::runtime_error("'" + truth_csv + "' has no rows");
+  }
+  const std::int64_t skip_until = t_start + static_cast<std::int64_t>(skip_first_s * 1e9);
+  const std::uint32_t bad = engine::kFlagFilterEdge | engine::kFlagNavGap;
+  double ss_all = 0;
+  for (const auto& [name, path] : without) {
+    BudgetLine line;
+    line.source = name;
+    line.track = path;
+    line.rms_without_mgal = evaluate_track(truth_csv, path, filter, skip_first_s).stats.rms;
+    Table a(all_track_csv, {"time", "anomaly_mgal", "flags"});
+    Table w(path, {"time", "anomaly_mgal", "flags"});
+    std::vector<double> va, vw;
+    std::int64_t ta = 0, tw = 0;
+    bool ha = a.next(va, ta), hw = w.next(vw, tw);
+    double sum = 0, sum2 = 0;
+    while (ha && hw) {
+      if (ta < tw) {
+        ha = a.next(va, ta);
+      } else if (tw < ta) {
+        hw = w.next(vw, tw);
+      } else {
+        const auto fa = static_cast<std::uint32_t>(va[2]), fw = static_cast<std::uint32_t>(vw[2]);
+        if ((fa & bad) == 0 && (fw & bad) == 0 && ta >= skip_until) {
+          const double d = va[1] - vw[1];
+          sum += d;
+          sum2 += d * d;
+          ++line.compared;
+        }
+        ha = a.next(va, ta);
+        hw = w.next(vw, tw);
+      }
+    }
+    if (line.compared == 0)
+      throw std::runtime_error("'" + path + "' (without " + name + ") shares no unflagged time stamp with '" +
+                               all_track_csv + "': not the same mission and processing?");
+    const double n = static_cast<double>(line.compared);
+    line.diff_mean_mgal = sum / n;
+    line.diff_rms_mgal = std::sqrt(sum2 / n);
+    ss_all += line.diff_rms_mgal * line.diff_rms_mgal;
+    b.lines.push_back(line);
+  }
+  b.rss_mgal = std::sqrt(ss_all);
+  b.rss_ratio = b.total.stats.rms > 0 ? b.rss_mgal / b.total.stats.rms : 0.0;
+  return b;
+}
+
 }  // namespace auvgrav::io

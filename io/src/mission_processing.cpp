@@ -171,6 +171,259 @@ std::vector<drift::CalibrationObservation> TieObservationCollector::finish() {
   return out;
 }
 
+// ------------------------------------------------------------------------------------------ static periods
+
+namespace {
+
+std::int64_t ns_from_s(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+/// 1.4826·MAD / √2 of successive differences (the tie collector's bin scatter).
+double successive_difference_sigma(std::vector<double> d) {
+  if (d.size() < 3) return 0.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  const double med = d[d.size() / 2];
+  for (auto& x : d) x = std::abs(x - med);
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
+}
+
+std::vector<std::pair<std::int64_t, std::int64_t>> trimmed(const std::vector<std::pair<std::int64_t, std::int64_t>>& w,
+                                                           double margin_s) {
+  std::vector<std::pair<std::int64_t, std::int64_t>> out;
+  const std::int64_t m = ns_from_s(margin_s);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w[i].second - w[i].first <= 2 * m)
+      throw std::invalid_argument("static window " + std::to_string(i) + " [" + models::format_iso8601_utc_ns(w[i].first) +
+                                  ", " + models::format_iso8601_utc_ns(w[i].second) + "] is not longer than twice " +
+                                  "calibration.static.margin_s (" + std::to_string(margin_s) + " s)");
+    out.emplace_back(w[i].first + m, w[i].second - m);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::int64_t, std::int64_t>> read_static_windows(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open the static-windows file '" + path + "'");
+  std::vector<std::pair<std::int64_t, std::int64_t>> out;
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    const auto comma = line.find(',');
+    const std::string where = path + ":" + std::to_string(no) + ": ";
+    if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos)
+      throw std::runtime_error(where + "expected \"start,end\" (ISO 8601 UTC or Unix seconds)");
+    const auto strip = [](std::string t) {
+      const auto a = t.find_first_not_of(" \t\r"), b = t.find_last_not_of(" \t\r");
+      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+    };
+    std::int64_t t[2];
+    const std::string parts[2] = {strip(line.substr(0, comma)), strip(line.substr(comma + 1))};
+    for (int k = 0; k < 2; ++k) {
+      try {
+        t[k] = parse_time_field(parts[k]);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(where + (k == 0 ? "start" : "end") + ": " + e.what());
+      }
+    }
+    if (t[1] <= t[0]) throw std::runtime_error(where + "the window's end must be after its start");
+    out.emplace_back(t[0], t[1]);
+  }
+  return out;
+}
+
+StaticObservationCollector::StaticObservationCollector(const CalibrationPlan& plan,
+                                                       std::vector<std::pair<std::int64_t, std::int64_t>> declared,
+                                                       engine::FilterKind filter_kind, double filter_length_s)
+    : plan_(plan),
+      kind_(filter_kind),
+      length_s_(filter_length_s),
+      detector_(plan.static_periods.detector, trimmed(declared, plan.static_periods.margin_s)),
+      declared_(trimmed(declared, plan.static_periods.margin_s)) {}
+
+void StaticObservationCollector::on_epoch(const engine::EpochTerms& e) {
+  detector_.on_epoch(e);
+  const double u = e.gravity_at_sensor_mps2() + e.free_water_mps2 - e.gamma_surface_mps2;
+  if (!lp_) {
+    if (first_t_ == INT64_MIN) {
+      first_t_ = e.t_ns;
+      first_ = e;
+      return;
+    }
+    const double dt = seconds_from_ns(e.t_ns - first_t_);
+    engine::LowPassConfig lc;
+    lc.channels = 3;
+    lc.mode = engine::LowPassMode::kZeroPhase;
+    lc.output_interval_s = std::min(10.0, plan_.average_s);
+    lc.max_gap_s = std::max(5.0, 1.5 * dt);
+    lp_ = std::make_unique<engine::LowPassFilter>(
+        engine::LowPassDesign(kind_ == engine::FilterKind::kBoxcar ? engine::LowPassKind::kBoxcar
+                                                                   : engine::LowPassKind::kBlackman,
+                              length_s_, dt),
+        lc);
+    const double v0[3] = {first_.gravity_at_sensor_mps2() + first_.free_water_mps2 - first_.gamma_surface_mps2,
+                          first_.temp_degC, first_.dtemp_dt_Kps};
+    lp_->push(first_.t_ns, v0);
+  }
+  const double v[3] = {u, e.temp_degC, e.dtemp_dt_Kps};
+  lp_->push(e.t_ns, v);
+  engine::LowPassOutput o;
+  while (lp_->pop(o)) on_filtered(o.t_ns, o.values[0], o.values[1], o.values[2]);
+}
+
+void StaticObservationCollector::on_filtered(std::int64_t t_ns, double u, double temp, double dtemp) {
+  if (!(std::isfinite(u) && std::isfinite(temp) && std::isfinite(dtemp))) return;
+  const std::int64_t bin_ns = ns_from_s(plan_.average_s);
+  // Fixed grid: floor(t / bin) · bin (t ≥ 0 for any real mission; floor division for negatives too).
+  std::int64_t start = (t_ns / bin_ns) * bin_ns;
+  if (t_ns < 0 && start != t_ns) start -= bin_ns;
+  if (bin_.n > 0 && bin_.start_ns != start) close_bin();
+  if (bin_.n == 0) {
+    bin_ = Bin{};
+    bin_.start_ns = start;
+    bin_.first_ns = t_ns;
+  }
+  bin_.last_ns = t_ns;
+  bin_.sum_u += u;
+  bin_.sum_u2 += u * u;
+  bin_.sum_t += seconds_from_ns(t_ns - bin_.start_ns);
+  bin_.sum_temp += temp;
+  bin_.sum_dtemp += dtemp;
+  ++bin_.n;
+}
+
+void StaticObservationCollector::close_bin() {
+  if (bin_.n >= 2) pending_.push_back(bin_);
+  bin_ = Bin{};
+  prune(false);
+}
+
+int StaticObservationCollector::period_of(const Bin& b) const {
+  const std::int64_t half = ns_from_s(0.5 * length_s_);
+  const auto inside = [&](std::int64_t lo, std::int64_t hi) { return b.first_ns - half >= lo && b.last_ns + half <= hi; };
+  for (std::size_t i = 0; i < declared_.size(); ++i)
+    if (inside(declared_[i].first, declared_[i].second)) return static_cast<int>(i);
+  const std::int64_t margin = ns_from_s(plan_.static_periods.margin_s);
+  const auto& det = detector_.detected();
+  for (std::size_t i = 0; i < det.size(); ++i)
+    if (inside(det[i].start_ns + margin, det[i].end_ns - margin)) return static_cast<int>(declared_.size() + i);
+  return -1;
+}
+
+void StaticObservationCollector::prune(bool all) {
+  // A bin that ends before the detector's open candidate (less one filter length) can only belong to a
+  // period already closed, or to none: assign it now and forget it.
+  const std::int64_t keep_from = detector_.open_since_ns() == INT64_MAX
+                                     ? INT64_MAX
+                                     : detector_.open_since_ns() - ns_from_s(length_s_);
+  std::size_t k = 0;
+  for (; k < pending_.size(); ++k) {
+    const Bin& b = pending_[k];
+    if (!all && b.last_ns >= keep_from) break;
+    const int p = period_of(b);
+    if (p < 0) continue;
+    const double n = static_cast<double>(b.n);
+    const double mean = b.sum_u / n;
+    const double var = std::max(0.0, b.sum_u2 / n - mean * mean) * n / (n - 1.0);
+    kept_.push_back({p, b.start_ns + ns_from_s(b.sum_t / n), mean, b.sum_temp / n, b.sum_dtemp / n, std::sqrt(var / n)});
+  }
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(k));
+}
+
+std::vector<drift::CalibrationObservation> StaticObservationCollector::finish(std::vector<StaticPeriodUse>& periods,
+                                                                             int& n_groups) {
+  if (lp_) {
+    lp_->flush();
+    engine::LowPassOutput o;
+    while (lp_->pop(o)) on_filtered(o.t_ns, o.values[0], o.values[1], o.values[2]);
+  }
+  if (bin_.n > 0) close_bin();
+  detector_.finish();
+  prune(true);
+
+  const std::size_t nd = declared_.size();
+  periods.clear();
+  for (const auto& p : detector_.declared()) {
+    StaticPeriodUse u;
+    u.period = p;
+    const auto& s = p.stats;
+    if (s.n_epochs == 0)
+      throw std::runtime_error("declared static window [" + models::format_iso8601_utc_ns(p.start_ns) + ", " +
+                               models::format_iso8601_utc_ns(p.end_ns) + "] (after the margin) holds no processed epoch");
+    if (s.n_moving_blocks > 0)
+      throw std::runtime_error("declared static window [" + models::format_iso8601_utc_ns(p.start_ns) + ", " +
+                               models::format_iso8601_utc_ns(p.end_ns) + "] (after the margin): the vehicle is not at rest in " +
+                               std::to_string(s.n_moving_blocks) + " of its " + std::to_string(s.n_blocks) + " blocks, first at " +
+                               models::format_iso8601_utc_ns(s.first_moving_ns) + " (" + s.first_moving_reason +
+                               "); fix the window or the calibration.static thresholds");
+    u.note = "declared; checked: at rest in all " + std::to_string(s.n_blocks) + " blocks";
+    periods.push_back(u);
+  }
+  for (const auto& p : detector_.detected()) {
+    StaticPeriodUse u;
+    u.period = p;
+    u.note = "detected";
+    for (const auto& d : declared_)
+      if (p.start_ns < d.second && p.end_ns > d.first) u.note = "detected, overlaps a declared window: not used";
+    for (const auto& x : exclusions_)
+      if (p.start_ns < x.second && p.end_ns > x.first) u.note = "detected, overlaps a tie window (used as the tie): not used";
+    periods.push_back(u);
+  }
+  // Per-period bins (declared first, then detected); drop detected periods that overlap a declared one.
+  std::vector<int> bins(periods.size(), 0);
+  for (const auto& k : kept_) ++bins[static_cast<std::size_t>(k.period)];
+  std::vector<engine::StaticPeriod*> used;
+  for (std::size_t i = 0; i < periods.size(); ++i) {
+    const bool overlap = i >= nd && periods[i].note != "detected";
+    if (overlap) continue;
+    if (bins[i] < 2) {
+      periods[i].note += bins[i] == 0 ? ", no bin with its filter windows inside it: not used"
+                                      : ", only 1 bin: not used (its offset would absorb it)";
+      continue;
+    }
+    periods[i].bins = bins[i];
+    used.push_back(&periods[i].period);
+  }
+  const int n_sites = engine::assign_sites(used, plan_.static_periods.detector);
+  n_groups = 0;
+  std::vector<int> group_of(periods.size(), -1);
+  for (std::size_t i = 0; i < periods.size(); ++i) {
+    if (periods[i].bins == 0) continue;
+    group_of[i] = plan_.static_periods.per_site ? periods[i].period.site : n_groups;
+    periods[i].group = group_of[i];
+    ++n_groups;
+  }
+  if (plan_.static_periods.per_site) n_groups = n_sites;
+
+  // σ: scatter of successive bins within a period, with the floors.
+  std::vector<double> diffs;
+  for (std::size_t i = 1; i < kept_.size(); ++i)
+    if (kept_[i].period == kept_[i - 1].period && group_of[static_cast<std::size_t>(kept_[i].period)] >= 0)
+      diffs.push_back(kept_[i].u - kept_[i - 1].u);
+  const double sigma = std::max(successive_difference_sigma(diffs), std::max(noise_floor_mps2_, 1e-9));
+  std::vector<drift::CalibrationObservation> out;
+  for (const auto& k : kept_) {
+    const int g = group_of[static_cast<std::size_t>(k.period)];
+    if (g < 0) continue;
+    drift::CalibrationObservation o;
+    o.t_ns = k.t_ns;
+    o.temp_degC = k.temp;
+    o.dtemp_dt_Kps = k.dtemp;
+    o.error_mps2 = k.u;
+    o.sigma_mps2 = std::max(sigma, k.sigma_within);
+    o.source = drift::CalibrationObservation::Source::kStatic;
+    o.group = g;
+    out.push_back(o);
+  }
+  return out;
+}
+
 // ------------------------------------------------------------------------------------------ passes
 
 namespace {
@@ -276,6 +529,146 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
   return rep;
 }
 
+namespace {
+
+std::vector<std::string> parameter_sources(const drift::CalibrationModel& m, const CalibrationPlan& plan, bool ties,
+                                           int static_groups, bool prior) {
+  std::vector<std::string> out;
+  const bool requested[drift::kNumParameters] = {true, plan.drift_rate, plan.thermal, plan.thermal_rate, plan.settling,
+                                                 plan.settling};
+  for (auto p : drift::kAllParameters) {
+    const int k = static_cast<int>(p);
+    const std::string name(drift::parameter_name(p));
+    const auto e = m.parameter(p);
+    std::string src;
+    if (e.estimated) {
+      if (p == drift::Parameter::kB0) {
+        src = "ties";  // the static periods' offsets absorb the level: only the ties fix it
+      } else {
+        if (ties) src = "ties";
+        if (static_groups > 0)
+          src += std::string(src.empty() ? "" : " + ") + "static periods (" + std::to_string(static_groups) + " groups)";
+        if (prior && (p == drift::Parameter::kC || p == drift::Parameter::kD)) src += " + prior";
+      }
+    } else if (!requested[k]) {
+      src = "not estimated (not requested)";
+    } else {
+      src = "fixed: not observable";
+      for (const auto& w : m.warnings())
+        if (w.rfind(name + " not observable", 0) == 0) src = "fixed: " + w;
+    }
+    out.push_back(src);
+  }
+  return out;
+}
+
+}  // namespace
+
+FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inputs,
+                          const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress) {
+  const bool with_ties = config.calibration.fit == CalibrationPlan::Fit::kTiesStatic;
+  FitReport rep;
+  if (with_ties) {
+    if (inputs.ties.empty()) throw std::runtime_error("calibration.fit = ties+static needs a ties file (--ties)");
+    rep.ties = read_ties(inputs.ties);
+    if (rep.ties.empty()) throw std::runtime_error("'" + inputs.ties + "' has no ties: nothing to fix b0 with");
+  }
+  const auto& st = config.calibration.static_periods;
+  auto windows = st.windows;
+  if (!st.windows_file.empty()) {
+    const auto more = read_static_windows(st.windows_file);
+    windows.insert(windows.end(), more.begin(), more.end());
+  }
+  if (!st.detect && windows.empty())
+    throw std::runtime_error("calibration.static: detect is false and no windows are declared: no static periods");
+  std::optional<engine::TimeOffsetEstimate> off;
+  if (config.engine.estimate_time_offset) off = estimate_offset(config, inputs);
+  const engine::EngineConfig ec = engine_config(config, off);
+  const double floor = config.engine.sensor_white_mps2_per_rthz / std::sqrt(2.0 * config.calibration.average_s);
+  CalibrationPlan plan = config.calibration;
+  if (!st.detect) {
+    // No detection: thresholds still check the declared windows, but no period is detected (a run can
+    // never reach this duration).
+    plan.static_periods.detector.min_duration_s = 1e18;
+  }
+  StaticObservationCollector stat(plan, windows, config.engine.filter_kind, config.engine.filter_length_s);
+  stat.set_noise_floor(floor);
+  std::unique_ptr<TieObservationCollector> tie;
+  if (with_ties) {
+    tie = std::make_unique<TieObservationCollector>(rep.ties, config.calibration, config.engine.filter_kind,
+                                                    config.engine.filter_length_s);
+    tie->set_noise_floor(floor);
+    std::vector<std::pair<std::int64_t, std::int64_t>> tw;
+    for (const auto& t : rep.ties) tw.emplace_back(t.t_start_ns, t.t_end_ns);
+    stat.set_exclusions(std::move(tw));
+  }
+  engine::Pipeline pipeline(ec, drift::CalibrationModel::none(), {}, [&](const engine::EpochTerms& e) {
+    stat.on_epoch(e);
+    if (tie) tie->on_epoch(e);
+  });
+  auto triax = open_mission_triax(inputs);
+  auto nav = open_mission_nav(inputs);
+  feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
+  rep.counters = pipeline.counters();
+  std::vector<drift::CalibrationObservation> so = stat.finish(rep.static_periods, rep.static_groups);
+  if (so.empty()) {
+    std::string found = std::to_string(rep.static_periods.size()) + " period(s) found";
+    for (const auto& p : rep.static_periods) found += "; " + models::format_iso8601_utc_ns(p.period.start_ns) + ": " + p.note;
+    throw std::runtime_error("no static period gave calibration observations (" + found +
+                             "); check calibration.static (thresholds, min_duration_s, margin_s, windows)");
+  }
+  if (tie) {
+    rep.observations = tie->finish();
+    if (rep.observations.empty())
+      throw std::runtime_error("no processed epochs fall inside the tie windows of '" + inputs.ties + "'");
+  }
+  const std::size_t n_tie_bins = rep.observations.size();
+  rep.observations.insert(rep.observations.end(), so.begin(), so.end());
+  drift::FitOptions opts = fit_options(config.calibration, prior);
+  std::ostringstream used;
+  int n_used = 0;
+  for (const auto& p : rep.static_periods) n_used += p.bins > 0 ? 1 : 0;
+  used << so.size() << " bins of " << config.calibration.average_s << " s in " << n_used << " static period(s) ("
+       << rep.static_groups << (st.per_site ? " site(s)" : " period offset(s)") << ", each with a free offset)";
+  if (with_ties) used << " and " << n_tie_bins << " bins in " << rep.ties.size() << " tie window(s) of " << inputs.ties;
+  if (prior && !prior->is_none()) used << "; thermal prior from an earlier calibration";
+  opts.data_used = used.str();
+  drift::CalibrationModel fitted = drift::fit_calibration(rep.observations, opts);
+  drift::CalibrationModel::Contents c = fitted.contents();
+  const int ib0 = static_cast<int>(drift::Parameter::kB0);
+  if (with_ties && c.parameters[static_cast<std::size_t>(ib0)].estimated) {
+    double tie_var = 0;
+    for (const auto& t : rep.ties) tie_var += t.sigma_mps2 * t.sigma_mps2;
+    tie_var /= static_cast<double>(rep.ties.size() * rep.ties.size());
+    if (tie_var > 0) {
+      c.covariance(ib0, ib0) += tie_var;
+      c.warnings.push_back("b0 variance includes the tie values' own uncertainty (" +
+                           std::to_string(mgal_from_mps2(std::sqrt(tie_var))) + " mGal)");
+    }
+  }
+  rep.model = drift::CalibrationModel(c);
+  rep.parameter_sources = parameter_sources(rep.model, config.calibration, with_ties, rep.static_groups,
+                                            prior && !prior->is_none());
+  return rep;
+}
+
+FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInputs& inputs,
+                                  const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress) {
+  switch (config.calibration.fit) {
+    case CalibrationPlan::Fit::kTies: {
+      FitReport rep = fit_from_ties(config, inputs, prior, progress);
+      rep.parameter_sources = parameter_sources(rep.model, config.calibration, true, 0, prior && !prior->is_none());
+      return rep;
+    }
+    case CalibrationPlan::Fit::kStatic:
+    case CalibrationPlan::Fit::kTiesStatic:
+      return fit_from_static(config, inputs, prior, progress);
+    case CalibrationPlan::Fit::kNone:
+      break;
+  }
+  throw std::invalid_argument("calibration.fit = none: nothing to fit");
+}
+
 ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs& inputs,
                                const std::optional<drift::CalibrationModel>& prior, const std::string& out_dir,
                                const PassProgress& progress) {
@@ -287,15 +680,30 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   std::filesystem::create_directories(out_dir);
   if (config.engine.estimate_time_offset) sum.time_offset = estimate_offset(config, inputs);
 
-  // Calibration: fitted to the ties (pass 1), or the prior as it is, or none.
-  if (config.calibration.fit == CalibrationPlan::Fit::kTies && !inputs.ties.empty()) {
-    FitReport rep = fit_from_ties(config, inputs, prior, progress);
+  // Calibration: fitted (pass 1) to the ties and/or static periods, or the prior as it is, or none.
+  const auto fit = config.calibration.fit;
+  const bool static_fit = fit == CalibrationPlan::Fit::kStatic || fit == CalibrationPlan::Fit::kTiesStatic;
+  if ((fit == CalibrationPlan::Fit::kTies && !inputs.ties.empty()) || static_fit) {
+    FitReport rep = fit_mission_calibration(config, inputs, prior, progress);
     sum.calibration = rep.model;
-    sum.calibration_source = "fitted to " + std::to_string(rep.ties.size()) + " tie(s) (" +
-                             std::to_string(rep.observations.size()) + " bins)" +
+    sum.static_periods = rep.static_periods;
+    sum.parameter_sources = rep.parameter_sources;
+    const std::size_t n_static = static_cast<std::size_t>(std::count_if(
+        rep.observations.begin(), rep.observations.end(),
+        [](const drift::CalibrationObservation& o) { return o.source == drift::CalibrationObservation::Source::kStatic; }));
+    std::string src;
+    if (!rep.ties.empty())
+      src = std::to_string(rep.ties.size()) + " tie(s) (" + std::to_string(rep.observations.size() - n_static) + " bins)";
+    if (static_fit) {
+      int n_used = 0;
+      for (const auto& p : rep.static_periods) n_used += p.bins > 0 ? 1 : 0;
+      src += std::string(src.empty() ? "" : " and ") + std::to_string(n_used) + " static period(s) in " +
+             std::to_string(rep.static_groups) + " group(s) (" + std::to_string(n_static) + " bins)";
+    }
+    sum.calibration_source = "fitted to " + src +
                              (prior && !prior->is_none() ? ", thermal prior from the given calibration" : "");
     write_calibration(sum.calibration, (std::filesystem::path(out_dir) / "calibration.json").string());
-  } else if (config.calibration.fit == CalibrationPlan::Fit::kTies && inputs.ties.empty() && !(prior && !prior->is_none())) {
+  } else if (fit == CalibrationPlan::Fit::kTies && inputs.ties.empty() && !(prior && !prior->is_none())) {
     throw std::runtime_error("calibration.fit = ties but no ties file was given (--ties), and no calibration "
                              "(--calibration) either; give one, or set calibration.fit: none");
   } else if (prior && !prior->is_none()) {
@@ -377,6 +785,27 @@ nlohmann::ordered_json calibration_json(const drift::CalibrationModel& m) {
   return j;
 }
 
+nlohmann::ordered_json static_period_json(const StaticPeriodUse& u) {
+  const auto& p = u.period;
+  const auto& st = p.stats;
+  return {{"start", models::format_iso8601_utc_ns(p.start_ns)},
+          {"end", models::format_iso8601_utc_ns(p.end_ns)},
+          {"duration_s", seconds_from_ns(p.end_ns - p.start_ns)},
+          {"source", p.declared ? "declared" : "detected"},
+          {"used", u.bins > 0},
+          {"group", u.group},
+          {"site", p.site},
+          {"bins", u.bins},
+          {"lat_deg", st.lat_deg},
+          {"lon_deg", st.lon_deg},
+          {"depth_m", st.depth_m},
+          {"max_speed_mps", st.max_speed_mps},
+          {"max_depth_range_m", st.max_depth_range_m},
+          {"max_heading_range_deg", st.max_heading_range_deg},
+          {"max_gravity_std_mgal", st.max_gravity_std_mgal},
+          {"note", u.note}};
+}
+
 }  // namespace
 
 void write_summary_json(const ProcessSummary& s, const std::string& path) {
@@ -415,6 +844,19 @@ void write_summary_json(const ProcessSummary& s, const std::string& path) {
                  {"half_wavelength_m", s.half_wavelength_m}};
   j["calibration"] = calibration_json(s.calibration);
   j["calibration"]["source"] = s.calibration_source;
+  j["calibration"]["fit"] = to_string(s.config.calibration.fit);
+  if (!s.parameter_sources.empty()) {
+    nlohmann::ordered_json ps = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < s.parameter_sources.size() && k < drift::kAllParameters.size(); ++k)
+      ps[std::string(drift::parameter_name(drift::kAllParameters[k]))] = s.parameter_sources[k];
+    j["calibration"]["parameter_sources"] = ps;
+  }
+  if (!s.static_periods.empty() || s.config.calibration.fit == CalibrationPlan::Fit::kStatic ||
+      s.config.calibration.fit == CalibrationPlan::Fit::kTiesStatic) {
+    nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+    for (const auto& u : s.static_periods) arr.push_back(static_period_json(u));
+    j["calibration"]["static_periods"] = arr;
+  }
   j["outputs"] = {{"points", s.outputs}, {"flagged", c.outputs_flagged}};
   j["performance"] = {{"elapsed_s", s.elapsed_s}, {"triax_samples_per_s", s.samples_per_s}};
   std::ofstream out(path);
@@ -456,6 +898,17 @@ void write_summary_text(const ProcessSummary& s, std::ostream& out) {
     if (!tau) unit.replace(0, 5, "mGal");
     out << "                   " << drift::parameter_name(p) << " = " << (tau ? e.value : mgal_from_mps2(e.value)) << " ± "
         << (tau ? e.sigma : mgal_from_mps2(e.sigma)) << " " << unit << "\n";
+  }
+  for (std::size_t k = 0; k < s.parameter_sources.size() && k < drift::kAllParameters.size(); ++k)
+    out << "  source of " << std::left << std::setw(6) << drift::parameter_name(drift::kAllParameters[k]) << " "
+        << s.parameter_sources[k] << "\n";
+  for (const auto& u : s.static_periods) {
+    const auto& p = u.period;
+    out << "  static period    " << models::format_iso8601_utc_ns(p.start_ns).substr(0, 19) << " to "
+        << models::format_iso8601_utc_ns(p.end_ns).substr(0, 19) << " ("
+        << (p.declared ? "declared" : "detected") << ", " << seconds_from_ns(p.end_ns - p.start_ns) / 3600.0 << " h, depth "
+        << p.stats.depth_m << " m, site " << p.site << ", group " << u.group << ", " << u.bins << " bins): " << u.note
+        << "\n";
   }
   for (const auto& w : s.calibration.warnings()) out << "  warning          " << w << "\n";
   out << "  outputs          " << s.outputs << " points (" << c.outputs_flagged << " flagged)\n";

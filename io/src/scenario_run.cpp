@@ -222,7 +222,7 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
   ProcessConfig cfg = sf.process;
   fill_installation(cfg, sf.scenario.sensor);
   res.mode = engine::to_string(cfg.engine.mode);
-  bool need_track = false;
+  bool need_track = opt.force_track;
   for (const auto& e : sf.scenario.expect)
     if (e.metric != "tilt_error_rad" && e.metric != "gravity_vector_change_mgal") need_track = true;
 
@@ -303,6 +303,61 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
     fs::remove_all(track_dir);
   }
   return res;
+}
+
+const std::vector<std::pair<std::string, std::string>>& budget_sources() {
+  static const std::vector<std::pair<std::string, std::string>> kSources = {
+      {"noise", "sensor.noise_enabled"},   {"bias", "sensor.bias_enabled"},
+      {"scale", "sensor.scale_enabled"},   {"misalignment", "sensor.misalignment_enabled"},
+      {"drift", "sensor.drift_enabled"},   {"thermal", "sensor.thermal_enabled"},
+      {"navigation", "navigation.errors_enabled"}, {"ties", "ties.errors_enabled"}};
+  return kSources;
+}
+
+ScenarioBudgetResult run_scenario_budget(const std::string& path, const std::string& out_dir,
+                                         const ScenarioRunOptions& opt) {
+  const ScenarioFile sf = load_scenario_file(path, opt.overrides);
+  const auto& sn = sf.scenario.sensor;
+  const auto is_on = [&](const std::string& key) {
+    if (key == "sensor.noise_enabled") return sn.noise_enabled;
+    if (key == "sensor.bias_enabled") return sn.bias_enabled;
+    if (key == "sensor.scale_enabled") return sn.scale_enabled;
+    if (key == "sensor.misalignment_enabled") return sn.misalignment_enabled;
+    if (key == "sensor.drift_enabled") return sn.drift_enabled;
+    if (key == "sensor.thermal_enabled") return sn.thermal_enabled;
+    if (key == "navigation.errors_enabled") return sf.scenario.navigation.errors_enabled;
+    if (key == "ties.errors_enabled") return sf.scenario.ties.errors_enabled;
+    return false;
+  };
+  ScenarioBudgetResult out;
+  ScenarioRunOptions all = opt;
+  all.keep_files = true;
+  all.force_track = true;
+  if (opt.status) opt.status("budget: all sources on");
+  const std::string all_dir = (fs::path(out_dir) / "all").string();
+  out.all = run_scenario(path, all_dir, all);
+  std::vector<std::pair<std::string, std::string>> tracks;
+  for (const auto& [name, key] : budget_sources()) {
+    if (!is_on(key)) {
+      out.sources_off.push_back(name);
+      continue;
+    }
+    ScenarioRunOptions w = all;
+    w.overrides.push_back(key + "=false");
+    if (opt.status) opt.status("budget: without " + name + " (" + key + "=false)");
+    const std::string dir = (fs::path(out_dir) / ("without_" + name)).string();
+    run_scenario(path, dir, w);
+    tracks.emplace_back(name, (fs::path(dir) / "track" / "anomaly.csv").string());
+  }
+  ProcessConfig cfg = sf.process;
+  TrackFilterSpec spec;
+  spec.kind = cfg.engine.filter_kind;
+  spec.length_s = cfg.engine.filter_length_s;
+  spec.mode = cfg.engine.filter_mode;
+  spec.output_interval_s = cfg.engine.output_interval_s;
+  out.budget = error_budget((fs::path(all_dir) / "sim" / "truth.csv").string(),
+                            (fs::path(all_dir) / "track" / "anomaly.csv").string(), tracks, spec);
+  return out;
 }
 
 }  // namespace auvgrav::io

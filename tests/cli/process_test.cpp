@@ -4,9 +4,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 using auvgrav::test::run_cli;
 namespace fs = std::filesystem;
@@ -111,4 +116,122 @@ TEST(CliProcess, FitWritesACalibrationAndRefusesWithoutTies) {
   r = run_cli({"fit", "--triax", m.f("triax.csv"), "--nav", m.f("nav.csv"), "--out", cal});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--ties"), std::string::npos) << r.err;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Error budget (`evaluate --without`, `scenario run --budget`).
+
+namespace {
+
+/// Copy of anomaly.csv with offset_mgal added to the anomaly_mgal column (written with 17 digits).
+void offset_track(const fs::path& in_path, const fs::path& out_path, double offset_mgal) {
+  std::ifstream in(in_path);
+  std::ofstream out(out_path);
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) head.push_back(x);
+  }
+  const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), "anomaly_mgal") - head.begin());
+  ASSERT_LT(col, head.size());
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", std::stod(f.at(col)) + offset_mgal);
+    f[col] = buf;
+    for (std::size_t i = 0; i < f.size(); ++i) out << (i ? "," : "") << f[i];
+    out << "\n";
+  }
+}
+
+}  // namespace
+
+TEST(CliEvaluate, BudgetOfAnIdenticalRunIsZeroAndAnInjectedOffsetShowsAsItself) {
+  const auto& m = mission();
+  const fs::path out = m.dir / "budget_track";
+  std::ofstream(m.dir / "bcfg.yaml") << kInstallation << "calibration: {fit: ties, drift_rate: false, thermal: false}\n";
+  auto r = run_cli({"process", "--triax", m.f("triax.csv"), "--nav", m.f("nav.csv"), "--ties", m.f("ties.csv"),
+                    "--config", (m.dir / "bcfg.yaml").string(), "--out", out.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path track = out / "anomaly.csv";
+  offset_track(track, m.dir / "offset.csv", 1.25);
+  r = run_cli({"evaluate", "--truth", m.f("truth.csv"), "--track", track.string(), "--summary",
+               (out / "summary.json").string(), "--without", "same=" + track.string(), "--without",
+               "offset=" + (m.dir / "offset.csv").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_GT(j["budget_same_compared_points"].get<double>(), 50);
+  EXPECT_NEAR(j["budget_same_diff_rms_mgal"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["budget_same_rms_without_mgal"].get<double>(), j["rms_error_mgal"].get<double>(), 1e-9);
+  // all − without = −1.25 mGal at every point.
+  EXPECT_NEAR(j["budget_offset_diff_mean_mgal"].get<double>(), -1.25, 1e-9);
+  EXPECT_NEAR(j["budget_offset_diff_rms_mgal"].get<double>(), 1.25, 1e-9);
+  EXPECT_NEAR(j["budget_rss_mgal"].get<double>(), 1.25, 1e-9);
+  // The error without the offset: RMS of (error + 1.25) = √(rms² + 2·1.25·mean + 1.25²).
+  const double rms = j["rms_error_mgal"].get<double>(), mean = j["mean_error_mgal"].get<double>();
+  EXPECT_NEAR(j["budget_offset_rms_without_mgal"].get<double>(), std::sqrt(rms * rms + 2.5 * mean + 1.5625), 1e-6);
+  // Bad usage names the option.
+  r = run_cli({"evaluate", "--truth", m.f("truth.csv"), "--track", track.string(), "--without", track.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--without"), std::string::npos) << r.err;
+}
+
+TEST(CliScenario, BudgetSwitchesSourcesOffInTurn) {
+  const auto& m = mission();
+  const fs::path out = m.dir / "scenario_budget";
+  // Drift already off in the scenario: it is not run, and named. The processing as in the tests above.
+  std::ofstream(m.dir / "budget_scenario.yaml") << [] {
+    std::ifstream in(kScenario);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    // A bound that always holds, so that a plain `scenario run` writes a track too.
+    return ss.str() + "\nexpect:\n  - {metric: rms_error_mgal, max: 1000}\n";
+  }();
+  auto r = run_cli({"scenario", "run", (m.dir / "budget_scenario.yaml").string(), "--out", out.string(), "--set",
+                    "sensor.drift_enabled=false", "--set", "process.calibration.drift_rate=false", "--set",
+                    "process.calibration.thermal=false", "--budget", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto j = r.json();
+  EXPECT_EQ(j["budget_off_in_scenario"].get<std::string>(), "drift");
+  EXPECT_FALSE(j.contains("budget_drift_diff_rms_mgal"));
+  for (const char* s : {"noise", "bias", "scale", "misalignment", "thermal", "navigation", "ties"}) {
+    const std::string k = std::string("budget_") + s;
+    ASSERT_TRUE(j.contains(k + "_diff_rms_mgal")) << s;
+    EXPECT_GT(j[k + "_compared_points"].get<double>(), 50) << s;
+    EXPECT_GE(j[k + "_diff_rms_mgal"].get<double>(), 0.0) << s;
+  }
+  // Sensor noise and the tie error are each a real, non-zero share. (Not a constant offset for the tie:
+  // the simulator draws every random source from one stream, so switching one off re-draws the others;
+  // see the README's error-budget notes.)
+  EXPECT_GT(j["budget_noise_diff_rms_mgal"].get<double>(), 1e-4);
+  EXPECT_GT(j["budget_ties_diff_rms_mgal"].get<double>(), 1e-4);
+  // The bias is by far the largest error source of this 20-minute mission with one tie (horizontal biases
+  // of ±20 mGal projected by the pitched descent): its share exceeds the noise's.
+  EXPECT_GT(j["budget_bias_diff_rms_mgal"].get<double>(), j["budget_noise_diff_rms_mgal"].get<double>());
+  // RSS: the root-sum-square of the shares as printed.
+  double ss = 0;
+  for (const char* s : {"noise", "bias", "scale", "misalignment", "thermal", "navigation", "ties"})
+    ss += std::pow(j[std::string("budget_") + s + "_diff_rms_mgal"].get<double>(), 2);
+  EXPECT_NEAR(j["budget_rss_mgal"].get<double>(), std::sqrt(ss), 1e-6);
+  EXPECT_NEAR(j["budget_rss_over_total"].get<double>(), std::sqrt(ss) / j["total_rms_error_mgal"].get<double>(), 1e-6);
+
+  // A source off in both runs: the same scenario with drift off, run again as the "without drift" run,
+  // gives a difference of 0 (the runs are deterministic for a seed).
+  const fs::path again = m.dir / "scenario_again";
+  r = run_cli({"scenario", "run", (m.dir / "budget_scenario.yaml").string(), "--out", again.string(), "--set",
+               "sensor.drift_enabled=false", "--set", "process.calibration.drift_rate=false", "--set",
+               "process.calibration.thermal=false", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli({"evaluate", "--truth", (out / "all" / "sim" / "truth.csv").string(), "--track",
+               (out / "all" / "track" / "anomaly.csv").string(), "--without",
+               "drift=" + (again / "track" / "anomaly.csv").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(r.json()["budget_drift_diff_rms_mgal"].get<double>(), 0.0, 1e-9);
 }

@@ -40,8 +40,13 @@ struct StaticDetectorConfig {
   double min_duration_s = 1800.0;       ///< shortest period reported, s
   double max_speed_mps = 0.1;           ///< horizontal nav speed, m/s (at rest: DVL noise ~0.01 m/s; cruise 1–2 m/s)
   double max_depth_range_m = 1.0;       ///< depth range within a block, m
-  double max_heading_range_deg = 2.0;   ///< heading range within a block, deg
-  double max_gravity_std_mgal = 100.0;  ///< std of the motion-corrected 1-epoch gravity within a block, mGal
+  /// Heading range within a block, deg: a resting vehicle's heading wanders by ±1° (survey_lawnmower.yaml),
+  /// 2–3° peak to peak within a minute.
+  double max_heading_range_deg = 5.0;
+  /// Std of the motion-corrected 1-epoch gravity within a block, mGal. Before the output low-pass the
+  /// motion-removal residual is ~100 mGal with ±0.3 m heave (measured on seafloor_rests.yaml, at rest and
+  /// cruising alike), so this default only rejects violent motion (shaking, surf, a vehicle being lifted).
+  double max_gravity_std_mgal = 500.0;
   double max_position_drift_m = 20.0;   ///< block mean positions within this of the period's first block, m
   double site_radius_m = 100.0;         ///< periods this close share a site (horizontal), m
   double site_depth_tolerance_m = 5.0;  ///< … and within this in depth, m

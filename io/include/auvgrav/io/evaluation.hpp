@@ -12,6 +12,7 @@
 #include "auvgrav/engine/error_stats.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace auvgrav::io {
@@ -42,5 +43,32 @@ struct EvaluationResult {
 EvaluationResult evaluate_track(const std::string& truth_csv, const std::string& track_csv,
                                 const TrackFilterSpec& filter, double skip_first_s = 0.0,
                                 const std::string& errors_csv = {});
+
+/// One line of an error budget: a run with one error source switched off (same seed, same processing).
+struct BudgetLine {
+  std::string source;             ///< name given (e.g. "noise", "sensor.drift_enabled")
+  std::string track;              ///< its anomaly.csv
+  std::uint64_t compared = 0;     ///< points in both tracks (unflagged, after skip_first_s)
+  double diff_rms_mgal = 0;       ///< RMS of (all − without) over those points: this source's share
+  double diff_mean_mgal = 0;      ///< mean of (all − without)
+  double rms_without_mgal = 0;    ///< RMS error of the run without it against the truth
+};
+
+/// `auvgrav evaluate --without NAME=TRACK …`: the error of the all-sources track, and per source the
+/// track difference and the error without it. rss_mgal = √Σ diff_rms²: for independent sources it is
+/// close to the total RMS error (rss_ratio = rss / total RMS); correlated sources make it differ.
+struct ErrorBudget {
+  EvaluationResult total;
+  std::vector<BudgetLine> lines;
+  double rss_mgal = 0;
+  double rss_ratio = 0;
+};
+
+/// @param without (name, anomaly.csv) per source, in the order to report. The tracks are merge-joined on
+///        their time stamps; points flagged (filter edge, nav gap) in either are left out.
+/// @throws std::runtime_error for unreadable input, or when a track shares no point with the total's.
+ErrorBudget error_budget(const std::string& truth_csv, const std::string& all_track_csv,
+                         const std::vector<std::pair<std::string, std::string>>& without, const TrackFilterSpec& filter,
+                         double skip_first_s = 0.0);
 
 }  // namespace auvgrav::io

@@ -7,6 +7,7 @@
 #include "auvgrav/drift/calibration.hpp"
 #include "auvgrav/engine/lowpass.hpp"
 #include "auvgrav/engine/pipeline.hpp"
+#include "auvgrav/engine/static_detector.hpp"
 #include "auvgrav/engine/time_offset.hpp"
 #include "auvgrav/io/csv_reader.hpp"
 #include "auvgrav/io/process_config.hpp"
@@ -93,12 +94,98 @@ class TieObservationCollector {
   std::vector<Raw> bins_;  // one per bin (a few per hour of tie): bounded by the tie time, not the mission
 };
 
+/// One static period as the calibration used it (or why it did not).
+struct StaticPeriodUse {
+  engine::StaticPeriod period;
+  int group = -1;      ///< the fit's unknown-reference group (site or period), −1 = not used
+  int bins = 0;        ///< observations it gave
+  std::string note;    ///< why not used / what was checked
+};
+
+/// Calibration observations from static periods (CalibrationPlan::Static, engine/static_detector.hpp): the
+/// vehicle rests at a site of unknown gravity, so each period (or site, when periods share a position)
+/// gets one free offset in the fit (CalibrationObservation::group). The epochs go through the engine's
+/// output low-pass (as the tie collector's) and into `average_s` bins on a fixed time grid of the value
+///   u = gravity_at_sensor + free_water − gamma_surface
+/// (constant at a fixed site but for the sensor error; the position terms make small depth/heave changes
+/// at the site cancel). A bin is used when all its filter windows lie in [start + margin, end − margin]
+/// of one period (declared windows first; detected periods overlapping a declared one are dropped).
+/// σ per bin as the tie collector's (scatter of successive bins within a period, floors).
+/// Memory: the bins of the current candidate static run only (plus those already assigned to a period),
+/// so bounded by the static time, not the mission.
+class StaticObservationCollector {
+ public:
+  /// @throws std::invalid_argument for a bad detector config or bad windows.
+  StaticObservationCollector(const CalibrationPlan& plan, std::vector<std::pair<std::int64_t, std::int64_t>> declared,
+                             engine::FilterKind filter_kind, double filter_length_s);
+  void on_epoch(const engine::EpochTerms& e);
+  void set_noise_floor(double sigma_mps2) { noise_floor_mps2_ = sigma_mps2; }
+  /// Windows (ns) whose data are used otherwise (the tie windows in ties+static): a detected period that
+  /// overlaps one is reported but not used (its data would count twice).
+  void set_exclusions(std::vector<std::pair<std::int64_t, std::int64_t>> windows) { exclusions_ = std::move(windows); }
+  /// Observations (group = site or period index) and the periods. Declared windows are checked against the
+  /// data: a declared window in which the vehicle moves, or with no epochs, throws std::runtime_error naming
+  /// it and the failed threshold.
+  std::vector<drift::CalibrationObservation> finish(std::vector<StaticPeriodUse>& periods, int& n_groups);
+
+ private:
+  struct Bin {
+    std::int64_t start_ns = 0, first_ns = 0, last_ns = 0;
+    double sum_u = 0, sum_u2 = 0, sum_t = 0, sum_temp = 0, sum_dtemp = 0;
+    std::int64_t n = 0;
+  };
+  struct Kept {
+    int period;  // index into declared (0..nd−1) or nd + detected index
+    std::int64_t t_ns;
+    double u, temp, dtemp, sigma_within;
+  };
+  void on_filtered(std::int64_t t_ns, double u, double temp, double dtemp);
+  void close_bin();
+  void prune(bool all);
+  int period_of(const Bin& b) const;
+
+  CalibrationPlan plan_;
+  engine::FilterKind kind_;
+  double length_s_;
+  engine::StaticDetector detector_;
+  std::vector<std::pair<std::int64_t, std::int64_t>> declared_;  // trimmed by the margin
+  std::unique_ptr<engine::LowPassFilter> lp_;
+  std::int64_t first_t_ = INT64_MIN;
+  engine::EpochTerms first_{};
+  double noise_floor_mps2_ = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> exclusions_;
+  Bin bin_;
+  std::vector<Bin> pending_;  // closed bins not yet assigned (the current candidate run)
+  std::vector<Kept> kept_;
+};
+
+/// Reads a static-windows file: one "start,end" a line (ISO 8601 UTC or Unix seconds), # comments and
+/// blank lines ignored. @throws std::runtime_error "file:line: reason".
+std::vector<std::pair<std::int64_t, std::int64_t>> read_static_windows(const std::string& path);
+
 struct FitReport {
   drift::CalibrationModel model = drift::CalibrationModel::none();
   std::vector<drift::CalibrationObservation> observations;
   std::vector<GravityTie> ties;
   engine::RunCounters counters;
+  std::vector<StaticPeriodUse> static_periods;  ///< detected and declared (fit: static, ties+static)
+  int static_groups = 0;                        ///< unknown-reference groups (sites or periods) used
+  /// Per parameter (drift::Parameter order): where its value comes from, e.g. "ties + static periods",
+  /// "fixed: not observable (…)", "not estimated".
+  std::vector<std::string> parameter_sources;
 };
+
+/// The calibration the plan asks for: fit_from_ties (fit: ties), or fit_from_static (static, ties+static).
+/// @throws std::runtime_error as those do; std::invalid_argument for fit: none.
+FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInputs& inputs,
+                                  const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {});
+
+/// Pass 1 over the whole mission (every epoch: detection needs them all) with the static collector, and
+/// the tie collector too for ties+static; fits with one offset per site/period. Without a tie, b0 is
+/// not observable: the fit reports it (warning, or a refusal with strict) and leaves it at 0.
+/// @throws std::runtime_error when no static period gives observations, or ties+static has no ties file.
+FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inputs,
+                          const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {});
 
 /// Pass 1: runs the pipeline without the output filter over the inputs, collects the tie-window
 /// observations and fits the sensor-error model (FitOptions from the plan; the prior's thermal terms
@@ -115,6 +202,8 @@ struct ProcessSummary {
   std::optional<engine::TimeOffsetEstimate> time_offset;
   drift::CalibrationModel calibration = drift::CalibrationModel::none();
   std::string calibration_source;  ///< "none", "file <path>", "fitted to N ties (prior <…>)"
+  std::vector<StaticPeriodUse> static_periods;  ///< when the plan used static periods
+  std::vector<std::string> parameter_sources;   ///< when fitted (FitReport::parameter_sources)
   int filter_taps = 0;
   double filter_delay_s = 0;
   double filter_cutoff_3db_hz = 0;

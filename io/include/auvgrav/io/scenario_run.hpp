@@ -19,11 +19,13 @@
 /// The installation (mount angles, lever arm, IIR corner, full scale) is taken from the scenario's sensor
 /// unless the process section sets it: the installation of a real vehicle is surveyed, not guessed.
 
+#include "auvgrav/io/evaluation.hpp"
 #include "auvgrav/io/process_config.hpp"
 #include "auvgrav/scenarios/scenario.hpp"
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace auvgrav::io {
@@ -48,12 +50,30 @@ struct ScenarioRunResult {
 struct ScenarioRunOptions {
   std::vector<std::string> overrides;   ///< --set key=value (scenario keys and process.* keys)
   bool keep_files = true;               ///< leave sim/ and track/ in out_dir
+  bool force_track = false;             ///< process and evaluate even when no bound needs the track
   std::function<void(const std::string&)> status;  ///< progress lines (stage names)
 };
 
 /// @throws ScenarioError for a bad scenario; std::runtime_error when a stage fails.
 ScenarioRunResult run_scenario(const std::string& scenario_path, const std::string& out_dir,
                                const ScenarioRunOptions& options = {});
+
+/// `auvgrav scenario run X.yaml --budget`: the scenario run once with every error source as the file says
+/// ("all", in out_dir/all), then once per error source of the sensor and navigation models that is on in
+/// the scenario, with that source switched off by an override (same seed, same processing; in
+/// out_dir/without_<name>), and the error budget of the tracks (evaluation.hpp error_budget).
+/// Sources (name → override): noise → sensor.noise_enabled, bias → sensor.bias_enabled, scale →
+/// sensor.scale_enabled, misalignment → sensor.misalignment_enabled, drift → sensor.drift_enabled,
+/// thermal → sensor.thermal_enabled, navigation → navigation.errors_enabled, ties → ties.errors_enabled.
+struct ScenarioBudgetResult {
+  ScenarioRunResult all;                 ///< the all-sources run (its bounds checked as usual)
+  ErrorBudget budget;
+  std::vector<std::string> sources_off;  ///< sources already off in the scenario (not run)
+};
+/// The error sources in the order of the table: (name, override key).
+const std::vector<std::pair<std::string, std::string>>& budget_sources();
+ScenarioBudgetResult run_scenario_budget(const std::string& scenario_path, const std::string& out_dir,
+                                         const ScenarioRunOptions& options = {});
 
 /// Fills the installation keys of `config` from the scenario's sensor where the config does not set them.
 void fill_installation(ProcessConfig& config, const scenarios::Sensor& sensor);
