@@ -235,3 +235,63 @@ TEST(CliScenario, BudgetSwitchesSourcesOffInTurn) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NEAR(r.json()["budget_drift_diff_rms_mgal"].get<double>(), 0.0, 1e-9);
 }
+
+// ------------------------------------------------------------------------------------------------
+// Static periods declared in the configuration (fit --fit static / ties+static).
+
+TEST(CliFit, DeclaredStaticWindowsAreUsedAndChecked) {
+  const auto& m = mission();
+  const std::string cal = (m.dir / "static_cal.json").string();
+  // The mission's 900-s dock (2026-03-01T00:00:00Z–00:15:00Z) declared static; 60-s filter, 60-s margins.
+  std::ofstream(m.dir / "static_ok.yaml")
+      << kInstallation << "filter: {length_s: 60, output_interval_s: 10}\n"
+      << "calibration:\n  thermal: false\n  static: {detect: false, margin_s: 60, windows: "
+         "[[2026-03-01T00:00:00Z, 2026-03-01T00:15:00Z]]}\n";
+  auto r = run_cli({"fit", "--fit", "static", "--config", (m.dir / "static_ok.yaml").string(), "--triax",
+                    m.f("triax.csv"), "--nav", m.f("nav.csv"), "--out", cal, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = r.json();
+  EXPECT_EQ(j["fit"].get<std::string>(), "static");
+  EXPECT_EQ(j["static_periods_used"].get<double>(), 1.0);
+  EXPECT_EQ(j["static_groups"].get<double>(), 1.0);
+  // b0 is absorbed by the period's unknown gravity: reported, not invented.
+  EXPECT_FALSE(j.contains("b0_mgal"));
+  EXPECT_NE(j["source_b0"].get<std::string>().find("not observable"), std::string::npos) << j["source_b0"];
+  EXPECT_NE(j["source_b1"].get<std::string>().find("static periods"), std::string::npos) << j["source_b1"];
+
+  // ties+static: the tie gives b0 (the simulator's truth 14.8 mGal at the dock, see above).
+  r = run_cli({"fit", "--fit", "ties+static", "--config", (m.dir / "static_ok.yaml").string(), "--triax",
+               m.f("triax.csv"), "--nav", m.f("nav.csv"), "--ties", m.f("ties.csv"), "--no-drift-rate", "--out", cal,
+               "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = r.json();
+  EXPECT_NEAR(j["b0_mgal"].get<double>(), 14.8, 1.0);
+  EXPECT_EQ(j["source_b0"].get<std::string>(), "ties");
+
+  // A declared window that runs onto the cruise leg: refused, naming the window and the failed threshold.
+  std::ofstream(m.dir / "static_bad.yaml")
+      << kInstallation << "filter: {length_s: 60, output_interval_s: 10}\n"
+      << "calibration:\n  thermal: false\n  static: {detect: false, margin_s: 60, windows: "
+         "[[2026-03-01T00:00:00Z, 2026-03-01T00:25:00Z]]}\n";
+  r = run_cli({"fit", "--fit", "static", "--config", (m.dir / "static_bad.yaml").string(), "--triax",
+               m.f("triax.csv"), "--nav", m.f("nav.csv"), "--out", cal});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("declared static window [2026-03-01T00:01:00"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not at rest"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("speed"), std::string::npos) << r.err;
+
+  // The same windows from a file; a bad line is reported with file:line.
+  std::ofstream(m.dir / "windows.txt") << "# dock\n\n1772323200, 2026-03-01T00:15:00Z\n";
+  std::ofstream(m.dir / "static_file.yaml")
+      << kInstallation << "filter: {length_s: 60, output_interval_s: 10}\n"
+      << "calibration:\n  thermal: false\n  static: {detect: false, margin_s: 60, windows_file: windows.txt}\n";
+  r = run_cli({"fit", "--fit", "static", "--config", (m.dir / "static_file.yaml").string(), "--triax",
+               m.f("triax.csv"), "--nav", m.f("nav.csv"), "--out", cal, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["static_periods_used"].get<double>(), 1.0);
+  std::ofstream(m.dir / "windows.txt") << "# dock\n1772323200; 2026-03-01T00:15:00Z\n";
+  r = run_cli({"fit", "--fit", "static", "--config", (m.dir / "static_file.yaml").string(), "--triax",
+               m.f("triax.csv"), "--nav", m.f("nav.csv"), "--out", cal});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("windows.txt:2:"), std::string::npos) << r.err;
+}

@@ -39,7 +39,9 @@ struct StaticDetectorConfig {
   double block_s = 60.0;                ///< test block, s
   double min_duration_s = 1800.0;       ///< shortest period reported, s
   double max_speed_mps = 0.1;           ///< horizontal nav speed, m/s (at rest: DVL noise ~0.01 m/s; cruise 1–2 m/s)
-  double max_depth_range_m = 1.0;       ///< depth range within a block, m
+  /// Depth range within a block, m: heave at the dock or while hovering (measured 1.05 m within a minute at the
+  /// dock of tests/data/scenarios/short_survey.yaml, heave ±0.3 m); a descent at 0.5 m/s moves 30 m a block.
+  double max_depth_range_m = 2.0;
   /// Heading range within a block, deg: a resting vehicle's heading wanders by ±1° (survey_lawnmower.yaml),
   /// 2–3° peak to peak within a minute.
   double max_heading_range_deg = 5.0;
