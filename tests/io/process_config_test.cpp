@@ -165,7 +165,7 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"calibration.static.min_duration_s", "900"},
       {"calibration.static.max_speed_mps", "0.2"},
       {"calibration.static.max_depth_range_m", "2.5"},
-      {"calibration.static.max_heading_range_deg", "5"},
+      {"calibration.static.max_heading_range_deg", "7"},
       {"calibration.static.max_gravity_std_mgal", "20"},
       {"calibration.static.max_position_drift_m", "50"},
       {"calibration.static.site_radius_m", "250"},
@@ -314,7 +314,7 @@ calibration:
     min_duration_s: 900
     max_speed_mps: 0.2
     max_depth_range_m: 2.5
-    max_heading_range_deg: 5
+    max_heading_range_deg: 7
     max_gravity_std_mgal: 20
     max_position_drift_m: 50
     site_radius_m: 250
@@ -366,7 +366,7 @@ calibration:
   EXPECT_EQ(st.detector.min_duration_s, 900.0);
   EXPECT_EQ(st.detector.max_speed_mps, 0.2);
   EXPECT_EQ(st.detector.max_depth_range_m, 2.5);
-  EXPECT_EQ(st.detector.max_heading_range_deg, 5.0);
+  EXPECT_EQ(st.detector.max_heading_range_deg, 7.0);
   EXPECT_EQ(st.detector.max_gravity_std_mgal, 20.0);
   EXPECT_EQ(st.detector.max_position_drift_m, 50.0);
   EXPECT_EQ(st.detector.site_radius_m, 250.0);
