@@ -7,16 +7,22 @@
 # while the housing cools after the descent); the one tie fixes the level b0.
 #
 # Revisits: the simulated boxes do not close exactly (the turns and speed ramps of the profile), so the
-# revisits land 250 m to 2 km from the first visit, where the true anomaly differs by up to 0.2 mGal. With the
-# default site_radius_m (100 m) every rest is then its own site; a looser radius would wrongly merge them.
-# The gain from real revisits (one offset per site) is shown on synthetic data in tests/drift
-# (CalibrationStatic.SiteRevisitsTightenTheDrift).
+# revisits land ~250 m from the first visit (A1/A2, B1/B2; the last rest, planned at A, lands 2 km away and
+# is a site of its own). The bodies are placed 4 km and more from the rest sites, so that the true anomaly
+# differs by only 0.002–0.005 mGal between visits, and site_radius_m is 400 m (process: below): 5 rests in
+# 3 sites.
 #
-# Measured (seed 1): fit ties+static: RMS 0.095 mGal, error drift 0.048 mGal/day, b1 = 0.78 ± 0.03 mGal/day;
-# fit ties (the one tie only): RMS 0.50 mGal, error drift 0.72 mGal/day (b1 = 1.5 ± 0.6 from the hour at
-# the dock); fit static (no tie): b0 reported not observable and left at 0, so the track is off by b0
-# (RMS 19.9 mGal) while its drift is right (0.05 mGal/day).
-#
+# Measured (seeds 20260415, 2, 3; the true drift of V is 0.795 mGal/day):
+#   fit ties+static, offsets per site:   RMS 0.119 / 0.067 / 0.069 mGal, error drift 0.067 / 0.012 / 0.027
+#                                        mGal/day, b1 = 0.724 / 0.784 / 0.812 ± 0.010 mGal/day
+#   the same, offsets per period:        RMS 0.088 / 0.075 / 0.082 mGal, b1 = 0.793 / 0.759 / 0.862 ± 0.032
+#   The scatter of b1 (~0.05) is about 5× the stated σ with site offsets and 1.5× with period offsets: each
+#   rest carries a residual of a few 0.01 mGal that the 60-s bins' successive differences do not see (the
+#   motion-removal residual of the hovering vehicle, see motion:); with one offset per site it goes into b1.
+#   fit ties (the one tie only, seed 20260415): RMS 1.09 mGal, error drift 1.43 mGal/day (b1 = −0.65 ± 0.70
+#   from the hour at the dock).
+#   fit static (no tie, seed 20260415): b0 reported not observable and left at 0, so the track is off by b0
+#   (RMS 19.9 mGal) while its drift is right (0.065 mGal/day).
 # The detector's thresholds (calibration.static below) are the documented defaults (static_detector.hpp).
 # The motion is calm (see motion: below, and why).
 #
@@ -25,7 +31,7 @@
 
 name: seafloor_rests
 description: >-
-  Two days: one dock tie, then survey boxes at 200 m depth with five rests on the seafloor (600 m) at two
+  30 hours: one dock tie, then survey boxes at 200 m depth with five rests on the seafloor (600 m) at two
   sites; the drift between the rests is fitted from them (one free offset per site), b0 from the tie.
 seed: 20260415
 
@@ -86,11 +92,12 @@ motion:
 anomaly:
   seafloor_depth_m: 600.0
   prisms:
-    # A basement high under the boxes (as in survey_lawnmower.yaml): a few mGal of signal along the lines.
-    - {west_m: -2500, east_m: 0, south_m: 1000, north_m: 3000, top_below_seafloor_m: 50,
+    # A basement high west of box 1 and a dense body east of site B, 4 km and more from the rest sites (see
+    # the top): a flank signal of a few tenths of a mGal along the lines.
+    - {west_m: -7000, east_m: -4500, south_m: 1000, north_m: 3000, top_below_seafloor_m: 50,
        thickness_m: 1500, density_contrast_kgm3: 400}
   point_masses:
-    - {east_m: 4500, north_m: 2000, depth_below_seafloor_m: 300, mass_kg: 2.0e12}
+    - {east_m: 10500, north_m: 2500, depth_below_seafloor_m: 300, mass_kg: 2.0e12}
 
 environment:
   tide_enabled: true
@@ -117,8 +124,8 @@ ties:
   errors_enabled: true
 
 expect:
-  - {metric: rms_error_mgal, max: 0.3}      # fit ties alone (one tie) measured 0.50: this needs the rests
-  - {metric: drift_mgal_per_day, max: 0.2}  # fit ties alone measured 0.72 mGal/day
+  - {metric: rms_error_mgal, max: 0.3}      # fit ties alone (one tie) measured 1.09: this needs the rests
+  - {metric: drift_mgal_per_day, max: 0.2}  # fit ties alone measured 1.43 mGal/day
 
 process:
   mode: sisg
@@ -132,3 +139,4 @@ process:
     static:
       detect: true                 # the rests are found in the data (defaults: static_detector.hpp)
       offsets: site                # one unknown gravity per site: the revisits constrain the drift
+      site_radius_m: 400           # the simulated revisits land 250 m from the first visit (see the top)
