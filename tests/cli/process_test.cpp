@@ -268,6 +268,34 @@ TEST(CliFit, DeclaredStaticWindowsAreUsedAndChecked) {
   EXPECT_NEAR(j["b0_mgal"].get<double>(), 14.8, 1.0);
   EXPECT_EQ(j["source_b0"].get<std::string>(), "ties");
 
+  // process with fit: static: summary.json lists the period and each parameter's source.
+  std::ofstream(m.dir / "static_process.yaml")
+      << kInstallation << "filter: {length_s: 60, output_interval_s: 10}\n"
+      << "calibration:\n  fit: static\n  thermal: false\n  static: {detect: false, margin_s: 60, windows: "
+         "[[2026-03-01T00:00:00Z, 2026-03-01T00:15:00Z]]}\n";
+  r = run_cli({"process", "--config", (m.dir / "static_process.yaml").string(), "--triax", m.f("triax.csv"), "--nav",
+               m.f("nav.csv"), "--out", (m.dir / "static_track").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  {
+    std::ifstream in(m.dir / "static_track" / "summary.json");
+    const auto s = nlohmann::json::parse(in);
+    const auto& c = s.at("calibration");
+    EXPECT_EQ(c.at("fit").get<std::string>(), "static");
+    ASSERT_EQ(c.at("static_periods").size(), 1u);
+    const auto& p = c.at("static_periods")[0];
+    EXPECT_EQ(p.at("source").get<std::string>(), "declared");
+    EXPECT_TRUE(p.at("used").get<bool>());
+    EXPECT_GT(p.at("bins").get<int>(), 5);
+    EXPECT_EQ(p.at("start").get<std::string>(), "2026-03-01T00:01:00.000000000Z");  // after the margin
+    EXPECT_NE(c.at("parameter_sources").at("b0").get<std::string>().find("not observable"), std::string::npos);
+    EXPECT_FALSE(c.at("b0").at("estimated").get<bool>());
+    std::ifstream txt(m.dir / "static_track" / "summary.txt");
+    std::stringstream ss;
+    ss << txt.rdbuf();
+    EXPECT_NE(ss.str().find("static period    2026-03-01T00:01:00 to 2026-03-01T00:14:00 (declared"), std::string::npos)
+        << ss.str();
+  }
+
   // A declared window that runs onto the cruise leg: refused, naming the window and the failed threshold.
   std::ofstream(m.dir / "static_bad.yaml")
       << kInstallation << "filter: {length_s: 60, output_interval_s: 10}\n"
