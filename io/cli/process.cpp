@@ -108,9 +108,19 @@ void add_process(CLI::App& app, Context& ctx) {
   sub->add_option("--calibration", o->calibration, "Calibration file (JSON from `auvgrav fit`): applied, or the prior of the tie fit")
       ->check(CLI::ExistingFile);
   sub->add_option("--out", *out, "Output folder")->required();
+  auto fit = std::make_shared<std::string>();
+  sub->add_option("--fit", *fit,
+                  "Override calibration.fit: none, ties, static (detected/declared static periods; b0 not observable "
+                  "without a tie), ties+static")
+      ->check(CLI::IsMember({"none", "ties", "static", "ties+static"}));
   add_json_flag(*sub, ctx.json);
-  sub->callback([o, out, &ctx] {
-    const io::ProcessConfig cfg = make_config(*o);
+  sub->callback([o, out, fit, &ctx] {
+    io::ProcessConfig cfg = make_config(*o);
+    using Fit = io::CalibrationPlan::Fit;
+    if (*fit == "none") cfg.calibration.fit = Fit::kNone;
+    else if (*fit == "ties") cfg.calibration.fit = Fit::kTies;
+    else if (*fit == "static") cfg.calibration.fit = Fit::kStatic;
+    else if (*fit == "ties+static") cfg.calibration.fit = Fit::kTiesStatic;
     Progress progress("process");
     const io::ProcessSummary s =
         io::process_mission(cfg, make_inputs(*o), prior_from(o->calibration, cfg), *out, progress_for(progress));
@@ -127,6 +137,13 @@ void add_process(CLI::App& app, Context& ctx) {
     r.add("filter", engine::to_string(cfg.engine.filter_kind) + " " + std::to_string(cfg.engine.filter_length_s) + " s");
     r.add("half_wavelength_m", s.half_wavelength_m, "m");
     r.add("calibration", s.calibration_source);
+    r.add("calibration_fit", io::to_string(cfg.calibration.fit));
+    if (!s.static_periods.empty()) {
+      int used = 0;
+      for (const auto& p : s.static_periods) used += p.bins > 0 ? 1 : 0;
+      r.add("static_periods_found", static_cast<double>(s.static_periods.size()));
+      r.add("static_periods_used", static_cast<double>(used));
+    }
     r.add("elapsed_s", s.elapsed_s, "s");
     r.add("triax_samples_per_s", s.samples_per_s);
     r.add("summary", (std::filesystem::path(*out) / "summary.txt").string());

@@ -296,6 +296,14 @@ TEST(CliFit, DeclaredStaticWindowsAreUsedAndChecked) {
         << ss.str();
   }
 
+  // --fit overrides the configuration's calibration.fit.
+  r = run_cli({"process", "--config", (m.dir / "static_process.yaml").string(), "--fit", "ties+static", "--ties",
+               m.f("ties.csv"), "--triax", m.f("triax.csv"), "--nav", m.f("nav.csv"), "--out",
+               (m.dir / "static_track2").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["calibration_fit"].get<std::string>(), "ties+static");
+  EXPECT_NE(r.json()["calibration"].get<std::string>().find("1 tie(s)"), std::string::npos) << r.out;
+
   // A declared window that runs onto the cruise leg: refused, naming the window and the failed threshold.
   std::ofstream(m.dir / "static_bad.yaml")
       << kInstallation << "filter: {length_s: 60, output_interval_s: 10}\n"
