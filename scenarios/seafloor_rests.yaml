@@ -13,16 +13,17 @@
 # 3 sites.
 #
 # Measured (seeds 20260415, 2, 3; the true drift of V is 0.795 mGal/day):
-#   fit ties+static, offsets per site:   RMS 0.119 / 0.067 / 0.069 mGal, error drift 0.067 / 0.012 / 0.027
-#                                        mGal/day, b1 = 0.724 / 0.784 / 0.812 ± 0.010 mGal/day
-#   the same, offsets per period:        RMS 0.088 / 0.075 / 0.082 mGal, b1 = 0.793 / 0.759 / 0.862 ± 0.032
-#   The scatter of b1 (~0.05) is about 5× the stated σ with site offsets and 1.5× with period offsets: each
-#   rest carries a residual of a few 0.01 mGal that the 60-s bins' successive differences do not see (the
-#   motion-removal residual of the hovering vehicle, see motion:); with one offset per site it goes into b1.
+#   fit ties+static, offsets per site:   RMS 0.121 / 0.066 / 0.069 mGal, error drift 0.070 / 0.011 / 0.027
+#                                        mGal/day, b1 = 0.721 / 0.784 / 0.811 ± 0.021 mGal/day
+#   the same, offsets per period:        RMS 0.096 / 0.067 / 0.085 mGal, b1 = 0.773 / 0.781 / 0.870 ± 0.07
+#   The bins' σ is inflated for their correlation (AR(1) from the first fit's residuals, lag-1 ≈ 0.5;
+#   mission_processing.hpp); even so, with site offsets b1 scatters by ~0.04, about 2× its stated σ: each
+#   rest carries a slow residual of a few 0.01 mGal (the motion removal of the hovering vehicle, see
+#   motion:) that one offset per site turns into drift.
 #   fit ties (the one tie only, seed 20260415): RMS 1.09 mGal, error drift 1.43 mGal/day (b1 = −0.65 ± 0.70
 #   from the hour at the dock).
 #   fit static (no tie, seed 20260415): b0 reported not observable and left at 0, so the track is off by b0
-#   (RMS 19.9 mGal) while its drift is right (0.065 mGal/day).
+#   (RMS 19.9 mGal) while its drift is right (0.066 mGal/day).
 # The detector's thresholds (calibration.static below) are the documented defaults (static_detector.hpp).
 # The motion is calm (see motion: below, and why).
 #

@@ -12,10 +12,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -634,6 +636,57 @@ FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inpu
   if (prior && !prior->is_none()) used << "; thermal prior from an earlier calibration";
   opts.data_used = used.str();
   drift::CalibrationModel fitted = drift::fit_calibration(rep.observations, opts);
+  // Correlated bins: the static bins are averages of low-passed epochs and carry slow residuals (the
+  // motion removal of a hovering vehicle, the filter's own memory), so the successive differences that
+  // set their σ understate the error of the period as a whole. From the first fit's residuals (each
+  // group's mean removed): the marginal σ_m and the lag-1 correlation ρ of successive bins of a period;
+  // every static bin's σ becomes max(σ, σ_m·√((1+ρ)/(1−ρ))) (the AR(1) effective number of bins), and the
+  // fit is repeated.
+  {
+    std::map<std::int64_t, std::pair<double, int>> group_mean;
+    std::vector<double> r(rep.observations.size(), 0.0);
+    for (std::size_t i = n_tie_bins; i < rep.observations.size(); ++i) {
+      const auto& o = rep.observations[i];
+      r[i] = o.error_mps2 - fitted.error_mps2(o.t_ns, o.temp_degC, o.dtemp_dt_Kps);
+      auto& gm = group_mean[o.group];
+      gm.first += r[i];
+      ++gm.second;
+    }
+    double ss = 0, s01 = 0, s00 = 0;
+    int n = 0;
+    const std::int64_t step = ns_from_s(1.5 * config.calibration.average_s);
+    for (std::size_t i = n_tie_bins; i < rep.observations.size(); ++i) {
+      const auto& gm = group_mean[rep.observations[i].group];
+      r[i] -= gm.first / gm.second;
+      ss += r[i] * r[i];
+      ++n;
+      if (i > n_tie_bins && rep.observations[i].group == rep.observations[i - 1].group &&
+          rep.observations[i].t_ns - rep.observations[i - 1].t_ns <= step) {
+        s01 += r[i] * r[i - 1];
+        s00 += r[i - 1] * r[i - 1];
+      }
+    }
+    const int dof = n - static_cast<int>(group_mean.size());
+    if (dof >= 10 && s00 > 0) {
+      const double sigma_m = std::sqrt(ss / dof);
+      const double rho = std::clamp(s01 / s00, 0.0, 0.99);
+      const double sigma_eff = sigma_m * std::sqrt((1 + rho) / (1 - rho));
+      bool changed = false;
+      for (std::size_t i = n_tie_bins; i < rep.observations.size(); ++i) {
+        auto& o = rep.observations[i];
+        if (sigma_eff > o.sigma_mps2) {
+          o.sigma_mps2 = sigma_eff;
+          changed = true;
+        }
+      }
+      char note[200];
+      std::snprintf(note, sizeof note,
+                    "; static bins: residual %.3g mGal, lag-1 correlation %.2f, sigma %.3g mGal per bin (AR(1))",
+                    mgal_from_mps2(sigma_m), rho, mgal_from_mps2(sigma_eff));
+      opts.data_used = used.str() + note;
+      if (changed) fitted = drift::fit_calibration(rep.observations, opts);
+    }
+  }
   drift::CalibrationModel::Contents c = fitted.contents();
   const int ib0 = static_cast<int>(drift::Parameter::kB0);
   if (with_ties && c.parameters[static_cast<std::size_t>(ib0)].estimated) {

@@ -181,7 +181,11 @@ FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInpu
                                   const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {});
 
 /// Pass 1 over the whole mission (every epoch: detection needs them all) with the static collector, and
-/// the tie collector too for ties+static; fits with one offset per site/period. Without a tie, b0 is
+/// the tie collector too for ties+static; fits with one offset per site/period. The static bins are
+/// correlated (low-passed epochs, slow residuals), so after a first fit their σ is raised to
+/// σ_m·√((1+ρ)/(1−ρ)) — σ_m the residual scatter (group means removed), ρ the lag-1 correlation of
+/// successive bins of a period (AR(1) effective count) — and the fit repeated; data_used states both.
+/// Without a tie, b0 is
 /// not observable: the fit reports it (warning, or a refusal with strict) and leaves it at 0.
 /// @throws std::runtime_error when no static period gives observations, or ties+static has no ties file.
 FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inputs,
