@@ -349,7 +349,6 @@ std::vector<drift::CalibrationObservation> StaticObservationCollector::finish(st
   detector_.finish();
   prune(true);
 
-  const std::size_t nd = declared_.size();
   periods.clear();
   for (const auto& p : detector_.declared()) {
     StaticPeriodUse u;
@@ -367,23 +366,31 @@ std::vector<drift::CalibrationObservation> StaticObservationCollector::finish(st
     u.note = "declared; checked: at rest in all " + std::to_string(s.n_blocks) + " blocks";
     periods.push_back(u);
   }
+  std::vector<bool> excluded(periods.size(), false);
   for (const auto& p : detector_.detected()) {
     StaticPeriodUse u;
     u.period = p;
     u.note = "detected";
+    bool skip = false;
     for (const auto& d : declared_)
-      if (p.start_ns < d.second && p.end_ns > d.first) u.note = "detected, overlaps a declared window: not used";
+      if (p.start_ns < d.second && p.end_ns > d.first) {
+        u.note = "detected, overlaps a declared window: not used";
+        skip = true;
+      }
     for (const auto& x : exclusions_)
-      if (p.start_ns < x.second && p.end_ns > x.first) u.note = "detected, overlaps a tie window (used as the tie): not used";
+      if (p.start_ns < x.second && p.end_ns > x.first) {
+        u.note = "detected, overlaps a tie window (used as the tie): not used";
+        skip = true;
+      }
     periods.push_back(u);
+    excluded.push_back(skip);
   }
   // Per-period bins (declared first, then detected); drop detected periods that overlap a declared one.
   std::vector<int> bins(periods.size(), 0);
   for (const auto& k : kept_) ++bins[static_cast<std::size_t>(k.period)];
   std::vector<engine::StaticPeriod*> used;
   for (std::size_t i = 0; i < periods.size(); ++i) {
-    const bool overlap = i >= nd && periods[i].note != "detected";
-    if (overlap) continue;
+    if (excluded[i]) continue;
     if (bins[i] < 2) {
       periods[i].note += bins[i] == 0 ? ", no bin with its filter windows inside it: not used"
                                       : ", only 1 bin: not used (its offset would absorb it)";
