@@ -706,6 +706,14 @@ FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inpu
                            std::to_string(mgal_from_mps2(std::sqrt(tie_var))) + " mGal)");
     }
   }
+  for (const auto& u : rep.static_periods) {
+    if (!u.period.declared || u.bins == 0) continue;
+    for (const auto& t : rep.ties)
+      if (u.period.start_ns < t.t_end_ns && u.period.end_ns > t.t_start_ns)
+        c.warnings.push_back("declared static window from " + models::format_iso8601_utc_ns(u.period.start_ns) +
+                             " overlaps the tie window from " + models::format_iso8601_utc_ns(t.t_start_ns) +
+                             ": its data enter the fit twice (as the tie and as a static period)");
+  }
   rep.model = drift::CalibrationModel(c);
   rep.parameter_sources = parameter_sources(rep.model, config.calibration, with_ties, rep.static_groups,
                                             prior && !prior->is_none());

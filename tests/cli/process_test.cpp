@@ -303,6 +303,11 @@ TEST(CliFit, DeclaredStaticWindowsAreUsedAndChecked) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.json()["calibration_fit"].get<std::string>(), "ties+static");
   EXPECT_NE(r.json()["calibration"].get<std::string>().find("1 tie(s)"), std::string::npos) << r.out;
+  {
+    std::ifstream in(m.dir / "static_track2" / "summary.json");
+    const auto w = nlohmann::json::parse(in).at("calibration").at("warnings").dump();
+    EXPECT_NE(w.find("overlaps the tie window"), std::string::npos) << w;
+  }
 
   // A declared window that runs onto the cruise leg: refused, naming the window and the failed threshold.
   std::ofstream(m.dir / "static_bad.yaml")
