@@ -5,6 +5,17 @@
 //         goes and records every received input sample (rosbag2 SQLite3 layout) before processing it.
 // replay: feeds a recording's inputs, in the order live consumed them, through the same causal path:
 //         the track it writes is identical to live's, bit for bit.
+//
+// Restart mid-mission (live --resume): live writes OUT/checkpoint.json (atomically: temporary file,
+// fsync, rename) every --checkpoint-s and on a clean stop, after committing the recording and flushing
+// the track files: the recording, the configuration fingerprint, the inputs recorded, the last sample
+// times, the outputs written and each track file's position. --resume checks the checkpoint against the
+// configuration and the recording, opens the recording for append, cuts the track files back to the
+// checkpoint (and repairs a partial tail), replays the recording through the causal pipeline (the engine
+// state is rebuilt, not serialised; each track writer skips what its file holds, gravity is not
+// published again for outputs already published) and continues live. Samples the publishers' durable
+// history re-sends that the recording already holds are dropped by (t_ns, seq) / t_ns and counted; a hole
+// that could not be recovered is counted too (triax by seq, nav estimated from its interval).
 
 #include "auvgrav/engine/pipeline.hpp"
 #include "auvgrav/io/calibration_file.hpp"
@@ -27,10 +38,17 @@
 #include <cmath>
 #include <deque>
 #include <fstream>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <optional>
+#include <sstream>
+#include <unordered_map>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace auvgrav::cli {
 namespace {
@@ -105,6 +123,149 @@ struct LiveOpts {
   double idle_exit_s = 0;
   double max_duration_s = 0;
   double wait_for_publishers_s = 60;
+  bool resume = false;
+  double checkpoint_s = 1;
+  bool volatile_inputs = false;
+  bool sync_full = false;
+};
+
+// --- checkpoint -------------------------------------------------------------------------------------------
+
+constexpr const char* kCheckpointFormat = "auvgrav-live-checkpoint";
+constexpr int kCheckpointVersion = 1;
+
+// FNV-1a 64 of the effective configuration and calibration as written by their writers (so comments
+// and key order in the YAML do not matter, every value does).
+std::string config_fingerprint(const io::ProcessConfig& cfg, const drift::CalibrationModel& cal) {
+  std::ostringstream text;
+  text << "auvgrav live causal\n";
+  io::write_process_config(cfg, text);
+  text << "\n";
+  if (cal.is_none()) {
+    text << "calibration: none\n";
+  } else {
+    io::write_calibration(cal, text);
+  }
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text.str()) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+nlohmann::json position_json(const io::TrackFilePosition& p) { return {{"bytes", p.bytes}, {"points", p.points}}; }
+
+// Writes `text` to `path` atomically: path.tmp, fsync, rename, fsync of the folder.
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
+  bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  ok = ::fsync(fd) == 0 && ok;
+  ok = ::close(fd) == 0 && ok;
+  if (!ok) throw std::runtime_error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+  const int dfd = ::open(path.parent_path().empty() ? "." : path.parent_path().c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+// What --resume needs from OUT/checkpoint.json (every key checked, named when missing or wrong).
+struct Checkpoint {
+  std::string recording, fingerprint;
+  std::uint64_t triax = 0, nav = 0;
+  std::int64_t last_id = 0;
+  std::uint64_t outputs = 0;
+  io::TrackSetPosition tracks;
+  bool clean = false;
+};
+
+Checkpoint read_checkpoint(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("--resume: no checkpoint '" + path.string() + "' (nothing to resume)");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw std::runtime_error("--resume: '" + path.string() + "' is not valid JSON: " + e.what());
+  }
+  const auto need = [&](const nlohmann::json& o, const char* key) -> const nlohmann::json& {
+    if (!o.is_object() || !o.contains(key)) throw std::runtime_error("--resume: '" + path.string() + "': no key '" + key + "'");
+    return o.at(key);
+  };
+  try {
+    if (need(j, "format").get<std::string>() != kCheckpointFormat || need(j, "version").get<int>() != kCheckpointVersion)
+      throw std::runtime_error("--resume: '" + path.string() + "': not a version " + std::to_string(kCheckpointVersion) +
+                               " " + kCheckpointFormat);
+    Checkpoint c;
+    c.recording = need(j, "recording").get<std::string>();
+    c.fingerprint = need(j, "config_fingerprint").get<std::string>();
+    c.triax = need(need(j, "inputs_recorded"), "triax").get<std::uint64_t>();
+    c.nav = need(need(j, "inputs_recorded"), "nav").get<std::uint64_t>();
+    c.last_id = need(j, "recording_last_id").get<std::int64_t>();
+    c.outputs = need(j, "outputs").get<std::uint64_t>();
+    const auto& w = need(j, "tracks");
+    const auto pos = [&](const char* k) {
+      const auto& o = need(w, k);
+      return io::TrackFilePosition{need(o, "bytes").get<std::uint64_t>(), need(o, "points").get<std::uint64_t>()};
+    };
+    c.tracks = {pos("csv"), pos("geojson"), pos("m77t")};
+    c.clean = need(j, "clean").get<bool>();
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("--resume: '" + path.string() + "': " + e.what());
+  }
+}
+
+// The samples the recording holds at its end (a bounded window per topic), so that the publishers'
+// durable history re-sent to a restarted engine is not recorded twice: triax by (t_ns, seq), nav by t_ns.
+class RecordedTail {
+ public:
+  explicit RecordedTail(std::size_t window) : window_(window) {}
+  void add(const TriaxSample& s) {
+    push(triax_, triax_order_, s.t_ns, s.seq);
+    last_seq_ = s.seq;
+    have_triax_ = true;
+  }
+  void add(const NavSample& s) {
+    if (have_nav_ && s.t_ns > nav_last_t_) nav_dt_ns_ = s.t_ns - nav_last_t_;
+    nav_last_t_ = s.t_ns;
+    have_nav_ = true;
+    push(nav_, nav_order_, s.t_ns, 0);
+  }
+  bool holds(const TriaxSample& s) const {
+    const auto it = triax_.find(s.t_ns);
+    return it != triax_.end() && it->second == s.seq;
+  }
+  bool holds(const NavSample& s) const { return nav_.count(s.t_ns) > 0; }
+  bool have_triax() const { return have_triax_; }
+  bool have_nav() const { return have_nav_; }
+  std::uint32_t last_seq() const { return last_seq_; }
+  std::int64_t nav_last_t() const { return nav_last_t_; }
+  std::int64_t nav_dt_ns() const { return nav_dt_ns_; }
+
+ private:
+  void push(std::unordered_map<std::int64_t, std::uint32_t>& map, std::deque<std::int64_t>& order, std::int64_t t,
+            std::uint32_t seq) {
+    if (map.insert_or_assign(t, seq).second) order.push_back(t);
+    if (order.size() > window_) {
+      map.erase(order.front());
+      order.pop_front();
+    }
+  }
+  std::size_t window_;
+  std::unordered_map<std::int64_t, std::uint32_t> triax_, nav_;
+  std::deque<std::int64_t> triax_order_, nav_order_;
+  std::uint32_t last_seq_ = 0;
+  bool have_triax_ = false, have_nav_ = false;
+  std::int64_t nav_last_t_ = 0, nav_dt_ns_ = 0;
 };
 
 io::DdsConfig dds_config(const LiveOpts& o, const std::string& name) {
@@ -170,20 +331,70 @@ void add_live(CLI::App& app, Context& ctx) {
                   "Stop when no input arrived for this long after the publishers left (0 = run until SIGINT)")
       ->check(finite());
   sub->add_option("--max-duration-s", o->max_duration_s, "Stop after this long (0 = no limit)")->check(finite());
+  sub->add_flag("--resume", o->resume,
+                "Continue an interrupted run in OUT: check OUT/checkpoint.json against the configuration and the "
+                "recording, append to the recording and the track files, rebuild the engine state by replaying "
+                "the recording, then go on live (without it, a folder holding a checkpoint is refused)");
+  sub->add_option("--checkpoint-s", o->checkpoint_s,
+                  "Write OUT/checkpoint.json (recording committed, track files flushed) at most this often, s")
+      ->check(CLI::Range(0.05, 3600.0))
+      ->capture_default_str();
+  sub->add_flag("--volatile-inputs", o->volatile_inputs,
+                "Subscribe to triax/nav VOLATILE (to match third-party VOLATILE writers); the default "
+                "TRANSIENT_LOCAL receives the publishers' history on a restart");
+  sub->add_flag("--sync-full", o->sync_full,
+                "Recording with PRAGMA synchronous=FULL (every commit fsync'ed: power-loss safe)");
   add_json_flag(*sub, ctx.json);
   sub->callback([o, &ctx] {
     const io::ProcessConfig cfg = live_config(*o);
     const drift::CalibrationModel cal = live_calibration(*o, cfg);
+    const std::string fingerprint = config_fingerprint(cfg, cal);
     std::filesystem::create_directories(o->out);
-    const std::string rec_dir = !o->record.empty() ? o->record : (std::filesystem::path(o->out) / "recording").string();
+    const std::filesystem::path ckpt_path = std::filesystem::path(o->out) / "checkpoint.json";
+    std::string rec_dir = !o->record.empty() ? o->record : (std::filesystem::path(o->out) / "recording").string();
+    std::optional<Checkpoint> ck;
+    if (o->resume) {
+      ck = read_checkpoint(ckpt_path);
+      if (ck->fingerprint != fingerprint) {
+        throw std::runtime_error("--resume: the configuration fingerprint " + fingerprint + " (--config + --calibration) "
+                                 "differs from the checkpoint's " + ck->fingerprint + " in '" + ckpt_path.string() +
+                                 "': resume with the configuration and calibration of the interrupted run");
+      }
+      if (!o->record.empty() && std::filesystem::weakly_canonical(o->record) != std::filesystem::weakly_canonical(ck->recording))
+        throw std::runtime_error("--resume: --record '" + o->record + "' is not the checkpoint's recording '" + ck->recording + "'");
+      rec_dir = ck->recording;
+    } else if (std::filesystem::exists(ckpt_path)) {
+      throw std::runtime_error("'" + o->out + "' holds the checkpoint of an earlier run (" + ckpt_path.string() +
+                               "): pass --resume to continue it, or use another --out");
+    }
+    io::RecorderOptions ropt;
+    ropt.append = o->resume;
+    ropt.synchronous_full = o->sync_full;
+    io::Recorder recorder(rec_dir, ropt);
+    if (ck) {
+      const auto at = recorder.stats_at_open();
+      if (at.triax < ck->triax || at.nav < ck->nav || at.last_id < ck->last_id) {
+        throw std::runtime_error("--resume: the recording " + recorder.db_path() + " holds " + std::to_string(at.triax) +
+                                 " triax / " + std::to_string(at.nav) + " nav samples (last id " + std::to_string(at.last_id) +
+                                 "), fewer than the checkpoint's " + std::to_string(ck->triax) + " / " +
+                                 std::to_string(ck->nav) + " (id " + std::to_string(ck->last_id) + "): lost or replaced");
+      }
+    }
+    io::TrackWriterOptions topt;
+    topt.append = o->resume;
+    if (ck) topt.cut_to = ck->tracks;
+    io::TrackWriterSet writers(o->out, topt);
+    const std::string rec_abs = std::filesystem::absolute(rec_dir).lexically_normal().string();
     io::DdsNode node(dds_config(*o, "auvgrav-live"));
-    io::InputSubscriber inputs(node);
+    io::InputSubscriber::Options sopt;
+    sopt.durable = !o->volatile_inputs;
+    io::InputSubscriber inputs(node, sopt);
     io::GravityWriter gravity(node);
     io::StatusWriter status(node);
-    io::Recorder recorder(rec_dir);
-    io::TrackWriterSet writers(o->out);
-    std::uint64_t outputs = 0;
+    std::uint64_t outputs = 0;          // outputs of the sequence (replayed ones included)
+    std::uint64_t publish_from = 0;     // outputs before this index were published by the interrupted run
     std::int64_t last_output_t = 0;
+    std::int64_t last_t[2] = {0, 0};    // last recorded triax, nav t_ns
     // Latency: from a triax sample's source time stamp (the writer's clock) to the wall time the engine
     // processed its epoch (EpochTap), and to the wall time of the first gravity output after that
     // (the output that includes it; its time stamp is filter_delay_s earlier than the newest sample).
@@ -203,22 +414,100 @@ void add_live(CLI::App& app, Context& ctx) {
     engine::Pipeline pipeline(
         cfg.engine, cal,
         [&](const engine::TrackPoint& p) {
-          writers.write(p);
-          gravity.publish(p);
-          const std::int64_t now = wall_ns();
-          recorder.record(p, now);
-          if (output_pending) output_latency.add(seconds_from_ns(now - newest_processed_source_ns));
+          writers.write(p);  // skips the points the (resumed) files hold
+          if (outputs >= publish_from) {
+            gravity.publish(p);
+            const std::int64_t now = wall_ns();
+            recorder.record(p, now);
+            if (output_pending) output_latency.add(seconds_from_ns(now - newest_processed_source_ns));
+          }
           output_pending = false;
           last_output_t = p.t_ns;
           ++outputs;
         },
         on_epoch);
+
+    // --resume: rebuild the engine state from the recording (outputs already written are skipped by the
+    // writers, already published ones are not published again).
+    RecordedTail tail(static_cast<std::size_t>(4 * io::kInputBacklogDepth));
+    std::uint64_t replayed = 0, replay_outputs = 0;
+    double replay_s = 0;
+    if (ck) {
+      const auto t0 = std::chrono::steady_clock::now();
+      io::RecordingReader reader(recorder.db_path(), io::RecordingReader::Order::kRecorded);
+      const std::uint64_t after = reader.count_after(io::kRosTopicGravity, ck->last_id);
+      publish_from = ck->outputs + (ck->clean ? 0 : after);
+      io::RecordedMessage m;
+      while (reader.next(m)) {
+        if (const auto* t = std::get_if<TriaxSample>(&m.sample)) {
+          tail.add(*t);
+          last_t[0] = t->t_ns;
+          pipeline.push_triax(*t);
+          ++replayed;
+        } else if (const auto* n = std::get_if<NavSample>(&m.sample)) {
+          tail.add(*n);
+          last_t[1] = n->t_ns;
+          pipeline.push_nav(*n);
+          ++replayed;
+        }
+      }
+      replay_outputs = outputs;
+      replay_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (publish_from > outputs) {
+        std::fprintf(stderr, "live: WARNING: the interrupted run published %llu outputs, the replay gives %llu\n",
+                     static_cast<unsigned long long>(publish_from), static_cast<unsigned long long>(outputs));
+      }
+      std::fprintf(stderr,
+                   "live: resumed %s: %llu inputs replayed in %.2f s, %llu outputs (%llu already in the track files; "
+                   "%llu bytes cut back to the checkpoint, %llu bytes of partial tail dropped)\n",
+                   rec_abs.c_str(), static_cast<unsigned long long>(replayed), replay_s,
+                   static_cast<unsigned long long>(outputs), static_cast<unsigned long long>(ck->tracks.csv.points),
+                   static_cast<unsigned long long>(writers.csv_repair().cut_bytes + writers.geojson_repair().cut_bytes +
+                                                   writers.mgd77t_repair().cut_bytes),
+                   static_cast<unsigned long long>(writers.csv_repair().dropped_bytes +
+                                                   writers.geojson_repair().dropped_bytes +
+                                                   writers.mgd77t_repair().dropped_bytes));
+    }
+    const auto write_checkpoint = [&](bool clean, const io::TrackSetPosition& tracks, std::uint64_t seq_outputs) {
+      const io::RecordingStats rs = recorder.stats();
+      nlohmann::json j = {
+          {"format", kCheckpointFormat},
+          {"version", kCheckpointVersion},
+          {"recording", rec_abs},
+          {"config_fingerprint", fingerprint},
+          {"inputs_recorded", {{"triax", rs.triax}, {"nav", rs.nav}}},
+          {"last_t_ns", {{"triax", last_t[0]}, {"nav", last_t[1]}}},
+          {"recording_last_id", rs.last_id},
+          {"outputs", seq_outputs},
+          {"last_output_t_ns", last_output_t},
+          {"tracks", {{"csv", position_json(tracks.csv)}, {"geojson", position_json(tracks.geojson)},
+                      {"m77t", position_json(tracks.m77t)}}},
+          {"clean", clean},
+          {"written_utc", models::format_iso8601_utc_ns(wall_ns())},
+          {"note", "auvgrav live --resume reads this; tracks: file sizes and points up to the last checkpoint "
+                   "(cut back to them on resume); clean: written after a clean stop, whose filter-tail outputs "
+                   "(after these positions) are replaced on resume"}};
+      write_atomically(ckpt_path, j.dump(2) + "\n");
+    };
+    // A checkpoint: the recording committed first, then the track files flushed (so everything the
+    // checkpoint counts is on disk before it is written).
+    const auto checkpoint = [&] {
+      recorder.flush();
+      const io::TrackSetPosition tracks = writers.flush(o->sync_full);
+      write_checkpoint(false, tracks, outputs);
+      return tracks;
+    };
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    io::TrackSetPosition last_tracks = checkpoint();
     const auto start = std::chrono::steady_clock::now();
-    auto last_rx = start, last_status = start;
+    auto last_rx = start, last_status = start, last_checkpoint = start;
+    const auto checkpoint_every = std::chrono::duration<double>(o->checkpoint_s);
     bool had_data = false;
     std::string health = "ok";
+    std::uint64_t backlog_duplicates[2] = {0, 0};
+    std::uint64_t triax_unrecovered = 0, nav_unrecovered_estimate = 0;
+    bool first_new[2] = {ck.has_value(), ck.has_value()};
     std::fprintf(stderr, "live: listening on domain %d (%s), recording to %s\n", o->domain_id, o->transport.c_str(),
                  rec_dir.c_str());
     io::Input in;
@@ -228,14 +517,37 @@ void add_live(CLI::App& app, Context& ctx) {
         // Record first: nothing received is lost, whatever processing makes of it.
         if (in.is_triax()) {
           const auto& s = std::get<TriaxSample>(in.sample);
-          recorder.record(s, in.receive_time_ns);
-          pending.emplace_back(s.t_ns, in.source_time_ns);
-          if (pending.size() > 1000000) pending.pop_front();  // bounded (a long navigation outage)
-          pipeline.push_triax(s);
+          if (ck && tail.holds(s)) {
+            ++backlog_duplicates[0];  // re-sent from the publisher's history, already recorded
+          } else {
+            if (first_new[0]) {  // the first sample after the restart: was anything lost in the outage?
+              first_new[0] = false;
+              if (tail.have_triax()) triax_unrecovered = static_cast<std::uint32_t>(s.seq - tail.last_seq() - 1u);
+              if (triax_unrecovered > 0x7fffffffu) triax_unrecovered = 0;  // seq went back: a new publisher
+            }
+            recorder.record(s, in.receive_time_ns);
+            last_t[0] = s.t_ns;
+            pending.emplace_back(s.t_ns, in.source_time_ns);
+            if (pending.size() > 1000000) pending.pop_front();  // bounded (a long navigation outage)
+            pipeline.push_triax(s);
+          }
         } else {
           const auto& s = std::get<NavSample>(in.sample);
-          recorder.record(s, in.receive_time_ns);
-          pipeline.push_nav(s);
+          if (ck && tail.holds(s)) {
+            ++backlog_duplicates[1];
+          } else {
+            if (first_new[1]) {
+              first_new[1] = false;
+              if (tail.have_nav() && tail.nav_dt_ns() > 0 && s.t_ns > tail.nav_last_t()) {
+                const double gaps = std::round(static_cast<double>(s.t_ns - tail.nav_last_t()) /
+                                               static_cast<double>(tail.nav_dt_ns()));
+                nav_unrecovered_estimate = gaps > 1 ? static_cast<std::uint64_t>(gaps - 1) : 0;
+              }
+            }
+            recorder.record(s, in.receive_time_ns);
+            last_t[1] = s.t_ns;
+            pipeline.push_nav(s);
+          }
         }
         had_data = true;
         last_rx = now;
@@ -266,6 +578,10 @@ void add_live(CLI::App& app, Context& ctx) {
         recorder.record(st, st.t_ns);
         last_status = now;
       }
+      if (now - last_checkpoint >= checkpoint_every) {
+        last_tracks = checkpoint();
+        last_checkpoint = now;
+      }
       const double idle = std::chrono::duration<double>(now - last_rx).count();
       if (o->idle_exit_s > 0 && had_data && idle > o->idle_exit_s && inputs.triax_publishers() == 0 &&
           inputs.nav_publishers() == 0)
@@ -276,10 +592,15 @@ void add_live(CLI::App& app, Context& ctx) {
       }
       if (o->max_duration_s > 0 && std::chrono::duration<double>(now - start).count() > o->max_duration_s) break;
     }
+    // Clean stop: a checkpoint of the sequence so far, then the filter's tail (edge outputs) so that the
+    // files are complete; a later --resume cuts the tail off again and continues the sequence.
+    last_tracks = checkpoint();
+    const std::uint64_t seq_outputs = outputs;
     pipeline.finish();
     gravity.wait_for_acknowledgments(std::chrono::milliseconds(2000));
     recorder.close();
     writers.close();
+    write_checkpoint(true, last_tracks, seq_outputs);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_live_summary(cfg, cal, pipeline, outputs, elapsed, o->out, cal.is_none() ? "none" : "given calibration file");
     const auto& c = pipeline.counters();
@@ -303,6 +624,38 @@ void add_live(CLI::App& app, Context& ctx) {
     ctx.report.add("latency_note", std::string(kLatencyNote));
     ctx.report.add("elapsed_s", elapsed, "s");
     ctx.report.add("triax_samples_per_s", elapsed > 0 ? static_cast<double>(c.triax_in) / elapsed : 0.0);
+    nlohmann::json resume_json = nullptr;
+    if (ck) {
+      resume_json = {{"replayed_inputs", replayed},
+                     {"replayed_outputs", replay_outputs},
+                     {"replay_s", replay_s},
+                     {"outputs_already_published", publish_from},
+                     {"track_points_kept", ck->tracks.csv.points},
+                     {"track_bytes_cut", writers.csv_repair().cut_bytes + writers.geojson_repair().cut_bytes +
+                                             writers.mgd77t_repair().cut_bytes},
+                     {"track_bytes_dropped", writers.csv_repair().dropped_bytes +
+                                                 writers.geojson_repair().dropped_bytes +
+                                                 writers.mgd77t_repair().dropped_bytes},
+                     {"triax_backlog_duplicates", backlog_duplicates[0]},
+                     {"nav_backlog_duplicates", backlog_duplicates[1]},
+                     {"triax_unrecovered", triax_unrecovered},
+                     {"nav_unrecovered_estimate", nav_unrecovered_estimate}};
+      ctx.report.add("resumed", 1.0);
+      ctx.report.add("replayed_inputs", static_cast<double>(replayed));
+      ctx.report.add("replayed_outputs", static_cast<double>(replay_outputs));
+      ctx.report.add("replay_s", replay_s, "s");
+      ctx.report.add("triax_backlog_duplicates", static_cast<double>(backlog_duplicates[0]));
+      ctx.report.add("nav_backlog_duplicates", static_cast<double>(backlog_duplicates[1]));
+      ctx.report.add("triax_unrecovered", static_cast<double>(triax_unrecovered));
+      ctx.report.add("nav_unrecovered_estimate", static_cast<double>(nav_unrecovered_estimate));
+      if (triax_unrecovered > 0 || nav_unrecovered_estimate > 0) {
+        std::fprintf(stderr,
+                     "live: WARNING: the outage was not fully covered by the publishers' history: %llu triax samples "
+                     "(by seq) and about %llu nav samples missing\n",
+                     static_cast<unsigned long long>(triax_unrecovered),
+                     static_cast<unsigned long long>(nav_unrecovered_estimate));
+      }
+    }
     add_live_summary_fields(
         o->out, {{"triax_received", inputs.triax_stats().received},
                  {"nav_received", inputs.nav_stats().received},
@@ -318,7 +671,8 @@ void add_live(CLI::App& app, Context& ctx) {
                  {"output_latency_p50_s", output_latency.quantile(0.50)},
                  {"output_latency_p99_s", output_latency.quantile(0.99)},
                  {"filter_delay_s", pipeline.filter_delay_s()},
-                 {"latency_note", kLatencyNote}});
+                 {"latency_note", kLatencyNote},
+                 {"resume", resume_json}});
   });
 }
 

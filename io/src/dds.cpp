@@ -324,9 +324,21 @@ class WriterCore {
 
 namespace {
 
+// Engine restart (dds.hpp, "inputs across an engine restart"): the input writers keep their last
+// kInputBacklogDepth samples (TRANSIENT_LOCAL) so that a restarted engine's reader receives what was
+// published while it was down. Kept apart from input_qos on purpose (other QoS experiments touch that).
+fdds::DataWriterQos input_backlog_writer_qos(fdds::DataWriterQos q) {
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  q.history().depth = kInputBacklogDepth;
+  q.resource_limits().max_samples = kInputBacklogDepth;
+  q.resource_limits().max_samples_per_instance = kInputBacklogDepth;
+  return q;
+}
+
 fdds::DataWriterQos input_writer_qos(const WriterOptions& o) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   input_qos(q, kInputHistoryDepth);
+  q = input_backlog_writer_qos(q);
   q.reliability().max_blocking_time = to_duration(o.max_blocking);
   // When a subscriber's bounded history is full it refuses samples, and the writer re-sends them after
   // its next heartbeat: the default period (3 s) stalled fast streams for seconds at a time; 50 ms keeps
@@ -523,9 +535,11 @@ bool poll_one(ReaderCore& core, Received<Plain>& out, std::chrono::milliseconds 
 
 namespace {
 
-fdds::DataReaderQos input_reader_qos(int depth) {
+fdds::DataReaderQos input_reader_qos(int depth, bool durable) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   input_qos(q, depth);
+  // Engine restart: request the writers' history (TRANSIENT_LOCAL); VOLATILE to match VOLATILE writers.
+  if (durable) q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   return q;
 }
 
@@ -541,9 +555,9 @@ struct InputSubscriber::Impl {
     if (o.history_depth < 1) throw std::invalid_argument("InputSubscriber: history_depth must be >= 1");
     triax =
         std::make_unique<detail::ReaderCore>(node.impl(), kTopicTriax, new auvgrav_msgs::msg::TriaxSamplePubSubType(),
-                                             input_reader_qos(o.history_depth), waker, hook(InputTopic::kTriax));
+                                             input_reader_qos(o.history_depth, o.durable), waker, hook(InputTopic::kTriax));
     nav = std::make_unique<detail::ReaderCore>(node.impl(), kTopicNav, new auvgrav_msgs::msg::NavSolutionPubSubType(),
-                                               input_reader_qos(o.history_depth), waker, hook(InputTopic::kNav));
+                                               input_reader_qos(o.history_depth, o.durable), waker, hook(InputTopic::kNav));
   }
   ~Impl() {  // readers first: their listeners use events_mutex
     triax.reset();

@@ -43,11 +43,11 @@ struct TopicDef {
   "    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n"   \
   "    nsec: 854775807\n  avoid_ros_namespace_conventions: false"
 
-// QoS as in dds.hpp: inputs KEEP_ALL (bounded 1000) volatile, gravity KEEP_LAST 100 volatile,
+// QoS as in dds.hpp: inputs KEEP_ALL (bounded 1000) transient-local (the writers), gravity KEEP_LAST 100 volatile,
 // status KEEP_LAST 1 transient-local.
 const TopicDef kTopics[] = {
-    {kRosTopicTriax, kRosTypeTriax, AUVGRAV_QOS_YAML(2, 1000, 2)},
-    {kRosTopicNav, kRosTypeNav, AUVGRAV_QOS_YAML(2, 1000, 2)},
+    {kRosTopicTriax, kRosTypeTriax, AUVGRAV_QOS_YAML(2, 1000, 1)},
+    {kRosTopicNav, kRosTypeNav, AUVGRAV_QOS_YAML(2, 1000, 1)},
     {kRosTopicGravity, kRosTypeGravity, AUVGRAV_QOS_YAML(1, 100, 2)},
     {kRosTopicStatus, kRosTypeStatus, AUVGRAV_QOS_YAML(1, 1, 1)},
 };
@@ -176,7 +176,7 @@ struct Recorder::Impl {
   std::unique_ptr<Db> db;
   std::unique_ptr<Stmt> insert;
   std::int64_t topic_id[static_cast<int>(Kind::kCount)] = {0, 0, 0, 0};
-  RecordingStats stats;
+  RecordingStats stats, stats_at_open;
 
   std::mutex mutex;  // db, transaction state, stats (record() vs the flusher thread)
   std::condition_variable cv;
@@ -199,25 +199,29 @@ struct Recorder::Impl {
       throw std::invalid_argument("recorder: bad recording folder '" + folder_arg + "'");
     }
     std::error_code ec;
-    if (fs::exists(p, ec)) {
-      if (!fs::is_directory(p, ec) || !fs::is_empty(p, ec)) {
-        throw std::runtime_error("recorder: '" + folder + "' exists and is not an empty folder");
+    if (options.append) {
+      open_existing(p);
+    } else {
+      if (fs::exists(p, ec)) {
+        if (!fs::is_directory(p, ec) || !fs::is_empty(p, ec)) {
+          throw std::runtime_error("recorder: '" + folder + "' exists and is not an empty folder");
+        }
+      } else if (!fs::create_directories(p, ec)) {
+        throw std::runtime_error("recorder: cannot create folder '" + folder + "': " + ec.message());
       }
-    } else if (!fs::create_directories(p, ec)) {
-      throw std::runtime_error("recorder: cannot create folder '" + folder + "': " + ec.message());
+      db_path = (p / (name + "_0.db3")).string();
+      db = std::make_unique<Db>(db_path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX);
+      db->exec("PRAGMA journal_mode=WAL;");
+      db->exec(options.synchronous_full ? "PRAGMA synchronous=FULL;" : "PRAGMA synchronous=NORMAL;");
+      // rosbag2_storage_default_plugins SqliteStorage::initialize().
+      db->exec(
+          "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
+          "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL);");
+      db->exec(
+          "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, "
+          "timestamp INTEGER NOT NULL, data BLOB NOT NULL);");
+      db->exec("CREATE INDEX timestamp_idx ON messages (timestamp ASC);");
     }
-    db_path = (p / (name + "_0.db3")).string();
-    db = std::make_unique<Db>(db_path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX);
-    db->exec("PRAGMA journal_mode=WAL;");
-    db->exec("PRAGMA synchronous=NORMAL;");
-    // rosbag2_storage_default_plugins SqliteStorage::initialize().
-    db->exec(
-        "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
-        "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL);");
-    db->exec(
-        "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, "
-        "timestamp INTEGER NOT NULL, data BLOB NOT NULL);");
-    db->exec("CREATE INDEX timestamp_idx ON messages (timestamp ASC);");
     insert = std::make_unique<Stmt>(*db, "INSERT INTO messages (timestamp, topic_id, data) VALUES (?, ?, ?);");
     flusher = std::thread([this] { flush_loop(); });
   }
@@ -247,6 +251,88 @@ struct Recorder::Impl {
           std::cerr << e.what() << '\n';
         }
       }
+    }
+  }
+
+  /// RecorderOptions::append: the existing database of folder p, checked, its topics and counts loaded.
+  void open_existing(const fs::path& p) {
+    std::error_code ec;
+    if (!fs::is_directory(p, ec)) throw std::runtime_error("recorder: cannot resume '" + folder + "': no such folder");
+    fs::path file = p / (name + "_0.db3");
+    try {  // metadata.yaml names the file when present (a clean close)
+      const auto meta = read_recording_metadata(p.string());
+      if (!meta.relative_file_paths.empty()) file = p / meta.relative_file_paths.front();
+    } catch (const std::exception&) {
+    }
+    db_path = file.string();
+    if (!fs::exists(file, ec)) throw std::runtime_error("recorder: cannot resume '" + folder + "': no database " + db_path);
+    db = std::make_unique<Db>(db_path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX);
+    {
+      Stmt st(*db, "PRAGMA quick_check;");
+      const std::string r = st.step() ? st.text(0) : std::string("no answer");
+      if (r != "ok") throw std::runtime_error("recorder: cannot resume " + db_path + ": integrity check failed: " + r);
+    }
+    {
+      Stmt st(*db, "SELECT COUNT(*) FROM sqlite_master WHERE type='table' AND name IN ('topics','messages');");
+      st.step();
+      if (sqlite3_column_int(st.get(), 0) != 2) {
+        throw std::runtime_error("recorder: cannot resume " + db_path + ": no rosbag2 topics/messages tables");
+      }
+    }
+    db->exec("PRAGMA journal_mode=WAL;");
+    db->exec(options.synchronous_full ? "PRAGMA synchronous=FULL;" : "PRAGMA synchronous=NORMAL;");
+    std::map<std::int64_t, int> kind_of_id;
+    {
+      Stmt st(*db, "SELECT id, name, type FROM topics ORDER BY id;");
+      while (st.step()) {
+        Kind k;
+        if (!kind_of_type(st.text(2), k)) continue;  // a topic we do not write: kept as it is
+        if (st.text(1) != def(k).name) {
+          throw std::runtime_error("recorder: cannot resume " + db_path + ": topic '" + st.text(1) + "' has type " +
+                                   st.text(2) + " (expected the name " + std::string(def(k).name) + ")");
+        }
+        topic_id[static_cast<int>(k)] = sqlite3_column_int64(st.get(), 0);
+        kind_of_id[sqlite3_column_int64(st.get(), 0)] = static_cast<int>(k);
+      }
+    }
+    {
+      Stmt st(*db, "SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp) FROM messages GROUP BY topic_id;");
+      bool any = false;
+      while (st.step()) {
+        const auto count = static_cast<std::uint64_t>(sqlite3_column_int64(st.get(), 1));
+        const auto it = kind_of_id.find(sqlite3_column_int64(st.get(), 0));
+        switch (it == kind_of_id.end() ? -1 : it->second) {
+          case static_cast<int>(Kind::kTriax):
+            stats.triax += count;
+            break;
+          case static_cast<int>(Kind::kNav):
+            stats.nav += count;
+            break;
+          case static_cast<int>(Kind::kGravity):
+            stats.gravity += count;
+            break;
+          case static_cast<int>(Kind::kStatus):
+            stats.status += count;
+            break;
+          default:
+            stats.other += count;
+        }
+        stats.total += count;
+        const std::int64_t lo = sqlite3_column_int64(st.get(), 2), hi = sqlite3_column_int64(st.get(), 3);
+        stats.start_ns = any ? std::min(stats.start_ns, lo) : lo;
+        stats.end_ns = any ? std::max(stats.end_ns, hi) : hi;
+        any = true;
+      }
+    }
+    {
+      Stmt st(*db, "SELECT COALESCE(MAX(id), 0) FROM messages;");
+      st.step();
+      stats.last_id = sqlite3_column_int64(st.get(), 0);
+    }
+    stats_at_open = stats;
+    const fs::path meta = p / "metadata.yaml";
+    if (fs::exists(meta, ec) && !fs::remove(meta, ec)) {
+      throw std::runtime_error("recorder: cannot remove the stale " + meta.string() + ": " + ec.message());
     }
   }
 
@@ -293,6 +379,7 @@ struct Recorder::Impl {
       sqlite3_bind_blob(insert->get(), 3, data.data(), static_cast<int>(data.size()), SQLITE_STATIC);
       insert->step();
       insert->reset();
+      stats.last_id = sqlite3_last_insert_rowid(db->get());
       ++pending;
       switch (k) {
         case Kind::kTriax:
@@ -434,6 +521,10 @@ void Recorder::close() { impl_->close(); }
 RecordingStats Recorder::stats() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->stats;
+}
+RecordingStats Recorder::stats_at_open() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->stats_at_open;
 }
 const std::string& Recorder::folder() const { return impl_->folder; }
 const std::string& Recorder::db_path() const { return impl_->db_path; }
@@ -597,6 +688,9 @@ struct RecordingReader::Impl {
       r.end_ns = any ? std::max(r.end_ns, hi) : hi;
       any = true;
     }
+    Stmt last(*db, "SELECT COALESCE(MAX(id), 0) FROM messages;");
+    last.step();
+    r.last_id = sqlite3_column_int64(last.get(), 0);
     return r;
   }
 };
@@ -606,6 +700,15 @@ RecordingReader::RecordingReader(const std::string& folder_or_db3, Order order)
 RecordingReader::~RecordingReader() = default;
 bool RecordingReader::next(RecordedMessage& out) { return impl_->next(out); }
 RecordingStats RecordingReader::stats() const { return impl_->stats(); }
+std::uint64_t RecordingReader::count_after(std::string_view topic, std::int64_t after_id) const {
+  Stmt st(*impl_->db,
+          "SELECT COUNT(*) FROM messages JOIN topics ON topics.id = messages.topic_id "
+          "WHERE topics.name = ? AND messages.id > ?;");
+  sqlite3_bind_text(st.get(), 1, topic.data(), static_cast<int>(topic.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_int64(st.get(), 2, after_id);
+  st.step();
+  return static_cast<std::uint64_t>(sqlite3_column_int64(st.get(), 0));
+}
 std::vector<RecordedTopic> RecordingReader::topics() const {
   std::vector<RecordedTopic> out;
   Stmt st(*impl_->db, "SELECT id, name, type, serialization_format, offered_qos_profiles FROM topics ORDER BY id;");

@@ -3,12 +3,15 @@
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <system_error>
 
@@ -19,7 +22,8 @@ namespace detail {
 /// Buffered writer over a FILE* it owns. Number formatting with std::to_chars (no allocation).
 class OutFile {
  public:
-  OutFile(std::FILE* f, std::string path) : f_(f), path_(std::move(path)), buf_(new char[kSize]) {}
+  OutFile(std::FILE* f, std::string path, std::uint64_t bytes = 0)
+      : f_(f), path_(std::move(path)), buf_(new char[kSize]), bytes_(bytes) {}
   ~OutFile() {
     if (f_) std::fclose(f_);
   }
@@ -32,6 +36,14 @@ class OutFile {
       throw std::runtime_error("cannot open '" + path + "' for writing: " + std::generic_category().message(errno));
     }
     return std::make_unique<OutFile>(f, path);
+  }
+  /// Opens an existing file of `size` bytes to append to it.
+  static std::unique_ptr<OutFile> append(const std::string& path, std::uint64_t size) {
+    std::FILE* f = std::fopen(path.c_str(), "ab");
+    if (!f) {
+      throw std::runtime_error("cannot open '" + path + "' for appending: " + std::generic_category().message(errno));
+    }
+    return std::make_unique<OutFile>(f, path, size);
   }
   /// An anonymous temporary file (removed by the system when closed).
   static std::unique_ptr<OutFile> temporary(const std::string& for_path) {
@@ -88,6 +100,15 @@ class OutFile {
     write_raw(buf_.get(), len_);
     len_ = 0;
   }
+  /// Flushes to the OS (std::fflush) and, with sync, to the disk (fsync); @returns the bytes in the file.
+  std::uint64_t flush_to_os(bool sync) {
+    flush();
+    if (std::fflush(f_) != 0 || (sync && ::fsync(::fileno(f_)) != 0)) {
+      throw std::runtime_error("write error on '" + path_ + "': " + std::generic_category().message(errno));
+    }
+    return bytes_;
+  }
+  std::uint64_t bytes() const { return bytes_ + len_; }
   /// Flushes and closes; @throws std::runtime_error on a write error.
   void close() {
     if (!f_) return;
@@ -124,11 +145,13 @@ class OutFile {
   }
   void write_raw(const char* p, std::size_t n) {
     if (n && std::fwrite(p, 1, n, f_) != n) throw std::runtime_error("write error on '" + path_ + "'");
+    bytes_ += n;
   }
   std::FILE* f_;
   std::string path_;
   std::unique_ptr<char[]> buf_;
   std::size_t len_ = 0;
+  std::uint64_t bytes_ = 0;  // written to f_ (not counting the buffer)
 };
 
 }  // namespace detail
@@ -182,6 +205,103 @@ void for_each_term_mgal(const engine::TrackPoint& p, F&& f) {
   f("sigma_mgal", mgal_from_mps2(p.sigma_mps2));
 }
 
+// --- append / repair (see track_writers.hpp) ---
+
+std::uint64_t size_of(const std::string& path) {
+  std::error_code ec;
+  const auto n = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error("cannot read the size of '" + path + "': " + ec.message());
+  return n;
+}
+
+void resize(const std::string& path, std::uint64_t size) {
+  std::error_code ec;
+  std::filesystem::resize_file(path, size, ec);
+  if (ec) throw std::runtime_error("cannot truncate '" + path + "': " + ec.message());
+}
+
+std::string position_text(const TrackFilePosition& p) {
+  return std::to_string(p.bytes) + " bytes, " + std::to_string(p.points) + " points";
+}
+
+/// The common first step: false when the file is missing (created as new); cuts back to mode.cut_to.
+/// @returns the file size after the cut.
+bool cut_for_append(const std::string& path, const TrackAppend& mode, TrackRepair& rep, std::uint64_t& size) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    if (mode.cut_to && mode.cut_to->bytes > 0) {
+      throw std::runtime_error("cannot resume '" + path + "': the file is missing, the checkpoint says it held " +
+                               position_text(*mode.cut_to));
+    }
+    return false;
+  }
+  rep.existed = true;
+  size = size_of(path);
+  if (mode.cut_to) {
+    if (size < mode.cut_to->bytes) {
+      throw std::runtime_error("cannot resume '" + path + "': it has " + std::to_string(size) +
+                               " bytes, fewer than the checkpoint's " + position_text(*mode.cut_to));
+    }
+    rep.cut_bytes = size - mode.cut_to->bytes;
+    if (rep.cut_bytes > 0) resize(path, mode.cut_to->bytes);
+    size = mode.cut_to->bytes;
+  }
+  return true;
+}
+
+void check_cut_position(const std::string& path, const TrackAppend& mode, std::uint64_t end, std::uint64_t points) {
+  if (mode.cut_to && !(*mode.cut_to == TrackFilePosition{end, points})) {
+    throw std::runtime_error("cannot resume '" + path + "': the checkpoint position (" + position_text(*mode.cut_to) +
+                             ") is not the end of its last complete record (" +
+                             position_text(TrackFilePosition{end, points}) + ")");
+  }
+}
+
+/// A line-per-record file (anomaly.csv, anomaly.m77t) with a header line: cut, check the header, drop a
+/// partial last line. @returns the file to append to, or nullptr when it must be created afresh (missing,
+/// or a crash before its header reached the disk).
+std::unique_ptr<OutFile> open_lines_for_append(const std::string& path, std::string_view header,
+                                               const TrackAppend& mode, TrackRepair& rep) {
+  std::uint64_t size = 0;
+  if (!cut_for_append(path, mode, rep, size)) return nullptr;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw std::runtime_error("cannot open '" + path + "': " + std::generic_category().message(errno));
+  std::string head(header.size() + 1, '\0');
+  std::uint64_t newlines = 0, end = 0, at = 0;
+  std::size_t head_n = 0;
+  char buf[65536];
+  for (;;) {
+    const std::size_t n = std::fread(buf, 1, sizeof buf, f);
+    if (n == 0) break;
+    for (std::size_t i = 0; i < n; ++i, ++at) {
+      if (head_n < head.size()) head[head_n++] = buf[i];
+      if (buf[i] == '\n') {
+        ++newlines;
+        end = at + 1;
+      }
+    }
+  }
+  const bool read_error = std::ferror(f) != 0;
+  std::fclose(f);
+  if (read_error) throw std::runtime_error("read error on '" + path + "'");
+  const std::string expected = std::string(header) + "\n";
+  if (head_n < expected.size()) {  // not even the header: a crash before the first flush
+    if (expected.compare(0, head_n, head, 0, head_n) != 0) {
+      throw std::runtime_error("cannot resume '" + path + "': line 1 is not the expected header");
+    }
+    check_cut_position(path, mode, 0, 0);
+    rep.dropped_bytes = size;
+    resize(path, 0);
+    return nullptr;
+  }
+  if (head != expected) throw std::runtime_error("cannot resume '" + path + "': line 1 is not the expected header");
+  rep.points = newlines - 1;
+  rep.dropped_bytes = size - end;
+  check_cut_position(path, mode, end, rep.points);
+  if (rep.dropped_bytes > 0) resize(path, end);
+  return OutFile::append(path, end);
+}
+
 std::string prepare_dir(const std::string& dir, const char* name) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -194,24 +314,156 @@ std::string prepare_dir(const std::string& dir, const char* name) {
 // ---------------------------------------------------------------------------------------------------------
 // anomaly.csv
 
-AnomalyCsvWriter::AnomalyCsvWriter(const std::string& path) : out_(path, kAnomalyHeader) {}
-
-void AnomalyCsvWriter::write(const engine::TrackPoint& p) {
-  out_.time(p.t_ns).num(p.lat_deg).num(p.lon_deg).num(p.depth_m).integer(p.line_id);
-  out_.num(p.heading_deg).num(p.speed_mps);
-  for_each_term_mgal(p, [this](const char*, double v) { out_.num(v); });
-  out_.num(p.half_wavelength_m).integer(p.flags);
-  out_.end_row();
+// Written with OutFile (not CsvWriter) so that it can flush, report its position and append; the bytes
+// are the same as CsvWriter's (format_time, shortest round-trip numbers, ',' separators, '\n' rows).
+AnomalyCsvWriter::AnomalyCsvWriter(const std::string& path, const TrackAppend& mode) : path_(path) {
+  if (mode.append) out_ = open_lines_for_append(path, kAnomalyHeader, mode, repair_);
+  if (!out_) {
+    out_ = OutFile::create(path);
+    out_->put(kAnomalyHeader);
+    out_->put('\n');
+  }
+  skip_ = repair_.points;
 }
 
-void AnomalyCsvWriter::close() { out_.close(); }
+AnomalyCsvWriter::~AnomalyCsvWriter() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void AnomalyCsvWriter::write(const engine::TrackPoint& p) {
+  if (!out_) throw std::logic_error("AnomalyCsvWriter '" + path_ + "': write after close");
+  ++points_;
+  if (skip_ > 0) {
+    --skip_;
+    return;
+  }
+  OutFile& o = *out_;
+  char tbuf[32];
+  o.put(std::string_view(tbuf, format_time(p.t_ns, tbuf, cached_day_, date_)));
+  const auto num = [&o](double v) {
+    o.put(',');
+    o.num(v);
+  };
+  num(p.lat_deg);
+  num(p.lon_deg);
+  num(p.depth_m);
+  o.put(',');
+  o.integer(p.line_id);
+  num(p.heading_deg);
+  num(p.speed_mps);
+  for_each_term_mgal(p, [&num](const char*, double v) { num(v); });
+  num(p.half_wavelength_m);
+  o.put(',');
+  o.integer(p.flags);
+  o.put('\n');
+}
+
+TrackFilePosition AnomalyCsvWriter::flush(bool sync) {
+  if (!out_) throw std::logic_error("AnomalyCsvWriter '" + path_ + "': flush after close");
+  const std::uint64_t bytes = out_->flush_to_os(sync);
+  return {bytes, points_ + skip_};
+}
+
+void AnomalyCsvWriter::close() {
+  if (!out_) return;
+  std::unique_ptr<OutFile> o = std::move(out_);
+  o->close();
+}
 
 // ---------------------------------------------------------------------------------------------------------
 // anomaly.geojson
 
-GeoJsonTrackWriter::GeoJsonTrackWriter(const std::string& path)
-    : path_(path), main_(OutFile::create(path)), line_(OutFile::temporary(path)) {
-  main_->put("{\"type\":\"FeatureCollection\",\"features\":[\n");
+namespace {
+constexpr std::string_view kGeoJsonHead = "{\"type\":\"FeatureCollection\",\"features\":[";
+constexpr std::string_view kGeoJsonPoint = "{\"type\":\"Feature\",\"geometry\":";
+constexpr std::string_view kGeoJsonCoords = "{\"type\":\"Point\",\"coordinates\":";
+constexpr std::string_view kGeoJsonTime = "\"properties\":{\"time\":\"";
+
+bool ends_with(std::string_view s, std::string_view tail) {
+  return s.size() >= tail.size() && s.substr(s.size() - tail.size()) == tail;
+}
+}  // namespace
+
+GeoJsonTrackWriter::GeoJsonTrackWriter(const std::string& path, const TrackAppend& mode)
+    : path_(path), line_(OutFile::temporary(path)) {
+  std::uint64_t size = 0;
+  if (mode.append && cut_for_append(path, mode, repair_, size)) {
+    // One point feature per line, written "<feature>" and ",\n" before the next; close() adds the
+    // LineString feature and "]}". Keep the complete point features, rebuild the LineString from them.
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot open '" + path + "'");
+    std::string line;
+    std::uint64_t at = 0, end = 0;
+    bool head = false;
+    while (std::getline(in, line)) {
+      const bool had_newline = !in.eof();
+      const std::uint64_t start = at;
+      at += line.size() + (had_newline ? 1 : 0);
+      if (!head) {
+        if (line != kGeoJsonHead || !had_newline) break;
+        head = true;
+        end = at;
+        continue;
+      }
+      std::string_view v(line);
+      if (!v.empty() && v.back() == ',') v.remove_suffix(1);
+      if (v.substr(0, kGeoJsonPoint.size()) != kGeoJsonPoint || !ends_with(v, "}}") ||
+          v.find(",\"flags\":") == std::string_view::npos)
+        break;  // the LineString feature, "]}", or a partial feature: the tail to drop
+      const std::size_t tp = v.find(kGeoJsonTime);
+      if (tp == std::string_view::npos) break;
+      const std::size_t tq = v.find('"', tp + kGeoJsonTime.size());
+      if (tq == std::string_view::npos) break;
+      std::int64_t t = 0;
+      try {
+        t = models::parse_iso8601_utc_ns(v.substr(tp + kGeoJsonTime.size(), tq - tp - kGeoJsonTime.size()));
+      } catch (const std::exception& e) {
+        throw std::runtime_error("cannot resume '" + path + "': point " + std::to_string(points_ + 1) +
+                                 ": bad time: " + e.what());
+      }
+      const std::string_view geom = v.substr(kGeoJsonPoint.size());
+      if (geom.substr(0, kGeoJsonCoords.size()) == kGeoJsonCoords) {
+        const std::size_t close = geom.find(']');
+        if (close == std::string_view::npos) break;
+        OutFile& l = *line_;
+        if (line_positions_ > 0) l.put(',');
+        l.put(geom.substr(kGeoJsonCoords.size(), close + 1 - kGeoJsonCoords.size()));
+        ++line_positions_;
+      }
+      if (points_ == 0) t_first_ = t;
+      t_last_ = t;
+      ++points_;
+      end = start + v.size();
+    }
+    if (!head) {
+      // Not even the first line: a crash before the first flush (a prefix of it), else not our file.
+      in.clear();
+      in.seekg(0);
+      std::string first;
+      std::getline(in, first);
+      if (first.size() > kGeoJsonHead.size() || std::string_view(first) != kGeoJsonHead.substr(0, first.size())) {
+        throw std::runtime_error("cannot resume '" + path + "': line 1 is not a GeoJSON FeatureCollection of ours");
+      }
+      check_cut_position(path, mode, 0, 0);
+      repair_.dropped_bytes = size;
+      resize(path, 0);
+    } else {
+      repair_.points = points_;
+      repair_.dropped_bytes = size - end;
+      check_cut_position(path, mode, end, points_);
+      if (repair_.dropped_bytes > 0) resize(path, end);
+      main_ = OutFile::append(path, end);
+    }
+  }
+  if (!main_) {
+    main_ = OutFile::create(path);
+    main_->put(kGeoJsonHead);
+    main_->put('\n');
+  }
+  skip_ = points_;
 }
 
 GeoJsonTrackWriter::~GeoJsonTrackWriter() {
@@ -223,6 +475,10 @@ GeoJsonTrackWriter::~GeoJsonTrackWriter() {
 
 void GeoJsonTrackWriter::write(const engine::TrackPoint& p) {
   if (closed_) throw std::logic_error("GeoJsonTrackWriter '" + path_ + "': write after close");
+  if (skip_ > 0) {
+    --skip_;
+    return;
+  }
   OutFile& o = *main_;
   if (points_ > 0) o.put(",\n");
   if (points_ == 0) t_first_ = p.t_ns;
@@ -268,6 +524,11 @@ void GeoJsonTrackWriter::write(const engine::TrackPoint& p) {
   o.put("}}");
 }
 
+TrackFilePosition GeoJsonTrackWriter::flush(bool sync) {
+  if (closed_) throw std::logic_error("GeoJsonTrackWriter '" + path_ + "': flush after close");
+  return {main_->flush_to_os(sync), points_};
+}
+
 void GeoJsonTrackWriter::close() {
   if (closed_) return;
   closed_ = true;
@@ -303,7 +564,7 @@ void GeoJsonTrackWriter::close() {
 // ---------------------------------------------------------------------------------------------------------
 // anomaly.m77t
 
-Mgd77tWriter::Mgd77tWriter(const std::string& path, const Mgd77tOptions& options)
+Mgd77tWriter::Mgd77tWriter(const std::string& path, const Mgd77tOptions& options, const TrackAppend& mode)
     : path_(path), survey_id_(options.survey_id) {
   if (survey_id_.empty()) throw std::invalid_argument("mgd77t survey_id must not be empty");
   for (const char c : survey_id_) {
@@ -311,9 +572,13 @@ Mgd77tWriter::Mgd77tWriter(const std::string& path, const Mgd77tOptions& options
       throw std::invalid_argument("mgd77t survey_id '" + survey_id_ + "' holds a TAB or control character");
     }
   }
-  out_ = OutFile::create(path);
-  out_->put(kMgd77tHeader);
-  out_->put('\n');
+  if (mode.append) out_ = open_lines_for_append(path, kMgd77tHeader, mode, repair_);
+  if (!out_) {
+    out_ = OutFile::create(path);
+    out_->put(kMgd77tHeader);
+    out_->put('\n');
+  }
+  skip_ = repair_.points;
 }
 
 Mgd77tWriter::~Mgd77tWriter() {
@@ -325,6 +590,11 @@ Mgd77tWriter::~Mgd77tWriter() {
 
 void Mgd77tWriter::write(const engine::TrackPoint& p) {
   if (!out_) throw std::logic_error("Mgd77tWriter '" + path_ + "': write after close");
+  ++points_;
+  if (skip_ > 0) {
+    --skip_;
+    return;
+  }
   OutFile& o = *out_;
   const auto value = [&o](double v, int decimals) {
     o.put('\t');
@@ -382,6 +652,11 @@ void Mgd77tWriter::write(const engine::TrackPoint& p) {
   o.put("\t\n");
 }
 
+TrackFilePosition Mgd77tWriter::flush(bool sync) {
+  if (!out_) throw std::logic_error("Mgd77tWriter '" + path_ + "': flush after close");
+  return {out_->flush_to_os(sync), points_ + skip_};
+}
+
 void Mgd77tWriter::close() {
   if (!out_) return;
   std::unique_ptr<OutFile> o = std::move(out_);
@@ -391,10 +666,21 @@ void Mgd77tWriter::close() {
 // ---------------------------------------------------------------------------------------------------------
 // TrackWriterSet
 
+namespace {
+TrackAppend append_mode(const TrackWriterOptions& o, TrackFilePosition TrackSetPosition::*which) {
+  TrackAppend m;
+  m.append = o.append;
+  if (o.append && o.cut_to) m.cut_to = (*o.cut_to).*which;
+  return m;
+}
+}  // namespace
+
 TrackWriterSet::TrackWriterSet(const std::string& out_dir, const TrackWriterOptions& options)
-    : csv_(prepare_dir(out_dir, "anomaly.csv")),
-      geojson_(prepare_dir(out_dir, "anomaly.geojson")),
-      m77t_(prepare_dir(out_dir, "anomaly.m77t"), options.mgd77t) {}
+    : csv_(prepare_dir(out_dir, "anomaly.csv"), append_mode(options, &TrackSetPosition::csv)),
+      geojson_(prepare_dir(out_dir, "anomaly.geojson"), append_mode(options, &TrackSetPosition::geojson)),
+      m77t_(prepare_dir(out_dir, "anomaly.m77t"), options.mgd77t, append_mode(options, &TrackSetPosition::m77t)) {}
+
+TrackSetPosition TrackWriterSet::flush(bool sync) { return {csv_.flush(sync), geojson_.flush(sync), m77t_.flush(sync)}; }
 
 void TrackWriterSet::write(const engine::TrackPoint& p) {
   csv_.write(p);

@@ -29,6 +29,14 @@
 ///     sides, a reader consuming at 5 kHz lost 8400 of 10 000 samples published at full speed from another
 ///     process (Fast DDS replaces the oldest unacknowledged sample). KEEP_ALL is not a matching criterion,
 ///     so a third-party KEEP_LAST writer (e.g. a ROS 2 default publisher) still matches our reader.
+///     Inputs across an engine restart: the input writers are TRANSIENT_LOCAL and keep their last
+///     kInputBacklogDepth samples (KEEP_ALL, so a sample is only dropped from the writer's history once
+///     every matched reader acknowledged it and room is needed); InputSubscriber is TRANSIENT_LOCAL by
+///     default, so a restarted engine receives that history on matching. The engine removes what its
+///     recording already holds and counts what could not be recovered (auvgrav live --resume). Bound:
+///     an outage is covered for kInputBacklogDepth samples per topic (1000: 100 s of nav at 10 Hz,
+///     1000 s of triax at 1 Hz) when the producer cannot wait; a producer that waits (publish() false →
+///     retry, as simulate --publish) loses nothing while the dead reader is still matched.
 ///   * gravity (output stream): RELIABLE, VOLATILE, KEEP_LAST kGravityHistoryDepth (100). A slow display
 ///     must never stall the engine; a reader that falls more than 100 outputs behind loses the oldest
 ///     (reported by its sample_lost counter).
@@ -75,6 +83,7 @@ inline constexpr std::string_view kRosTypeGravity = "auvgrav_msgs/msg/GravityOut
 inline constexpr std::string_view kRosTypeStatus = "auvgrav_msgs/msg/EngineStatus";
 
 inline constexpr int kInputHistoryDepth = 1000;       ///< triax, nav: KEEP_ALL bounded to this many samples
+inline constexpr int kInputBacklogDepth = 1000;       ///< triax, nav writers: TRANSIENT_LOCAL history kept
 inline constexpr int kGravityHistoryDepth = 100;      ///< gravity: KEEP_LAST depth
 inline constexpr int kStatusHistoryDepth = 1;         ///< status: KEEP_LAST depth (TRANSIENT_LOCAL)
 inline constexpr int kRejectReasons = 10;             ///< EngineStatusMsg::rejected size (= engine::Reject::kCount)
@@ -275,6 +284,10 @@ class InputSubscriber {
  public:
   struct Options {
     int history_depth = kInputHistoryDepth;  ///< per topic, ≥ 1
+    /// TRANSIENT_LOCAL: receive the writers' kept history on joining (an engine restarting mid-mission
+    /// gets what was published while it was down). false: VOLATILE, which also matches VOLATILE
+    /// third-party writers (a TRANSIENT_LOCAL reader does not).
+    bool durable = true;
   };
   explicit InputSubscriber(DdsNode& node);
   InputSubscriber(DdsNode& node, Options options);

@@ -23,7 +23,8 @@
 ///     metadata.yaml (as with rosbag2; `ros2 bag reindex` or RecordingReader, which reads the .db3,
 ///     still work).
 ///
-/// Durability: the database is in WAL mode while recording (synchronous NORMAL). Messages are written
+/// Durability: the database is in WAL mode while recording (synchronous NORMAL, or FULL with
+/// RecorderOptions::synchronous_full). Messages are written
 /// inside transactions committed every RecorderOptions::batch_messages messages and at least every
 /// batch_interval (a background thread commits a transaction older than that), so a crash loses at most
 /// the last uncommitted batch and never leaves a half-written message; close() commits everything,
@@ -51,6 +52,13 @@ inline constexpr std::string_view kRosTopicStatus = "/auvgrav/status";
 struct RecorderOptions {
   std::size_t batch_messages = 1000;               ///< commit after this many messages (≥ 1)
   std::chrono::milliseconds batch_interval{1000};  ///< … or when the open transaction is this old (> 0)
+  /// Continue an existing recording (an engine restarting mid-mission): the folder's .db3 is opened, its
+  /// integrity checked (PRAGMA quick_check), its topics table kept and messages.id continued;
+  /// metadata.yaml (stale from now on) is removed and written again by close().
+  bool append = false;
+  /// PRAGMA synchronous=FULL instead of NORMAL: every commit is fsync'ed, so a power loss cannot take
+  /// back a committed transaction (with NORMAL a process crash cannot, a power loss may).
+  bool synchronous_full = false;
 };
 
 /// Message counts of a recording.
@@ -60,13 +68,15 @@ struct RecordingStats {
   std::uint64_t total = 0;
   std::int64_t start_ns = 0;  ///< smallest timestamp (0 when empty)
   std::int64_t end_ns = 0;    ///< largest timestamp
+  std::int64_t last_id = 0;   ///< largest messages.id (0 when empty)
 };
 
 /// Writes one recording. Not thread-safe: call from one thread (its own background thread only commits).
 class Recorder {
  public:
   /// Creates `folder` (which must not exist, or be an empty directory) and folder/<name>_0.db3, where
-  /// <name> is the folder's last path component.
+  /// <name> is the folder's last path component. With options.append, opens that database instead; the
+  /// folder and database must exist, hold the rosbag2 tables and pass the integrity check.
   /// @throws std::invalid_argument for bad options, std::runtime_error naming the path otherwise.
   explicit Recorder(const std::string& folder, RecorderOptions options = {});
   /// Closes if still open; errors are printed to stderr (destructors do not throw).
@@ -88,7 +98,10 @@ class Recorder {
   /// Commits, writes metadata.yaml, closes the database. Idempotent. @throws std::runtime_error.
   void close();
 
+  /// Counts of everything in the recording (with append: what was there plus what was recorded since).
   RecordingStats stats() const;
+  /// With append: the counts found when the recording was opened.
+  RecordingStats stats_at_open() const;
   const std::string& folder() const;
   const std::string& db_path() const;
 
@@ -149,6 +162,8 @@ class RecordingReader {
 
   /// Counts from the database (not from metadata.yaml).
   RecordingStats stats() const;
+  /// Messages of one ROS 2 topic (e.g. kRosTopicGravity) with messages.id > after_id.
+  std::uint64_t count_after(std::string_view topic, std::int64_t after_id) const;
   std::vector<RecordedTopic> topics() const;
   const std::string& db_path() const;
 

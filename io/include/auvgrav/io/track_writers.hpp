@@ -37,6 +37,19 @@
 ///     all bathymetry and magnetics fields, POINTID: nil
 ///   Values use fixed decimals (3 for mGal); a non-finite value is written nil. No .h77t header file is
 ///   written (the theoretical formula would be G_FORMU_CO 8 "other": WGS84 Somigliana).
+///
+/// Append / repair (an engine restarting mid-mission, `auvgrav live --resume`): every writer can open its
+/// existing file and continue it. Opening for append first cuts the file back to a checkpointed position
+/// when one is given (TrackFilePosition: bytes on disk and complete records), then repairs the tail a
+/// crash can leave: anomaly.csv and anomaly.m77t drop a partial last line (no newline yet); anomaly.geojson
+/// keeps every complete point feature (a line `{"type":"Feature","geometry":…}}`), drops a partial one and
+/// the closing LineString feature and brackets (they are written again by close()), and rebuilds the
+/// LineString's coordinates from the kept points. What was dropped is counted (TrackRepair). The writers
+/// then skip as many points as their file already holds: feed them the whole output sequence again from
+/// the first point (the live engine replays its recording through the deterministic causal pipeline) and
+/// the file ends up as one uninterrupted run would have written it, byte for byte. A file that does not
+/// have the expected header or structure, or is shorter than the checkpoint says, is refused
+/// (std::runtime_error naming the path and what is wrong), never overwritten.
 
 #include "auvgrav/engine/track.hpp"
 #include "auvgrav/io/csv.hpp"
@@ -44,6 +57,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -64,39 +78,77 @@ namespace detail {
 class OutFile;  // buffered FILE* writer (track_writers.cpp)
 }
 
+/// Where a track file stands after flush(): its size on disk and the complete points (records) in it.
+struct TrackFilePosition {
+  std::uint64_t bytes = 0;
+  std::uint64_t points = 0;
+  bool operator==(const TrackFilePosition& o) const { return bytes == o.bytes && points == o.points; }
+};
+
+/// How a writer opens its file.
+struct TrackAppend {
+  bool append = false;                       ///< false: create (replace); true: continue the existing file
+  std::optional<TrackFilePosition> cut_to;   ///< append only: first cut the file back to this position
+};
+
+/// What opening for append found and repaired.
+struct TrackRepair {
+  bool existed = false;           ///< the file was there (else it was created, as without append)
+  std::uint64_t points = 0;       ///< complete points kept (the writer skips this many)
+  std::uint64_t cut_bytes = 0;    ///< bytes removed back to TrackAppend::cut_to (written after a checkpoint)
+  std::uint64_t dropped_bytes = 0;  ///< bytes of a partial last record / GeoJSON tail removed
+};
+
 /// anomaly.csv (csv.hpp): one row per point, every term its own column, mGal.
 class AnomalyCsvWriter {
  public:
-  /// @throws std::runtime_error naming the path if it cannot be created.
-  explicit AnomalyCsvWriter(const std::string& path);
+  /// @throws std::runtime_error naming the path if it cannot be created (or, appending, is not an
+  ///         anomaly.csv or is shorter than cut_to).
+  explicit AnomalyCsvWriter(const std::string& path, const TrackAppend& mode = {});
+  ~AnomalyCsvWriter();
+  AnomalyCsvWriter(const AnomalyCsvWriter&) = delete;
+  AnomalyCsvWriter& operator=(const AnomalyCsvWriter&) = delete;
   void write(const engine::TrackPoint& p);
+  /// Hands everything written so far to the OS (and, with sync, to the disk); @returns the position.
+  TrackFilePosition flush(bool sync = false);
   /// @throws std::runtime_error on a write error. Idempotent.
   void close();
-  const std::string& path() const { return out_.path(); }
+  const std::string& path() const { return path_; }
+  const TrackRepair& repair() const { return repair_; }
 
  private:
-  CsvWriter out_;
+  std::string path_;
+  std::unique_ptr<detail::OutFile> out_;
+  std::uint64_t points_ = 0, skip_ = 0;
+  std::int64_t cached_day_ = INT64_MIN;
+  char date_[11] = {};
+  TrackRepair repair_;
 };
 
 /// anomaly.geojson (see the file comment).
 class GeoJsonTrackWriter {
  public:
-  /// @throws std::runtime_error naming the path if it (or the temporary file) cannot be created.
-  explicit GeoJsonTrackWriter(const std::string& path);
+  /// @throws std::runtime_error naming the path if it (or the temporary file) cannot be created (or,
+  ///         appending, is not one of our GeoJSON tracks or is shorter than cut_to).
+  explicit GeoJsonTrackWriter(const std::string& path, const TrackAppend& mode = {});
   ~GeoJsonTrackWriter();
   GeoJsonTrackWriter(const GeoJsonTrackWriter&) = delete;
   GeoJsonTrackWriter& operator=(const GeoJsonTrackWriter&) = delete;
 
   void write(const engine::TrackPoint& p);
+  /// The points so far (without the LineString tail, which only close() writes); @returns the position.
+  TrackFilePosition flush(bool sync = false);
   /// Appends the LineString and closes the collection; @throws std::runtime_error on a write error.
   /// Without close() (the destructor closes and swallows errors) the file is complete too.
   void close();
   const std::string& path() const { return path_; }
+  const TrackRepair& repair() const { return repair_; }
 
  private:
   std::string path_;
   std::unique_ptr<detail::OutFile> main_, line_;
-  std::uint64_t points_ = 0, line_positions_ = 0;
+  std::uint64_t points_ = 0, line_positions_ = 0, skip_ = 0;
+  TrackRepair repair_;
   std::int64_t t_first_ = 0, t_last_ = 0;
   std::int64_t cached_day_ = INT64_MIN;
   char date_[11] = {};
@@ -111,37 +163,58 @@ struct Mgd77tOptions {
 class Mgd77tWriter {
  public:
   /// @throws std::invalid_argument naming survey_id if it is empty or holds a TAB/control character;
-  ///         std::runtime_error naming the path if it cannot be created.
-  Mgd77tWriter(const std::string& path, const Mgd77tOptions& options);
+  ///         std::runtime_error naming the path if it cannot be created (or, appending, is not an
+  ///         MGD77T file of ours or is shorter than cut_to).
+  Mgd77tWriter(const std::string& path, const Mgd77tOptions& options, const TrackAppend& mode = {});
   ~Mgd77tWriter();
   Mgd77tWriter(const Mgd77tWriter&) = delete;
   Mgd77tWriter& operator=(const Mgd77tWriter&) = delete;
 
   void write(const engine::TrackPoint& p);
+  TrackFilePosition flush(bool sync = false);
   void close();
   const std::string& path() const { return path_; }
+  const TrackRepair& repair() const { return repair_; }
 
  private:
   std::string path_;
   std::string survey_id_;
   std::unique_ptr<detail::OutFile> out_;
+  std::uint64_t points_ = 0, skip_ = 0;
+  TrackRepair repair_;
   std::int64_t cached_day_ = INT64_MIN;
   char date_[8] = {};
 };
 
-struct TrackWriterOptions {
-  Mgd77tOptions mgd77t;
+/// The positions of the three files of a TrackWriterSet (a checkpoint).
+struct TrackSetPosition {
+  TrackFilePosition csv, geojson, m77t;
 };
 
-/// anomaly.csv, anomaly.geojson and anomaly.m77t in one folder (created if needed, files replaced).
+struct TrackWriterOptions {
+  Mgd77tOptions mgd77t;
+  bool append = false;                     ///< continue the existing files (see the file comment)
+  std::optional<TrackSetPosition> cut_to;  ///< append only: cut each file back to this position first
+};
+
+/// anomaly.csv, anomaly.geojson and anomaly.m77t in one folder (created if needed, files replaced unless
+/// options.append).
 class TrackWriterSet {
  public:
-  /// @throws std::runtime_error naming the folder or file that cannot be created.
+  /// @throws std::runtime_error naming the folder or file that cannot be created or continued.
   explicit TrackWriterSet(const std::string& out_dir, const TrackWriterOptions& options = {});
+  /// Every point of the sequence, from the first; each writer skips the points its file already held.
   void write(const engine::TrackPoint& p);
+  /// flush() of all three. @throws std::runtime_error on a write error.
+  TrackSetPosition flush(bool sync = false);
   /// Closes all three (all are attempted); rethrows the first error.
   void close();
+  /// Points handed to write() (including the ones skipped).
   std::uint64_t points() const { return points_; }
+  /// The repair of each file when appending.
+  const TrackRepair& csv_repair() const { return csv_.repair(); }
+  const TrackRepair& geojson_repair() const { return geojson_.repair(); }
+  const TrackRepair& mgd77t_repair() const { return m77t_.repair(); }
   const std::string& csv_path() const { return csv_.path(); }
   const std::string& geojson_path() const { return geojson_.path(); }
   const std::string& mgd77t_path() const { return m77t_.path(); }
