@@ -348,3 +348,114 @@ TEST(Recording, RefusesBadFoldersAndOptions) {
 
 }  // namespace
 }  // namespace auvgrav::io
+
+namespace auvgrav::io {
+namespace {
+
+// An engine restarting mid-mission: the recording of a killed recorder is continued. The topics table
+// is kept (one row per topic), messages.id goes on from the last committed one, and close() writes a
+// metadata.yaml counting both sessions.
+TEST(Recording, AppendContinuesAKilledRecordingWithItsTopicsAndIds) {
+  TempDir dir("append");
+  const fs::path bag = dir / "resumed";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    try {
+      RecorderOptions opt;
+      opt.batch_messages = 100;
+      opt.batch_interval = std::chrono::milliseconds(60000);
+      auto* rec = new Recorder(bag.string(), opt);  // never destroyed: the process dies
+      for (std::uint32_t i = 0; i < 260; ++i) {
+        rec->record(test::make_triax(i), kT0 + i);
+        if (i % 5 == 0) rec->record(test::make_nav(i / 5), kT0 + i);
+      }
+    } catch (...) {
+      std::_Exit(2);
+    }
+    std::_Exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  // Committed: 3 batches of 100 of the 312 messages; the last 12 were in the open batch.
+  std::uint64_t triax0 = 0, nav0 = 0;
+  {
+    RecordingReader r(bag.string(), RecordingReader::Order::kRecorded);
+    const auto s = r.stats();
+    triax0 = s.triax;
+    nav0 = s.nav;
+    EXPECT_EQ(s.total, 300u);
+    EXPECT_EQ(s.last_id, 300);
+  }
+  {
+    RecorderOptions opt;
+    opt.append = true;
+    Recorder rec(bag.string(), opt);
+    const auto at = rec.stats_at_open();
+    EXPECT_EQ(at.triax, triax0);
+    EXPECT_EQ(at.nav, nav0);
+    EXPECT_EQ(at.last_id, 300);
+    for (std::uint32_t i = static_cast<std::uint32_t>(triax0); i < 270; ++i) rec.record(test::make_triax(i), kT0 + i);
+    rec.record(test::make_track(1), kT0 + 300);
+    rec.close();
+    EXPECT_EQ(rec.stats().triax, 270u);
+    EXPECT_EQ(rec.stats().last_id, static_cast<std::int64_t>(300 + (270 - triax0) + 1));
+  }
+  RecordingReader r(bag.string(), RecordingReader::Order::kRecorded);
+  EXPECT_EQ(r.topics().size(), 3u);  // triax, nav (first session), gravity (second): no duplicate rows
+  RecordedMessage m;
+  std::int64_t id = 0;
+  std::uint32_t triax = 0;
+  bool same = true, ids_consecutive = true;
+  while (r.next(m)) {
+    ids_consecutive = ids_consecutive && m.id == id + 1;
+    id = m.id;
+    if (const auto* t = std::get_if<TriaxSample>(&m.sample)) same = same && identical(*t, test::make_triax(triax++));
+  }
+  EXPECT_TRUE(ids_consecutive);
+  EXPECT_TRUE(same);
+  EXPECT_EQ(triax, 270u);
+  const auto meta = read_recording_metadata(bag.string());
+  EXPECT_EQ(meta.message_count, 300 + (270 - triax0) + 1);
+  EXPECT_EQ(r.count_after(kRosTopicGravity, 300), 1u);
+  EXPECT_EQ(r.count_after(kRosTopicTriax, 300), 270 - triax0);
+  EXPECT_EQ(run("sqlite3 -batch '" + (bag / "resumed_0.db3").string() + "' 'PRAGMA integrity_check;'"), "ok\n");
+}
+
+TEST(Recording, AppendRefusesAMissingOrCorruptRecording) {
+  TempDir dir("append_bad");
+  RecorderOptions opt;
+  opt.append = true;
+  const auto refused = [&](const fs::path& p, const std::string& what) {
+    try {
+      Recorder rec(p.string(), opt);
+      ADD_FAILURE() << what << ": not refused";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot resume"), std::string::npos) << what << ": " << e.what();
+    }
+  };
+  refused(dir / "none", "missing folder");
+  fs::create_directories(dir / "empty");
+  refused(dir / "empty", "folder without a database");
+  fs::create_directories(dir / "junk");
+  std::ofstream(dir / "junk" / "junk_0.db3", std::ios::binary) << std::string(8192, 'x');
+  EXPECT_THROW(Recorder((dir / "junk").string(), opt), std::runtime_error);
+  // A database whose pages were overwritten in the middle fails the integrity check.
+  {
+    Recorder rec((dir / "torn").string());
+    for (std::uint32_t i = 0; i < 3000; ++i) rec.record(test::make_triax(i), kT0 + i);
+    rec.close();
+  }
+  const fs::path db = dir / "torn" / "torn_0.db3";
+  {
+    std::fstream f(db, std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(db) / 2));
+    const std::string garbage(4096, '\x5a');
+    f.write(garbage.data(), static_cast<std::streamsize>(garbage.size()));
+  }
+  EXPECT_THROW(Recorder((dir / "torn").string(), opt), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace auvgrav::io

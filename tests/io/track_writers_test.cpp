@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -348,4 +349,197 @@ TEST_F(TrackWritersTest, WriterSetWritesAllThreeIntoANewFolder) {
   EXPECT_EQ(nlohmann::json::parse(f).at("features").size(), 4u);
   std::ofstream(path("a_file")) << "x";
   EXPECT_THROW(TrackWriterSet(path("a_file/x")), std::runtime_error);
+}
+
+// --- append / repair (an engine restarting mid-mission) -----------------------------------------------
+
+namespace {
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void append_bytes(const std::string& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary | std::ios::app) << bytes;
+}
+
+// One uninterrupted run over the points: the oracle.
+void write_uninterrupted(const std::string& out, const std::vector<TrackPoint>& pts) {
+  TrackWriterSet set(out);
+  for (const auto& p : pts) set.write(p);
+  set.close();
+}
+
+void expect_same_files(const std::string& a, const std::string& b) {
+  for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly.m77t"}) {
+    EXPECT_EQ(slurp(a + "/" + f), slurp(b + "/" + f)) << f << " differs from the uninterrupted run";
+  }
+}
+
+}  // namespace
+
+// A crash: the first 15 points reached the files, then a torn write left a partial last record in each
+// (the GeoJSON without its LineString tail and brackets). Appending repairs the tails, skips the 15 points
+// and the files end up byte for byte as one uninterrupted run's.
+TEST_F(TrackWritersTest, AppendAfterACrashRepairsTheTailsAndEqualsOneUninterruptedRun) {
+  const auto pts = track(20);
+  write_uninterrupted(path("ref"), pts);
+  const std::string out = path("crashed");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    auto* set = new TrackWriterSet(out);  // never destroyed: the process dies
+    for (std::size_t i = 0; i < 15; ++i) set->write(pts[i]);
+    const auto at = set->flush();
+    std::_Exit(at.csv.points == 15 && at.geojson.points == 15 && at.m77t.points == 15 ? 0 : 3);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  // Torn writes of the 16th record.
+  const std::string csv_part = "2026-03-16T00:02:10.000000000Z,45.0015,-63.002";
+  const std::string geo_part = ",\n{\"type\":\"Feature\",\"geometry\":{\"type\":\"Point\",\"coordin";
+  const std::string m77_part = "AUVGRAV\t0\t20260316\t0002.1";
+  append_bytes(out + "/anomaly.csv", csv_part);
+  append_bytes(out + "/anomaly.geojson", geo_part);
+  append_bytes(out + "/anomaly.m77t", m77_part);
+  EXPECT_FALSE(nlohmann::json::accept(slurp(out + "/anomaly.geojson")));
+  {
+    TrackWriterOptions opt;
+    opt.append = true;
+    TrackWriterSet set(out, opt);
+    EXPECT_EQ(set.csv_repair().points, 15u);
+    EXPECT_EQ(set.geojson_repair().points, 15u);
+    EXPECT_EQ(set.mgd77t_repair().points, 15u);
+    EXPECT_EQ(set.csv_repair().dropped_bytes, csv_part.size());
+    EXPECT_EQ(set.geojson_repair().dropped_bytes, geo_part.size());
+    EXPECT_EQ(set.mgd77t_repair().dropped_bytes, m77_part.size());
+    EXPECT_EQ(set.csv_repair().cut_bytes, 0u);
+    for (const auto& p : pts) set.write(p);  // the whole sequence again, as the replay gives it
+    set.close();
+    EXPECT_EQ(set.points(), 20u);
+  }
+  expect_same_files(path("ref"), out);
+  std::ifstream f(out + "/anomaly.geojson");
+  const auto j = nlohmann::json::parse(f);
+  ASSERT_EQ(j.at("features").size(), 21u);
+  EXPECT_EQ(j["features"][20]["properties"]["points"], 20);
+  EXPECT_EQ(j["features"][20]["geometry"]["coordinates"].size(), 20u);
+}
+
+// A clean stop wrote the filter tail (4 more points) and closed the GeoJSON after the checkpoint at 8
+// points; resuming cuts every file back to the checkpoint, drops the LineString tail, and continues.
+TEST_F(TrackWritersTest, AppendCutsBackToTheCheckpointAndRedoesTheGeoJsonTail) {
+  const auto pts = track(20);
+  write_uninterrupted(path("ref"), pts);
+  const std::string out = path("stopped");
+  TrackSetPosition at;
+  {
+    TrackWriterSet set(out);
+    for (std::size_t i = 0; i < 8; ++i) set.write(pts[i]);
+    at = set.flush(true);
+    auto tail = track(12);  // different values at the next epochs, as a filter edge gives
+    for (std::size_t i = 8; i < 12; ++i) {
+      tail[i].anomaly_mps2 += 1e-4;
+      set.write(tail[i]);
+    }
+    set.close();
+  }
+  EXPECT_EQ(at.csv.points, 8u);
+  EXPECT_EQ(at.geojson.points, 8u);
+  EXPECT_EQ(at.m77t.points, 8u);
+  std::uint64_t ref_bytes = 0;  // header + 8 rows of the uninterrupted run
+  const auto ref_lines = lines(path("ref/anomaly.csv"));
+  for (std::size_t i = 0; i < 9; ++i) ref_bytes += ref_lines[i].size() + 1;
+  EXPECT_EQ(at.csv.bytes, ref_bytes);
+  {
+    TrackWriterOptions opt;
+    opt.append = true;
+    opt.cut_to = at;
+    TrackWriterSet set(out, opt);
+    EXPECT_EQ(set.csv_repair().points, 8u);
+    EXPECT_EQ(set.geojson_repair().points, 8u);
+    EXPECT_GT(set.csv_repair().cut_bytes, 0u);
+    EXPECT_GT(set.geojson_repair().cut_bytes, 0u);
+    EXPECT_GT(set.mgd77t_repair().cut_bytes, 0u);
+    EXPECT_EQ(set.geojson_repair().dropped_bytes, 0u);
+    for (std::size_t i = 0; i < 13; ++i) set.write(pts[i]);
+    const auto mid = set.flush();
+    EXPECT_EQ(mid.csv.points, 13u);
+    EXPECT_EQ(mid.geojson.points, 13u);
+    for (std::size_t i = 13; i < pts.size(); ++i) set.write(pts[i]);
+    set.close();
+  }
+  expect_same_files(path("ref"), out);
+}
+
+// A crash before the first flush leaves empty files (or none): appending starts them afresh.
+TEST_F(TrackWritersTest, AppendToEmptyOrMissingFilesStartsAfresh) {
+  const auto pts = track(5);
+  write_uninterrupted(path("ref"), pts);
+  const std::string out = path("empty");
+  fs::create_directories(out);
+  std::ofstream(out + "/anomaly.csv").close();
+  std::ofstream(out + "/anomaly.geojson") << "{\"type\":\"Feature";  // a prefix of the first line
+  // anomaly.m77t missing
+  TrackWriterOptions opt;
+  opt.append = true;
+  {
+    TrackWriterSet set(out, opt);
+    EXPECT_TRUE(set.csv_repair().existed);
+    EXPECT_FALSE(set.mgd77t_repair().existed);
+    EXPECT_EQ(set.geojson_repair().points, 0u);
+    for (const auto& p : pts) set.write(p);
+    set.close();
+  }
+  expect_same_files(path("ref"), out);
+}
+
+// What cannot be continued is refused, naming the file, and left as it was.
+TEST_F(TrackWritersTest, AppendRefusesFilesItCannotContinue) {
+  const auto pts = track(6);
+  const std::string out = path("bad");
+  TrackSetPosition at;
+  {
+    TrackWriterSet set(out);
+    for (const auto& p : pts) set.write(p);
+    at = set.flush();
+    set.close();
+  }
+  const auto expect_refused = [&](const TrackWriterOptions& opt, const std::string& what) {
+    try {
+      TrackWriterSet set(out, opt);
+      ADD_FAILURE() << what << ": not refused";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(out), std::string::npos) << what << ": " << e.what();
+    }
+  };
+  TrackWriterOptions opt;
+  opt.append = true;
+  auto longer = at;
+  longer.csv.bytes += 1000;
+  opt.cut_to = longer;
+  expect_refused(opt, "checkpoint longer than the file");
+  auto mid = at;
+  mid.m77t.bytes -= 3;  // inside the last record
+  opt.cut_to = mid;
+  expect_refused(opt, "checkpoint inside a record");
+  auto fewer = at;
+  fewer.geojson.points = 5;  // the bytes hold 6 points
+  opt.cut_to = fewer;
+  expect_refused(opt, "checkpoint point count wrong");
+  opt.cut_to.reset();
+  const std::string csv = slurp(out + "/anomaly.csv");
+  std::ofstream(out + "/anomaly.csv", std::ios::binary) << "time,something_else\n1,2\n";
+  expect_refused(opt, "another CSV");
+  std::ofstream(out + "/anomaly.csv", std::ios::binary) << csv;
+  std::ofstream(out + "/anomaly.geojson", std::ios::binary) << "{\"type\":\"Topology\"}\n";
+  expect_refused(opt, "another GeoJSON");
+  EXPECT_EQ(slurp(out + "/anomaly.geojson"), "{\"type\":\"Topology\"}\n");  // not overwritten
+  fs::remove(out + "/anomaly.geojson");
+  opt.cut_to = at;
+  expect_refused(opt, "file missing but the checkpoint has points");
 }
