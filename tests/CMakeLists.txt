@@ -42,7 +42,7 @@ target_include_directories(auvgrav_test_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_compile_definitions(auvgrav_test_cli PUBLIC AUVGRAV_BIN="$<TARGET_FILE:auvgrav>")
 add_dependencies(auvgrav_test_cli auvgrav)
 auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
-auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli LABELS dds)
+auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
 
 # io_bench: CSV/binary triax read rates (not a ctest test): build-*/tests/io_bench [lines] [folder]
 add_executable(io_bench bench/io_bench.cpp)

@@ -83,7 +83,7 @@ inline constexpr std::string_view kRosTypeGravity = "auvgrav_msgs/msg/GravityOut
 inline constexpr std::string_view kRosTypeStatus = "auvgrav_msgs/msg/EngineStatus";
 
 inline constexpr int kInputHistoryDepth = 1000;       ///< triax, nav: KEEP_ALL bounded to this many samples
-inline constexpr int kInputBacklogDepth = 1000;       ///< triax, nav writers: TRANSIENT_LOCAL history kept
+inline constexpr int kInputBacklogDepth = 5000;       ///< triax, nav writers: TRANSIENT_LOCAL history kept
 inline constexpr int kGravityHistoryDepth = 100;      ///< gravity: KEEP_LAST depth
 inline constexpr int kStatusHistoryDepth = 1;         ///< status: KEEP_LAST depth (TRANSIENT_LOCAL)
 inline constexpr int kRejectReasons = 10;             ///< EngineStatusMsg::rejected size (= engine::Reject::kCount)

@@ -1,0 +1,283 @@
+// Issue #5, "the engine restarts mid-mission": `auvgrav live` is stopped mid-mission while
+// `auvgrav simulate --publish` goes on — killed with SIGKILL (a real crash: no destructor, no checkpoint
+// on the way out, an open recording transaction, buffered track lines) or stopped with SIGINT (a clean
+// stop, which writes the filter tail) — and restarted with --resume after an outage. Then:
+//   * the recording holds every published sample exactly once: per-topic counts equal the simulator's,
+//     triax seq runs 0, 1, 2, … without a gap or repeat, nav times step by the nav interval;
+//   * the track of the two runs equals `replay --record` of the final recording byte for byte (all three
+//     files), and its epochs are strictly increasing at the output interval (flagged epochs aside);
+//   * the resumed run reports nothing unrecovered and names what it de-duplicated;
+//   * resuming is refused (exit != 0, message naming the problem) with another configuration, without
+//     --resume on a folder holding a checkpoint, and without a checkpoint.
+// Real processes over shared memory on this host; every wait is bounded and the temp folder removed.
+#include "auvgrav/io/recording.hpp"
+#include "run_cli.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+using auvgrav::test::CliResult;
+using auvgrav::test::run_cli;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kScenario = std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml";
+const std::string kOtherConfig = std::string(AUVGRAV_SOURCE_DIR) + "/scenarios/demo_live_processing.yaml";
+
+// 200..232 as tests/dds_cli/live_cli_test.cpp (tests/dds use 100..199), offset from it by 14 per pid.
+int domain(int offset) { return 200 + static_cast<int>((::getpid() + 14) % 28) + offset % 5; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("auvgrav_resume_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string operator/(const std::string& s) const { return (path / s).string(); }
+};
+
+// A process of the real binary that the test can signal (run_cli only waits). Killed if still running
+// when destroyed.
+class Spawned {
+ public:
+  Spawned(const std::vector<std::string>& args, const std::string& out_file, const std::string& err_file)
+      : out_(out_file), err_(err_file) {
+    std::vector<std::string> copy = args;
+    std::string bin = AUVGRAV_BIN;
+    std::vector<char*> argv{bin.data()};
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int o = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int n = ::open("/dev/null", O_RDONLY);
+      if (o < 0 || e < 0 || n < 0) _exit(126);
+      dup2(o, 1);
+      dup2(e, 2);
+      dup2(n, 0);
+      execv(bin.c_str(), argv.data());
+      _exit(127);
+    }
+  }
+  ~Spawned() {
+    if (pid_ > 0 && !done_) {
+      ::kill(pid_, SIGKILL);
+      wait();
+    }
+  }
+  Spawned(const Spawned&) = delete;
+  Spawned& operator=(const Spawned&) = delete;
+  void signal(int sig) const { ::kill(pid_, sig); }
+  /// Waits (at most timeout, then SIGKILL) and returns the result as run_cli does.
+  CliResult wait(std::chrono::seconds timeout = 300s) {
+    int status = 0;
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (!done_) {
+      const pid_t r = waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        done_ = true;
+        break;
+      }
+      if (std::chrono::steady_clock::now() > until) ::kill(pid_, SIGKILL);
+      std::this_thread::sleep_for(20ms);
+    }
+    if (done_ && !have_) {
+      result_.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      result_.out = slurp(out_);
+      result_.err = slurp(err_);
+      have_ = true;
+    }
+    return result_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool done_ = false, have_ = false;
+  std::string out_, err_;
+  CliResult result_;
+};
+
+std::vector<std::string> live_args(const std::string& out, int dom, std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {"live",  "--out",          out,   "--domain-id",      std::to_string(dom),
+                                "--transport", "shm",      "--idle-exit-s", "3", "--max-duration-s",
+                                "150", "--checkpoint-s", "0.5", "--json"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// Inputs recorded so far, from the checkpoint (0 while there is none).
+std::uint64_t checkpoint_inputs(const std::string& out) {
+  try {
+    const auto j = nlohmann::json::parse(slurp(fs::path(out) / "checkpoint.json"));
+    return j.at("inputs_recorded").at("triax").get<std::uint64_t>() + j.at("inputs_recorded").at("nav").get<std::uint64_t>();
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+struct Row {
+  std::int64_t t_ms = 0;
+  unsigned flags = 0;
+};
+std::vector<Row> track_rows(const std::string& csv) {
+  std::istringstream in(slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    Row r;  // 2026-03-01T00:08:59.000000000Z,...
+    r.t_ms = (std::stoll(line.substr(11, 2)) * 3600 + std::stoll(line.substr(14, 2)) * 60 + std::stoll(line.substr(17, 2))) * 1000 +
+             std::stoll(line.substr(20, 3));
+    r.flags = static_cast<unsigned>(std::stoul(line.substr(line.rfind(',') + 1)));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+constexpr unsigned kFlagNavGap = 1u << 0, kFlagFilterEdge = 1u << 2;  // engine/track.hpp
+
+void restart_mid_mission(int sig, const std::string& tag, int dom) {
+  TempDir dir(tag);
+  const std::string out = dir / "live";
+  Spawned live1(live_args(out, dom), dir / "live1.out", dir / "live1.err");
+  Spawned sim({"simulate", kScenario, "--publish", "--domain-id", std::to_string(dom), "--transport", "shm", "--rate",
+               "x50", "--wait-for-subscriber-s", "30", "--json", "--out", dir / "sim"},
+              dir / "sim.out", dir / "sim.err");
+  // Stop live part way: once about a quarter of the mission's 19 011 samples is recorded.
+  const auto until = std::chrono::steady_clock::now() + 60s;
+  while (checkpoint_inputs(out) < 5000 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(50ms);
+  ASSERT_GE(checkpoint_inputs(out), 5000u) << "live did not record in time: " << slurp(dir / "live1.err");
+  live1.signal(sig);
+  const CliResult r1 = live1.wait(30s);
+  EXPECT_EQ(r1.exit_code, sig == SIGKILL ? 128 + SIGKILL : 0) << r1.err;
+  std::this_thread::sleep_for(2s);  // the outage: the publisher goes on meanwhile
+  Spawned live2(live_args(out, dom, {"--resume"}), dir / "live2.out", dir / "live2.err");
+  const CliResult s = sim.wait(200s);
+  const CliResult r2 = live2.wait(200s);
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  const auto sj = s.json(), lj = r2.json();
+  const auto n_triax = sj["triax_samples"].get<std::uint64_t>(), n_nav = sj["nav_samples"].get<std::uint64_t>();
+  EXPECT_EQ(sj["publish_failed"].get<double>(), 0.0);
+  EXPECT_EQ(sj["published"].get<std::uint64_t>(), n_triax + n_nav);
+  EXPECT_EQ(lj["resumed"].get<double>(), 1.0);
+  EXPECT_GT(lj["replayed_inputs"].get<double>(), 4000.0);
+  EXPECT_EQ(lj["triax_unrecovered"].get<double>(), 0.0) << r2.err;
+  EXPECT_EQ(lj["nav_unrecovered_estimate"].get<double>(), 0.0) << r2.err;
+  // triax_lost / nav_lost (DDS SAMPLE_LOST) may be a few after a restart: the oldest samples of the
+  // writer's kept history, evicted before the catching-up reader got them — samples the recording already
+  // holds. Whether anything is missing is decided below, on the recording itself.
+  ::testing::Test::RecordProperty("resumed_triax_dds_lost", std::to_string(lj["triax_lost"].get<double>()));
+  ::testing::Test::RecordProperty("resumed_nav_dds_lost", std::to_string(lj["nav_lost"].get<double>()));
+
+  // The recording: every published sample exactly once, in order per topic.
+  const std::string rec = out + "/recording";
+  {
+    auvgrav::io::RecordingReader reader(rec, auvgrav::io::RecordingReader::Order::kRecorded);
+    const auto st = reader.stats();
+    EXPECT_EQ(st.triax, n_triax);
+    EXPECT_EQ(st.nav, n_nav);
+    auvgrav::io::RecordedMessage m;
+    std::uint32_t next_seq = 0;
+    std::uint64_t seq_breaks = 0, nav_breaks = 0;
+    std::int64_t last_nav = 0, nav_dt = 0;
+    while (reader.next(m)) {
+      if (const auto* t = std::get_if<auvgrav::TriaxSample>(&m.sample)) {
+        seq_breaks += t->seq == next_seq ? 0 : 1;
+        next_seq = t->seq + 1;
+      } else if (const auto* n = std::get_if<auvgrav::NavSample>(&m.sample)) {
+        if (last_nav != 0) {
+          if (nav_dt == 0) nav_dt = n->t_ns - last_nav;
+          nav_breaks += n->t_ns - last_nav == nav_dt ? 0 : 1;
+        }
+        last_nav = n->t_ns;
+      }
+    }
+    EXPECT_EQ(seq_breaks, 0u) << "triax seq not 0, 1, 2, … in the recording";
+    EXPECT_EQ(next_seq, n_triax);
+    EXPECT_EQ(nav_dt, 100'000'000) << "nav at 10 Hz";
+    EXPECT_EQ(nav_breaks, 0u) << "nav times not evenly spaced in the recording";
+  }
+  ASSERT_TRUE(fs::exists(rec + "/metadata.yaml"));
+
+  // The track: the oracle is one uninterrupted replay of the final recording.
+  const auto rp = run_cli({"replay", "--record", rec, "--out", dir / "replay", "--json"});
+  ASSERT_EQ(rp.exit_code, 0) << rp.err;
+  EXPECT_EQ(rp.json()["inputs"].get<std::uint64_t>(), n_triax + n_nav);
+  for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly.m77t"}) {
+    EXPECT_EQ(slurp(fs::path(out) / f), slurp(fs::path(dir / "replay") / f)) << f << ": live (two runs) != replay";
+  }
+  EXPECT_EQ(lj["outputs"].get<std::uint64_t>(), rp.json()["outputs"].get<std::uint64_t>());
+  const auto rows = track_rows(out + "/anomaly.csv");
+  ASSERT_GT(rows.size(), 50u);
+  std::map<std::int64_t, int> steps;
+  for (std::size_t i = 1; i < rows.size(); ++i) ++steps[rows[i].t_ms - rows[i - 1].t_ms];
+  const std::int64_t interval = std::max_element(steps.begin(), steps.end(), [](auto& a, auto& b) {
+                                  return a.second < b.second;
+                                })->first;
+  EXPECT_GT(interval, 0);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_GT(rows[i].t_ms, rows[i - 1].t_ms) << "row " << i << ": time not increasing (duplicate?)";
+    const bool flagged = ((rows[i].flags | rows[i - 1].flags) & (kFlagNavGap | kFlagFilterEdge)) != 0;
+    if (!flagged) {
+      EXPECT_EQ(rows[i].t_ms - rows[i - 1].t_ms, interval) << "row " << i << ": a gap or a duplicate";
+    }
+  }
+  const auto summary = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  const auto& res = summary["live"]["resume"];
+  ASSERT_TRUE(res.is_object());
+  EXPECT_EQ(res["triax_unrecovered"], 0);
+  if (sig == SIGINT) {
+    EXPECT_GT(res["track_bytes_cut"].get<std::uint64_t>(), 0u) << "the clean stop's filter tail was not cut";
+  }
+
+  // Refusals, before anything is touched.
+  const std::string before = slurp(fs::path(out) / "anomaly.csv");
+  auto bad = run_cli(live_args(out, dom, {"--resume", "--config", kOtherConfig}));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("fingerprint"), std::string::npos) << bad.err;
+  bad = run_cli(live_args(out, dom));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--resume"), std::string::npos) << bad.err;
+  bad = run_cli(live_args(dir / "elsewhere", dom, {"--resume"}));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("no checkpoint"), std::string::npos) << bad.err;
+  EXPECT_EQ(slurp(fs::path(out) / "anomaly.csv"), before);
+}
+
+}  // namespace
+
+TEST(LiveResume, KilledMidMissionResumesWithoutGapOrDuplicate) { restart_mid_mission(SIGKILL, "kill", domain(0)); }
+
+TEST(LiveResume, StoppedCleanlyMidMissionResumesWithoutGapOrDuplicate) {
+  restart_mid_mission(SIGINT, "int", domain(2));
+}
