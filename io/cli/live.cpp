@@ -126,7 +126,7 @@ struct LiveOpts {
   bool resume = false;
   double checkpoint_s = 1;
   bool volatile_inputs = false;
-  bool sync_full = false;
+  std::string sync = "full";
 };
 
 // --- checkpoint -------------------------------------------------------------------------------------------
@@ -342,8 +342,12 @@ void add_live(CLI::App& app, Context& ctx) {
   sub->add_flag("--volatile-inputs", o->volatile_inputs,
                 "Subscribe to triax/nav VOLATILE (to match third-party VOLATILE writers); the default "
                 "TRANSIENT_LOCAL receives the publishers' history on a restart");
-  sub->add_flag("--sync-full", o->sync_full,
-                "Recording with PRAGMA synchronous=FULL (every commit fsync'ed: power-loss safe)");
+  sub->add_option("--sync", o->sync,
+                  "full: every recording commit and checkpoint is fsync'ed (track files too), so a power loss "
+                  "cannot leave a checkpoint ahead of the recording; normal: SQLite synchronous=NORMAL, safe "
+                  "against a process crash only")
+      ->check(CLI::IsMember({"full", "normal"}))
+      ->capture_default_str();
   add_json_flag(*sub, ctx.json);
   sub->callback([o, &ctx] {
     const io::ProcessConfig cfg = live_config(*o);
@@ -369,7 +373,7 @@ void add_live(CLI::App& app, Context& ctx) {
     }
     io::RecorderOptions ropt;
     ropt.append = o->resume;
-    ropt.synchronous_full = o->sync_full;
+    ropt.synchronous_full = o->sync == "full";
     io::Recorder recorder(rec_dir, ropt);
     if (ck) {
       const auto at = recorder.stats_at_open();
@@ -491,10 +495,17 @@ void add_live(CLI::App& app, Context& ctx) {
     };
     // A checkpoint: the recording committed first, then the track files flushed (so everything the
     // checkpoint counts is on disk before it is written).
+    std::uint64_t checkpoints = 0;
+    double checkpoint_total_s = 0, checkpoint_max_s = 0;
     const auto checkpoint = [&] {
+      const auto t0 = std::chrono::steady_clock::now();
       recorder.flush();
-      const io::TrackSetPosition tracks = writers.flush(o->sync_full);
+      const io::TrackSetPosition tracks = writers.flush(o->sync == "full");
       write_checkpoint(false, tracks, outputs);
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ++checkpoints;
+      checkpoint_total_s += dt;
+      checkpoint_max_s = std::max(checkpoint_max_s, dt);
       return tracks;
     };
     std::signal(SIGINT, on_signal);
@@ -624,6 +635,9 @@ void add_live(CLI::App& app, Context& ctx) {
     ctx.report.add("latency_note", std::string(kLatencyNote));
     ctx.report.add("elapsed_s", elapsed, "s");
     ctx.report.add("triax_samples_per_s", elapsed > 0 ? static_cast<double>(c.triax_in) / elapsed : 0.0);
+    ctx.report.add("checkpoints", static_cast<double>(checkpoints));
+    ctx.report.add("checkpoint_mean_s", checkpoints ? checkpoint_total_s / static_cast<double>(checkpoints) : 0.0, "s");
+    ctx.report.add("checkpoint_max_s", checkpoint_max_s, "s");
     nlohmann::json resume_json = nullptr;
     if (ck) {
       resume_json = {{"replayed_inputs", replayed},
@@ -672,6 +686,10 @@ void add_live(CLI::App& app, Context& ctx) {
                  {"output_latency_p99_s", output_latency.quantile(0.99)},
                  {"filter_delay_s", pipeline.filter_delay_s()},
                  {"latency_note", kLatencyNote},
+                 {"checkpoints", checkpoints},
+                 {"checkpoint_mean_s", checkpoints ? checkpoint_total_s / static_cast<double>(checkpoints) : 0.0},
+                 {"checkpoint_max_s", checkpoint_max_s},
+                 {"sync", o->sync},
                  {"resume", resume_json}});
   });
 }

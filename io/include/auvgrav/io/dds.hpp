@@ -34,9 +34,16 @@
 ///     every matched reader acknowledged it and room is needed); InputSubscriber is TRANSIENT_LOCAL by
 ///     default, so a restarted engine receives that history on matching. The engine removes what its
 ///     recording already holds and counts what could not be recovered (auvgrav live --resume). Bound:
-///     an outage is covered for kInputBacklogDepth samples per topic (1000: 100 s of nav at 10 Hz,
-///     1000 s of triax at 1 Hz) when the producer cannot wait; a producer that waits (publish() false →
-///     retry, as simulate --publish) loses nothing while the dead reader is still matched.
+///     an outage is covered for kInputBacklogDepth samples per topic (5000: 500 s of nav at 10 Hz,
+///     83 min of triax at 1 Hz; about 0.5 MB per writer) minus what the crashed engine had received but
+///     not yet committed to its recording (at most one commit batch, ≤ 1 s). After a crash (no goodbye
+///     from the dead participant) the writers keep the dead reader matched until its lease expires (Fast
+///     DDS default 20 s); a writer whose history is then full of samples the dead reader never
+///     acknowledged blocks publish() (back-pressure, as above) rather than drop. Measured
+///     (tests/dds_cli/live_resume_test, x50: 2 s outage ≈ 1000 nav + 100 triax samples): nothing missing;
+///     with VOLATILE inputs the same outage lost 3010 of 19 011 samples (all counted by live --resume).
+///     The cost: a TRANSIENT_LOCAL reader does not match a VOLATILE writer (InputSubscriber::Options::
+///     durable = false, `live --volatile-inputs`, for those).
 ///   * gravity (output stream): RELIABLE, VOLATILE, KEEP_LAST kGravityHistoryDepth (100). A slow display
 ///     must never stall the engine; a reader that falls more than 100 outputs behind loses the oldest
 ///     (reported by its sample_lost counter).
