@@ -39,9 +39,10 @@
 ///     not yet committed to its recording (at most one commit batch, ≤ 1 s). After a crash (no goodbye
 ///     from the dead participant) the writers keep the dead reader matched until its lease expires (Fast
 ///     DDS default 20 s); a writer whose history is then full of samples the dead reader never
-///     acknowledged blocks publish() (back-pressure, as above) rather than drop. Measured
-///     (tests/dds_cli/live_resume_test, x50: 2 s outage ≈ 1000 nav + 100 triax samples): nothing missing;
-///     with VOLATILE inputs the same outage lost 3010 of 19 011 samples (all counted by live --resume).
+///     acknowledged blocks publish() (back-pressure, as above) rather than drop. Measured (the
+///     tests/dds_cli/live_resume_test scenario: simulate --publish --rate x50, live killed after ~8 s and
+///     restarted 2 s later): nothing missing; with VOLATILE inputs the same scenario lost 3010 of 19 011
+///     samples (273 triax, 2737 nav; counted by live --resume as 273 by seq and 2737 estimated).
 ///     The cost: a TRANSIENT_LOCAL reader does not match a VOLATILE writer (InputSubscriber::Options::
 ///     durable = false, `live --volatile-inputs`, for those).
 ///   * gravity (output stream): RELIABLE, VOLATILE, KEEP_LAST kGravityHistoryDepth (100). A slow display
