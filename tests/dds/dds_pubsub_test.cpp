@@ -233,8 +233,9 @@ TEST(DdsQos, TenThousandFastSamplesThroughABoundedQueueAreAllReceivedInOrder) {
   EXPECT_EQ(writer.stats().failed, 0u);
   EXPECT_EQ(sub.triax_stats().lost, 0u);
   EXPECT_EQ(sub.triax_stats().received, kN);
-  // Memory is bounded: the producer can never run further ahead than the two bounded histories.
-  EXPECT_LE(max_backlog_seen, static_cast<std::uint32_t>(kInputHistoryDepth + opt.history_depth + 1));
+  // Memory is bounded: the producer can never run further ahead than the two bounded histories (the
+  // writer's is kInputBacklogDepth: it keeps that many for a restarting reader, dds.hpp).
+  EXPECT_LE(max_backlog_seen, static_cast<std::uint32_t>(kInputBacklogDepth + opt.history_depth + 1));
 }
 
 // With nobody consuming, the bounded histories fill up and publish() reports it (false) instead of
@@ -250,7 +251,7 @@ TEST(DdsQos, BackPressureIsReportedNotSilent) {
   ASSERT_TRUE(writer.wait_for_matched(1, 5s));
   std::uint32_t accepted = 0;
   bool refused = false;
-  for (std::uint32_t i = 0; i < 3000 && !refused; ++i) {
+  for (std::uint32_t i = 0; i < 3 * kInputBacklogDepth && !refused; ++i) {
     if (writer.publish(test::make_triax(accepted))) {
       ++accepted;
     } else {
@@ -260,7 +261,7 @@ TEST(DdsQos, BackPressureIsReportedNotSilent) {
   ASSERT_TRUE(refused) << "a full KEEP_ALL history must refuse, not overwrite";
   EXPECT_EQ(writer.stats().failed, 1u);
   EXPECT_GE(accepted, static_cast<std::uint32_t>(opt.history_depth));
-  EXPECT_LE(accepted, static_cast<std::uint32_t>(kInputHistoryDepth + opt.history_depth));
+  EXPECT_LE(accepted, static_cast<std::uint32_t>(kInputBacklogDepth + opt.history_depth));
   std::uint32_t got = 0;
   Input in;
   while (sub.poll(in, 500ms)) {
