@@ -353,7 +353,6 @@ void add_live(CLI::App& app, Context& ctx) {
     const io::ProcessConfig cfg = live_config(*o);
     const drift::CalibrationModel cal = live_calibration(*o, cfg);
     const std::string fingerprint = config_fingerprint(cfg, cal);
-    std::filesystem::create_directories(o->out);
     const std::filesystem::path ckpt_path = std::filesystem::path(o->out) / "checkpoint.json";
     std::string rec_dir = !o->record.empty() ? o->record : (std::filesystem::path(o->out) / "recording").string();
     std::optional<Checkpoint> ck;
@@ -371,6 +370,7 @@ void add_live(CLI::App& app, Context& ctx) {
       throw std::runtime_error("'" + o->out + "' holds the checkpoint of an earlier run (" + ckpt_path.string() +
                                "): pass --resume to continue it, or use another --out");
     }
+    std::filesystem::create_directories(o->out);
     io::RecorderOptions ropt;
     ropt.append = o->resume;
     ropt.synchronous_full = o->sync == "full";
