@@ -226,6 +226,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
 
 // The samples the recording holds at its end (a bounded window per topic), so that the publishers'
 // durable history re-sent to a restarted engine is not recorded twice: triax by (t_ns, seq), nav by t_ns.
+// The window must be at least the publishers' kept history (WriterOptions::backlog_depth, simulate
+// --backlog-samples): 100 000 samples per topic (a few MB).
+constexpr std::size_t kRecordedTailWindow = 100000;
 class RecordedTail {
  public:
   explicit RecordedTail(std::size_t window) : window_(window) {}
@@ -433,7 +436,7 @@ void add_live(CLI::App& app, Context& ctx) {
 
     // --resume: rebuild the engine state from the recording (outputs already written are skipped by the
     // writers, already published ones are not published again).
-    RecordedTail tail(static_cast<std::size_t>(4 * io::kInputBacklogDepth));
+    RecordedTail tail(kRecordedTailWindow);
     std::uint64_t replayed = 0, replay_outputs = 0;
     double replay_s = 0;
     if (ck) {

@@ -27,9 +27,9 @@ namespace {
 // reliable writers accept them (max; back-pressure from the subscriber's bounded history).
 class PublishingSink final : public scenarios::SimulationSink {
  public:
-  PublishingSink(io::DdsNode& node, double speedup, scenarios::SimulationSink* also, double from_s = 0,
-                 double until_s = 0)
-      : triax_(node), nav_(node), speedup_(speedup), also_(also), from_s_(from_s), until_s_(until_s) {}
+  PublishingSink(io::DdsNode& node, const io::WriterOptions& wo, double speedup, scenarios::SimulationSink* also,
+                 double from_s = 0, double until_s = 0)
+      : triax_(node, wo), nav_(node, wo), speedup_(speedup), also_(also), from_s_(from_s), until_s_(until_s) {}
   bool wait_for_subscriber(std::chrono::milliseconds timeout) {
     return triax_.wait_for_matched(1, timeout) && nav_.wait_for_matched(1, timeout);
   }
@@ -149,6 +149,7 @@ void add_simulate(CLI::App& app, Context& ctx) {
     double wait_s = 60;
     double publish_from_s = 0, publish_until_s = 0;
     std::string nav_outage;
+    int backlog_samples = io::kInputBacklogDepth;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("simulate", "Simulate a mission with known truth (triax, nav, ties, truth CSV files)");
@@ -172,6 +173,11 @@ void add_simulate(CLI::App& app, Context& ctx) {
   sub->add_option("--nav-outage-s", o->nav_outage,
                   "With --publish: FROM,TO — withhold the navigation samples in [FROM, TO) s after the first "
                   "sample (a navigation dropout on the wire; the files still get them)");
+  sub->add_option("--backlog-samples", o->backlog_samples,
+                  "With --publish: samples each writer keeps for a subscriber that restarts (TRANSIENT_LOCAL "
+                  "history; also how far it may run ahead of a slow subscriber)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   sub->add_option("--wait-for-subscriber-s", o->wait_s, "With --publish: how long to wait for a subscriber")->check(finite());
   add_json_flag(*sub, ctx.json);
   sub->callback([o, &ctx] {
@@ -202,7 +208,9 @@ void add_simulate(CLI::App& app, Context& ctx) {
       else if (o->transport == "udp-loopback") dc.transport = io::DdsConfig::Transport::kUdpLoopback;
       else if (o->transport == "udp") dc.transport = io::DdsConfig::Transport::kUdp;
       io::DdsNode node(dc);
-      PublishingSink pub(node, speedup, writer ? &*writer : nullptr, o->publish_from_s, o->publish_until_s);
+      io::WriterOptions wo;
+      wo.backlog_depth = o->backlog_samples;
+      PublishingSink pub(node, wo, speedup, writer ? &*writer : nullptr, o->publish_from_s, o->publish_until_s);
       if (!o->nav_outage.empty()) {
         const auto w = parse_number_list(o->nav_outage, 2, "--nav-outage-s");
         pub.set_nav_outage(w[0], w[1]);

@@ -327,18 +327,19 @@ namespace {
 // Engine restart (dds.hpp, "inputs across an engine restart"): the input writers keep their last
 // kInputBacklogDepth samples (TRANSIENT_LOCAL) so that a restarted engine's reader receives what was
 // published while it was down. Kept apart from input_qos on purpose (other QoS experiments touch that).
-fdds::DataWriterQos input_backlog_writer_qos(fdds::DataWriterQos q) {
+fdds::DataWriterQos input_backlog_writer_qos(fdds::DataWriterQos q, int backlog_depth) {
+  if (backlog_depth < 1) throw std::invalid_argument("WriterOptions: backlog_depth must be >= 1");
   q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  q.history().depth = kInputBacklogDepth;
-  q.resource_limits().max_samples = kInputBacklogDepth;
-  q.resource_limits().max_samples_per_instance = kInputBacklogDepth;
+  q.history().depth = backlog_depth;
+  q.resource_limits().max_samples = backlog_depth;
+  q.resource_limits().max_samples_per_instance = backlog_depth;
   return q;
 }
 
 fdds::DataWriterQos input_writer_qos(const WriterOptions& o) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   input_qos(q, kInputHistoryDepth);
-  q = input_backlog_writer_qos(q);
+  q = input_backlog_writer_qos(q, o.backlog_depth);
   q.reliability().max_blocking_time = to_duration(o.max_blocking);
   // When a subscriber's bounded history is full it refuses samples, and the writer re-sends them after
   // its next heartbeat: the default period (3 s) stalled fast streams for seconds at a time; 50 ms keeps

@@ -6,9 +6,11 @@
 //     triax seq runs 0, 1, 2, … without a gap or repeat, nav times step by the nav interval;
 //   * the track of the two runs equals `replay --record` of the final recording byte for byte (all three
 //     files), and its epochs are strictly increasing at the output interval (flagged epochs aside);
-//   * the resumed run reports nothing unrecovered and names what it de-duplicated;
+//   * the resumed run reports nothing unrecovered (the publishers keep 5000 samples here, simulate
+//     --backlog-samples) — and with a 300-sample history, it counts the nav hole exactly and warns;
 //   * resuming is refused (exit != 0, message naming the problem) with another configuration, without
-//     --resume on a folder holding a checkpoint, and without a checkpoint.
+//     --resume on a folder holding a checkpoint, without a checkpoint, with a checkpoint missing a key,
+//     and without the recording.
 // Real processes over shared memory on this host; every wait is bounded and the temp folder removed.
 #include "auvgrav/io/recording.hpp"
 #include "run_cli.hpp"
@@ -165,12 +167,16 @@ std::vector<Row> track_rows(const std::string& csv) {
 
 constexpr unsigned kFlagNavGap = 1u << 0, kFlagFilterEdge = 1u << 2;  // engine/track.hpp
 
-void restart_mid_mission(int sig, const std::string& tag, int dom) {
+// backlog: the publishers' kept history (simulate --backlog-samples). 5000 covers the outage; 300 does
+// not cover the ~1000 nav samples published meanwhile (x50: 500 nav/s), and the hole must be counted.
+void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog = 5000) {
+  const bool covered = backlog >= 5000;
   TempDir dir(tag);
   const std::string out = dir / "live";
   Spawned live1(live_args(out, dom), dir / "live1.out", dir / "live1.err");
   Spawned sim({"simulate", kScenario, "--publish", "--domain-id", std::to_string(dom), "--transport", "shm", "--rate",
-               "x50", "--wait-for-subscriber-s", "30", "--json", "--out", dir / "sim"},
+               "x50", "--backlog-samples", std::to_string(backlog), "--wait-for-subscriber-s", "30", "--json", "--out",
+               dir / "sim"},
               dir / "sim.out", dir / "sim.err");
   // Stop live part way: once about a quarter of the mission's 19 011 samples is recorded.
   const auto until = std::chrono::steady_clock::now() + 60s;
@@ -191,8 +197,14 @@ void restart_mid_mission(int sig, const std::string& tag, int dom) {
   EXPECT_EQ(sj["published"].get<std::uint64_t>(), n_triax + n_nav);
   EXPECT_EQ(lj["resumed"].get<double>(), 1.0);
   EXPECT_GT(lj["replayed_inputs"].get<double>(), 4000.0);
-  EXPECT_EQ(lj["triax_unrecovered"].get<double>(), 0.0) << r2.err;
-  EXPECT_EQ(lj["nav_unrecovered_estimate"].get<double>(), 0.0) << r2.err;
+  const auto nav_unrecovered = lj["nav_unrecovered_estimate"].get<std::uint64_t>();
+  EXPECT_EQ(lj["triax_unrecovered"].get<double>(), 0.0) << r2.err;  // 150 triax in the outage: covered
+  if (covered) {
+    EXPECT_EQ(nav_unrecovered, 0u) << r2.err;
+  } else {
+    EXPECT_GT(nav_unrecovered, 100u) << r2.err;
+    EXPECT_NE(r2.err.find("WARNING: the outage was not fully covered"), std::string::npos) << r2.err;
+  }
   // triax_lost / nav_lost (DDS SAMPLE_LOST) may be a few after a restart: the oldest samples of the
   // writer's kept history, evicted before the catching-up reader got them — samples the recording already
   // holds. Whether anything is missing is decided below, on the recording itself.
@@ -205,7 +217,7 @@ void restart_mid_mission(int sig, const std::string& tag, int dom) {
     auvgrav::io::RecordingReader reader(rec, auvgrav::io::RecordingReader::Order::kRecorded);
     const auto st = reader.stats();
     EXPECT_EQ(st.triax, n_triax);
-    EXPECT_EQ(st.nav, n_nav);
+    EXPECT_EQ(st.nav + nav_unrecovered, n_nav) << "nav: recorded + counted as unrecovered != published";
     auvgrav::io::RecordedMessage m;
     std::uint32_t next_seq = 0;
     std::uint64_t seq_breaks = 0, nav_breaks = 0;
@@ -225,14 +237,14 @@ void restart_mid_mission(int sig, const std::string& tag, int dom) {
     EXPECT_EQ(seq_breaks, 0u) << "triax seq not 0, 1, 2, … in the recording";
     EXPECT_EQ(next_seq, n_triax);
     EXPECT_EQ(nav_dt, 100'000'000) << "nav at 10 Hz";
-    EXPECT_EQ(nav_breaks, 0u) << "nav times not evenly spaced in the recording";
+    EXPECT_EQ(nav_breaks, covered ? 0u : 1u) << "nav times not evenly spaced in the recording (but for one counted hole)";
   }
   ASSERT_TRUE(fs::exists(rec + "/metadata.yaml"));
 
   // The track: the oracle is one uninterrupted replay of the final recording.
   const auto rp = run_cli({"replay", "--record", rec, "--out", dir / "replay", "--json"});
   ASSERT_EQ(rp.exit_code, 0) << rp.err;
-  EXPECT_EQ(rp.json()["inputs"].get<std::uint64_t>(), n_triax + n_nav);
+  EXPECT_EQ(rp.json()["inputs"].get<std::uint64_t>(), n_triax + n_nav - nav_unrecovered);
   for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly.m77t"}) {
     EXPECT_EQ(slurp(fs::path(out) / f), slurp(fs::path(dir / "replay") / f)) << f << ": live (two runs) != replay";
   }
@@ -271,6 +283,17 @@ void restart_mid_mission(int sig, const std::string& tag, int dom) {
   bad = run_cli(live_args(dir / "elsewhere", dom, {"--resume"}));
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("no checkpoint"), std::string::npos) << bad.err;
+  const std::string ckpt = slurp(fs::path(out) / "checkpoint.json");
+  std::ofstream(fs::path(out) / "checkpoint.json") << "{\"format\": \"auvgrav-live-checkpoint\", \"version\": 1}\n";
+  bad = run_cli(live_args(out, dom, {"--resume"}));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("no key 'recording'"), std::string::npos) << bad.err;
+  std::ofstream(fs::path(out) / "checkpoint.json") << ckpt;
+  fs::rename(rec, out + "/recording.moved");
+  bad = run_cli(live_args(out, dom, {"--resume"}));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("cannot resume"), std::string::npos) << bad.err;
+  fs::rename(out + "/recording.moved", rec);
   EXPECT_EQ(slurp(fs::path(out) / "anomaly.csv"), before);
 }
 
@@ -280,4 +303,10 @@ TEST(LiveResume, KilledMidMissionResumesWithoutGapOrDuplicate) { restart_mid_mis
 
 TEST(LiveResume, StoppedCleanlyMidMissionResumesWithoutGapOrDuplicate) {
   restart_mid_mission(SIGINT, "int", domain(2));
+}
+
+// An outage longer than the publishers' kept history: the samples that could not be recovered are
+// counted (recorded + counted = published) and warned about, never silently missing.
+TEST(LiveResume, AnOutageLongerThanThePublishersHistoryIsCountedNotSilent) {
+  restart_mid_mission(SIGINT, "short_backlog", domain(4), 300);
 }

@@ -33,18 +33,24 @@
 ///     kInputBacklogDepth samples (KEEP_ALL, so a sample is only dropped from the writer's history once
 ///     every matched reader acknowledged it and room is needed); InputSubscriber is TRANSIENT_LOCAL by
 ///     default, so a restarted engine receives that history on matching. The engine removes what its
-///     recording already holds and counts what could not be recovered (auvgrav live --resume). Bound:
-///     an outage is covered for kInputBacklogDepth samples per topic (5000: 500 s of nav at 10 Hz,
-///     83 min of triax at 1 Hz; about 0.5 MB per writer) minus what the crashed engine had received but
-///     not yet committed to its recording (at most one commit batch, ≤ 1 s). After a crash (no goodbye
-///     from the dead participant) the writers keep the dead reader matched until its lease expires (Fast
-///     DDS default 20 s); a writer whose history is then full of samples the dead reader never
-///     acknowledged blocks publish() (back-pressure, as above) rather than drop. Measured (the
-///     tests/dds_cli/live_resume_test scenario: simulate --publish --rate x50, live killed after ~8 s and
-///     restarted 2 s later): nothing missing; with VOLATILE inputs the same scenario lost 3010 of 19 011
-///     samples (273 triax, 2737 nav; counted by live --resume as 273 by seq and 2737 estimated).
-///     The cost: a TRANSIENT_LOCAL reader does not match a VOLATILE writer (InputSubscriber::Options::
-///     durable = false, `live --volatile-inputs`, for those).
+///     recording already holds and counts what could not be recovered (auvgrav live --resume).
+///     Bound: with history D (WriterOptions::backlog_depth, default kInputBacklogDepth = 1000), rate r
+///     and u samples the engine had received but not yet committed to its recording when it died (at
+///     most one commit batch, ≤ 1 s), nothing is lost while the outage stays under (D − u)/r: with
+///     D = 1000, 100 s of nav at 10 Hz (20 s at 50 Hz), 1000 s of triax at 1 Hz. After a crash (no
+///     goodbye from the dead participant) the writers keep the dead reader matched until its lease
+///     expires (Fast DDS default 20 s); once the history is full of samples it never acknowledged,
+///     publish() blocks (back-pressure, as above) instead of dropping; after that, or after a clean stop,
+///     the oldest samples are dropped from the history, and the restarted engine counts the hole
+///     (live --resume: triax by seq, nav estimated from its interval).
+///     Measured (tests/dds_cli/live_resume_test scenario: simulate --publish --rate x50, live stopped after
+///     ~8 s and restarted 2 s later): with D = 5000 (simulate --backlog-samples 5000) nothing missing;
+///     with VOLATILE inputs the same scenario lost 3010 of 19 011 samples (273 triax, 2737 nav; counted by
+///     live --resume as 273 by seq and 2737 estimated). The cost of a larger D: a producer that outruns
+///     the engine (simulate --rate max) queues up to D samples: live's triax latency p50 ≈ 0.2 s with
+///     D = 5000 against ≈ 0.02 s with D = 1000 (main job's mission, same machine load). A TRANSIENT_LOCAL
+///     reader does not match a VOLATILE writer: InputSubscriber::Options::durable = false
+///     (`live --volatile-inputs`) for those.
 ///   * gravity (output stream): RELIABLE, VOLATILE, KEEP_LAST kGravityHistoryDepth (100). A slow display
 ///     must never stall the engine; a reader that falls more than 100 outputs behind loses the oldest
 ///     (reported by its sample_lost counter).
@@ -91,7 +97,7 @@ inline constexpr std::string_view kRosTypeGravity = "auvgrav_msgs/msg/GravityOut
 inline constexpr std::string_view kRosTypeStatus = "auvgrav_msgs/msg/EngineStatus";
 
 inline constexpr int kInputHistoryDepth = 1000;       ///< triax, nav: KEEP_ALL bounded to this many samples
-inline constexpr int kInputBacklogDepth = 5000;       ///< triax, nav writers: TRANSIENT_LOCAL history kept
+inline constexpr int kInputBacklogDepth = 1000;       ///< triax, nav writers: default TRANSIENT_LOCAL history
 inline constexpr int kGravityHistoryDepth = 100;      ///< gravity: KEEP_LAST depth
 inline constexpr int kStatusHistoryDepth = 1;         ///< status: KEEP_LAST depth (TRANSIENT_LOCAL)
 inline constexpr int kRejectReasons = 10;             ///< EngineStatusMsg::rejected size (= engine::Reject::kCount)
@@ -181,6 +187,10 @@ struct WriterOptions {
   /// Inputs only (KEEP_ALL): how long publish() waits for room when all kInputHistoryDepth samples are
   /// still unacknowledged by a matched reader, before it gives up and returns false.
   std::chrono::milliseconds max_blocking{1000};
+  /// Inputs only: the history the writer keeps (TRANSIENT_LOCAL) for a reader that restarts, and the
+  /// most it may run ahead of a slow reader (≥ 1). More covers a longer engine outage; it also lets a
+  /// producer that outruns the engine queue that much more (latency under bursts, see dds.hpp).
+  int backlog_depth = kInputBacklogDepth;
 };
 
 struct WriterStats {
