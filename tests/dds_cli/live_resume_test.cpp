@@ -269,7 +269,9 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   ASSERT_TRUE(res.is_object());
   EXPECT_EQ(res["triax_unrecovered"], 0);
   if (sig == SIGINT) {
-    EXPECT_GT(res["track_bytes_cut"].get<std::uint64_t>(), 0u) << "the clean stop's filter tail was not cut";
+    // What the clean stop wrote after its checkpoint (the GeoJSON LineString feature and brackets, and any
+    // output pipeline.finish() gave) is cut and written again.
+    EXPECT_GT(res["track_bytes_cut"].get<std::uint64_t>(), 0u) << "the clean stop's closing tail was not cut";
   }
 
   // Refusals, before anything is touched.
