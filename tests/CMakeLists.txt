@@ -43,6 +43,8 @@ target_compile_definitions(auvgrav_test_cli PUBLIC AUVGRAV_BIN="$<TARGET_FILE:au
 add_dependencies(auvgrav_test_cli auvgrav)
 auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
 auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli LABELS dds)
+# Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
+add_subdirectory(dds_interop)
 
 # io_bench: CSV/binary triax read rates (not a ctest test): build-*/tests/io_bench [lines] [folder]
 add_executable(io_bench bench/io_bench.cpp)

@@ -9,6 +9,9 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
+  # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
+  # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.
+  cyclonedds-dev cyclonedds-tools
 )
 
 missing=()
