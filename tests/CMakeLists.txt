@@ -22,13 +22,13 @@ auvgrav_add_test_dir(drift LIBS auvgrav::drift Ceres::ceres)
 auvgrav_add_test_dir(scenarios LIBS auvgrav::scenarios)
 auvgrav_add_test_dir(io LIBS auvgrav::io)
 auvgrav_add_test_dir(dds LIBS auvgrav::io LABELS dds)
-# Known issue (README, "Known limitations"): a 10 000-sample two-process burst into a slow consumer over
-# UDP loopback stalls at the writer's 1000-sample history in about 1 run of 4 (Fast DDS 2.9 reliability;
-# not yet understood). It runs as its own test with label dds_known_issue, which tools/test.sh leaves out
-# by default and names when it does: `tools/test.sh -L dds_known_issue` runs it.
+# The 10 000-sample burst (dds_process_test, TenThousandBurst*) was a known issue until issue #5: Fast DDS
+# 2.9's KEEP_ALL write() returned false long before max_blocking_time (io/src/dds.cpp now offers the sample
+# again until then), and foreign readers on a shared domain id held the writer back (the test now has its
+# own domain ids). It runs in the normal dds label again, as its own ctest test so its time shows.
 set_tests_properties(dds_dds_process_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-*TenThousandBurst*")
-add_test(NAME dds_burst_known_issue COMMAND dds_dds_process_test --gtest_filter=*TenThousandBurst*)
-set_tests_properties(dds_burst_known_issue PROPERTIES LABELS dds_known_issue TIMEOUT 120)
+add_test(NAME dds_dds_process_burst_test COMMAND dds_dds_process_test --gtest_filter=*TenThousandBurst*)
+set_tests_properties(dds_dds_process_burst_test PROPERTIES LABELS dds TIMEOUT 120)
 auvgrav_add_test_dir(engine LIBS auvgrav::engine)
 # Simulator → engine round trips (the engine recovers known truth).
 auvgrav_add_test_dir(roundtrip LIBS auvgrav::engine auvgrav::scenarios)

@@ -290,7 +290,9 @@ class WriterCore {
  public:
   WriterCore(std::shared_ptr<DdsNode::Impl> node, std::string_view topic_name, fdds::TopicDataType* type,
              const fdds::DataWriterQos& qos)
-      : node_(std::move(node)) {
+      : node_(std::move(node)),
+        max_blocking_(std::chrono::seconds(qos.reliability().max_blocking_time.seconds) +
+                      std::chrono::nanoseconds(qos.reliability().max_blocking_time.nanosec)) {
     fdds::Topic* topic = node_->topic(topic_name, type);
     writer_ = node_->publisher->create_datawriter(topic, qos);
     if (writer_ == nullptr) throw std::runtime_error("DDS: cannot create a writer on " + std::string(topic_name));
@@ -300,7 +302,15 @@ class WriterCore {
   WriterCore& operator=(const WriterCore&) = delete;
 
   bool write(void* msg) {
-    const bool ok = writer_->write(msg);
+    // Fast DDS 2.9's KEEP_ALL write() can give up long before max_blocking_time while its history is full
+    // (measured: false after 13 ms of 10 s, in ~1 of 10 10 000-sample bursts); the sample was not taken,
+    // so it is offered again until max_blocking_time has really passed (nothing duplicated, nothing lost).
+    const auto deadline = Clock::now() + max_blocking_;
+    bool ok = writer_->write(msg);
+    while (!ok && Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      ok = writer_->write(msg);
+    }
     (ok ? published_ : failed_).fetch_add(1, std::memory_order_relaxed);
     return ok;
   }
@@ -316,6 +326,7 @@ class WriterCore {
 
  private:
   std::shared_ptr<DdsNode::Impl> node_;
+  std::chrono::nanoseconds max_blocking_;  ///< the QoS's reliability.max_blocking_time
   fdds::DataWriter* writer_ = nullptr;
   std::atomic<std::uint64_t> published_{0}, failed_{0};
 };

@@ -62,10 +62,14 @@ int child_main(const char* spec) {
       rate_hz > 0 ? std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz)) : std::chrono::nanoseconds(0);
   auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < count; ++i) {
+    const auto t_publish = std::chrono::steady_clock::now();
     const bool ok = triax.publish(test::make_triax(static_cast<std::uint32_t>(i))) &&
                     (i % 2 != 0 || nav.publish(test::make_nav(static_cast<std::uint32_t>(i / 2))));
     if (!ok) {  // say who held it back: a reader that does not acknowledge (ours, or a foreign one)
-      std::fprintf(stderr, "child: publish refused at sample %d; readers matched: triax %d, nav %d\n", i,
+      std::fprintf(stderr,
+                   "child: publish refused at sample %d after %.3f s (max_blocking 10 s); readers matched: triax %d, "
+                   "nav %d\n",
+                   i, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_publish).count(),
                    triax.matched_subscribers(), nav.matched_subscribers());
       return 3;
     }
