@@ -17,10 +17,4 @@ fi
 jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S . -B "$build" -G Ninja "${cmake_args[@]}" >/dev/null
 cmake --build "$build" -j "$jobs"
-if [ $# -eq 0 ]; then
-  echo "tools/test.sh: running every test except label dds_known_issue (1 test; see README, Known limitations;"
-  echo "               run it with: tools/test.sh -L dds_known_issue)"
-  ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE dds_known_issue
-else
-  ctest --test-dir "$build" --output-on-failure -j "$jobs" "$@"
-fi
+ctest --test-dir "$build" --output-on-failure -j "$jobs" "$@"
