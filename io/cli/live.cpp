@@ -601,8 +601,16 @@ void add_live(CLI::App& app, Context& ctx) {
           inputs.nav_publishers() == 0)
         break;
       if (o->idle_exit_s > 0 && !had_data && idle > o->wait_for_publishers_s + o->idle_exit_s) {
+        std::string why;
+        for (const auto& st : {inputs.triax_stats(), inputs.nav_stats()}) {
+          if (st.incompatible_writers > 0 && why.empty()) {
+            why = "; " + std::to_string(st.incompatible_writers) + " writer(s) offered an incompatible " +
+                  st.incompatible_policy + " QoS" +
+                  (st.incompatible_policy == "DURABILITY" ? " (VOLATILE writers need --volatile-inputs)" : "");
+          }
+        }
         throw std::runtime_error("no input arrived within " + std::to_string(o->wait_for_publishers_s + o->idle_exit_s) +
-                                 " s on domain " + std::to_string(o->domain_id));
+                                 " s on domain " + std::to_string(o->domain_id) + why);
       }
       if (o->max_duration_s > 0 && std::chrono::duration<double>(now - start).count() > o->max_duration_s) break;
     }
@@ -625,6 +633,8 @@ void add_live(CLI::App& app, Context& ctx) {
     ctx.report.add("triax_lost", static_cast<double>(inputs.triax_stats().lost));
     ctx.report.add("nav_lost", static_cast<double>(inputs.nav_stats().lost));
     ctx.report.add("max_triax_publishers", static_cast<double>(inputs.triax_stats().max_publishers));
+    ctx.report.add("triax_incompatible_writers", static_cast<double>(inputs.triax_stats().incompatible_writers));
+    ctx.report.add("nav_incompatible_writers", static_cast<double>(inputs.nav_stats().incompatible_writers));
     ctx.report.add("triax_used", static_cast<double>(c.triax_used));
     ctx.report.add("outputs", static_cast<double>(outputs));
     ctx.report.add("filter_delay_s", pipeline.filter_delay_s(), "s");
@@ -680,6 +690,8 @@ void add_live(CLI::App& app, Context& ctx) {
                  {"nav_lost", inputs.nav_stats().lost},
                  {"max_triax_publishers", inputs.triax_stats().max_publishers},
                  {"max_nav_publishers", inputs.nav_stats().max_publishers},
+                 {"triax_incompatible_writers", inputs.triax_stats().incompatible_writers},
+                 {"nav_incompatible_writers", inputs.nav_stats().incompatible_writers},
                  {"latency_count", epoch_latency.count()},
                  {"latency_p50_s", epoch_latency.quantile(0.50)},
                  {"latency_p99_s", epoch_latency.quantile(0.99)},

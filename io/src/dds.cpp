@@ -7,6 +7,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <atomic>
+#include <cstdio>
 #include <condition_variable>
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -450,6 +451,22 @@ class Waker {
   std::uint64_t generation_ = 0;
 };
 
+static const char* qos_policy_name(fdds::QosPolicyId_t id) {
+  switch (id) {
+    case fdds::DURABILITY_QOS_POLICY_ID: return "DURABILITY";
+    case fdds::RELIABILITY_QOS_POLICY_ID: return "RELIABILITY";
+    case fdds::DEADLINE_QOS_POLICY_ID: return "DEADLINE";
+    case fdds::LIVELINESS_QOS_POLICY_ID: return "LIVELINESS";
+    case fdds::OWNERSHIP_QOS_POLICY_ID: return "OWNERSHIP";
+    case fdds::DESTINATIONORDER_QOS_POLICY_ID: return "DESTINATION_ORDER";
+    case fdds::PRESENTATION_QOS_POLICY_ID: return "PRESENTATION";
+    case fdds::LATENCYBUDGET_QOS_POLICY_ID: return "LATENCY_BUDGET";
+    case fdds::PARTITION_QOS_POLICY_ID: return "PARTITION";
+    case fdds::DATAREPRESENTATION_QOS_POLICY_ID: return "DATA_REPRESENTATION";
+    default: return "(other)";
+  }
+}
+
 class ReaderCore : public fdds::DataReaderListener {
  public:
   using MatchHook = std::function<void(int current, int change)>;
@@ -484,6 +501,22 @@ class ReaderCore : public fdds::DataReaderListener {
   void on_sample_rejected(fdds::DataReader*, const fdds::SampleRejectedStatus& st) override {
     rejected_.store(static_cast<std::uint64_t>(st.total_count));
   }
+  // A writer on our topic that does not match (a VOLATILE writer against a transient-local reader, a
+  // best-effort one against our reliable reader, …) would otherwise be silent: its samples never arrive.
+  void on_requested_incompatible_qos(fdds::DataReader* r, const fdds::RequestedIncompatibleQosStatus& st) override {
+    const char* policy = qos_policy_name(st.last_policy_id);
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      incompatible_policy_ = policy;
+    }
+    incompatible_.store(st.total_count);
+    std::fprintf(stderr,
+                 "auvgrav: warning: a writer on %s offers an incompatible %s QoS: its samples are not received%s\n",
+                 r->get_topicdescription()->get_name().c_str(), policy,
+                 st.last_policy_id == fdds::DURABILITY_QOS_POLICY_ID
+                     ? " (VOLATILE writers, e.g. ROS 2's default: run live with --volatile-inputs)"
+                     : "");
+  }
 
   // Caller's thread.
   /// Reception time of the oldest untaken sample, or false when there is none.
@@ -514,6 +547,9 @@ class ReaderCore : public fdds::DataReaderListener {
     s.received = received_.load();
     s.lost = lost_.load();
     s.rejected = rejected_.load();
+    s.incompatible_writers = incompatible_.load();
+    std::lock_guard<std::mutex> lock(m_);
+    s.incompatible_policy = incompatible_policy_;
     return s;
   }
   Waker& waker() { return *waker_; }
@@ -524,7 +560,9 @@ class ReaderCore : public fdds::DataReaderListener {
   MatchHook on_match_;
   fdds::DataReader* reader_ = nullptr;
   std::atomic<int> publishers_{0}, max_publishers_{0};
-  std::atomic<std::uint64_t> received_{0}, lost_{0}, rejected_{0};
+  std::atomic<std::uint64_t> received_{0}, lost_{0}, rejected_{0}, incompatible_{0};
+  mutable std::mutex m_;
+  std::string incompatible_policy_;
 };
 
 /// poll() over one reader: take, else wait for a wake-up, until the deadline.

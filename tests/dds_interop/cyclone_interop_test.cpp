@@ -300,8 +300,8 @@ TEST_F(CycloneInterop, NamesAndQosOnTheWireAreTheRos2Ones) {
     const char* durability;
   };
   const Want want[] = {
-      {"sub", io::kTopicTriax, io::kRosTopicTriax, io::kDdsTypeTriax, io::kRosTypeTriax, "volatile"},
-      {"sub", io::kTopicNav, io::kRosTopicNav, io::kDdsTypeNav, io::kRosTypeNav, "volatile"},
+      {"sub", io::kTopicTriax, io::kRosTopicTriax, io::kDdsTypeTriax, io::kRosTypeTriax, "transient_local"},
+      {"sub", io::kTopicNav, io::kRosTopicNav, io::kDdsTypeNav, io::kRosTypeNav, "transient_local"},
       {"pub", io::kTopicGravity, io::kRosTopicGravity, io::kDdsTypeGravity, io::kRosTypeGravity, "volatile"},
       {"pub", io::kTopicStatus, io::kRosTopicStatus, io::kDdsTypeStatus, io::kRosTypeStatus, "transient_local"},
   };

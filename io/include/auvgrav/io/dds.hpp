@@ -287,6 +287,10 @@ struct TopicStats {
                                ///< or best-effort writer overran us). 0 with our own writers.
   std::uint64_t rejected = 0;  ///< DDS SAMPLE_REJECTED total: history full, refused *for now*. With a
                                ///< reliable writer this is back-pressure (re-sent later), not loss.
+  std::uint64_t incompatible_writers = 0;  ///< DDS REQUESTED_INCOMPATIBLE_QOS total: writers on the topic that
+                                           ///< did not match (their samples are never received); e.g. a
+                                           ///< VOLATILE writer against the default transient-local reader
+  std::string incompatible_policy;         ///< the last policy that failed ("DURABILITY", …), empty if none
 };
 
 /// Subscribes to rt/auvgrav/triax and rt/auvgrav/nav and hands the samples to the caller.
