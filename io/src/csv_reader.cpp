@@ -464,6 +464,7 @@ class CsvStream {
       }
       if (blank(line)) continue;
       ++stats_.lines_read;
+      if (!windows_.empty() && skip_by_time(line)) continue;
       const Layout& lay = layouts_[file_index_];
       const std::size_t n = split_fields(line.data(), line.size(), fields_.data(), fields_.size());
       if (n != lay.n_fields) {
@@ -510,8 +511,32 @@ class CsvStream {
     return false;
   }
 
+  /// Light read: lines whose time lies outside these windows are passed over (sorted, merged here).
+  void set_windows(TimeWindows w) {
+    std::sort(w.begin(), w.end());
+    windows_.clear();
+    for (const auto& x : w) {
+      if (x.second < x.first) continue;
+      if (!windows_.empty() && x.first <= windows_.back().second) {
+        windows_.back().second = std::max(windows_.back().second, x.second);
+      } else {
+        windows_.push_back(x);
+      }
+    }
+    window_cursor_ = 0;
+  }
+
   /// A sample with time t_ns is about to be returned: check it does not start before the previous file ended.
   void accept(std::int64_t t_ns) {
+    note_time(t_ns);
+    ++stats_.samples;
+  }
+
+  const ReaderStats& stats() const { return stats_; }
+
+ private:
+  // The overlap check and the file's last time, for returned and light-skipped lines alike.
+  void note_time(std::int64_t t_ns) {
     if (first_in_file_) {
       first_in_file_ = false;
       if (have_prev_ && t_ns < prev_last_t_) {
@@ -524,12 +549,39 @@ class CsvStream {
     }
     last_t_ = t_ns;
     ++samples_in_file_;
-    ++stats_.samples;
   }
 
-  const ReaderStats& stats() const { return stats_; }
+  // Light read: parses the time field only (as time() does, same cache); true when it parses and lies
+  // outside every window: the line is then counted as skipped. A time that does not parse is left to
+  // the full path, which reports it as usual.
+  bool skip_by_time(std::string_view line) {
+    const char* p = line.data();
+    const char* const e = p + line.size();
+    for (int k = index_[0]; k > 0; --k) {
+      const void* c = std::memchr(p, ',', static_cast<std::size_t>(e - p));
+      if (!c) return false;  // too few fields: the full path counts it
+      p = static_cast<const char*>(c) + 1;
+    }
+    const char* c = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(e - p)));
+    std::int64_t t_ns = 0;
+    if (!parse_time(trim(p, c ? c : e), cache_, t_ns, nullptr)) return false;
+    if (in_windows(t_ns)) return false;
+    ++stats_.skipped;
+    note_time(t_ns);
+    return true;
+  }
 
- private:
+  // As the pipeline's light pass: the cursor follows the stream, and steps back for a time going back.
+  bool in_windows(std::int64_t t) {
+    if (window_cursor_ == windows_.size()) {
+      if (t > windows_.back().second) return false;
+      window_cursor_ = windows_.size() - 1;
+    }
+    while (window_cursor_ > 0 && t < windows_[window_cursor_].first) --window_cursor_;
+    while (window_cursor_ < windows_.size() && t > windows_[window_cursor_].second) ++window_cursor_;
+    return window_cursor_ < windows_.size() && t >= windows_[window_cursor_].first;
+  }
+
   struct Layout {
     std::vector<int> index;  // our column → field index in this file, -1 = absent (optional)
     std::size_t n_fields = 0;
@@ -656,6 +708,8 @@ class CsvStream {
   std::string prev_path_;
   DateCache cache_;
   ReaderStats stats_;
+  TimeWindows windows_;  // light read; empty: read every line in full
+  std::size_t window_cursor_ = 0;
 };
 
 const std::vector<ColumnSpec>& triax_spec() {
@@ -719,7 +773,9 @@ bool TriaxReader::next(TriaxSample& out) {
     if (has_seq && !s.u32(6, x.seq)) continue;
     if (s.has(7) && !s.u32(7, x.status)) continue;
     s.accept(x.t_ns);
-    if (!has_seq) x.seq = impl_->counter++;
+    // (A light read numbers the lines it passed over too, so the numbers are those of a full read
+    // unless a passed-over line would have been a bad one.)
+    if (!has_seq) x.seq = impl_->counter++ + static_cast<std::uint32_t>(s.stats().skipped);
     out = x;
     return true;
   }
@@ -727,6 +783,11 @@ bool TriaxReader::next(TriaxSample& out) {
 }
 
 const ReaderStats& TriaxReader::stats() const { return impl_->s.stats(); }
+
+bool TriaxReader::restrict_to_windows(TimeWindows windows) {
+  impl_->s.set_windows(std::move(windows));
+  return true;
+}
 
 const std::vector<std::string>& TriaxReader::columns() {
   static const std::vector<std::string> v = names(triax_spec());

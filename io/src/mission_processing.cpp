@@ -232,8 +232,11 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
   // Light pass: the collector only needs the epochs (sensor time − the IIR delay) near the tie windows;
   // the pipeline processes the triax epochs of [tie start − one output-filter length − 180 s, tie end +
   // one filter length + 60 s] only (the tie margin is not subtracted; 180 s ≥ the 60 s dT/dt history).
-  // Every triax sample is still validated, and the navigation is fed in full (the IIR chain, the first
-  // fix), so these epochs are bit for bit those of a full run. AUVGRAV_FULL_TIE_PASS=1: process all.
+  // The navigation is fed in full (the IIR chain, the first fix), so these epochs are bit for bit those
+  // of a full run (for triax times that increase into each window). The triax reader passes over the
+  // lines outside the windows after parsing their time only (csv_reader.hpp; pass 2 reads, validates
+  // and reports every line). AUVGRAV_FULL_TIE_PASS=1: read and process all.
+  TimeWindows triax_windows;
   if (!std::getenv("AUVGRAV_FULL_TIE_PASS")) {
     const double delay_s = ec.iir_corner_hz > 0 ? 5.0 / (2.0 * kPi * ec.iir_corner_hz) : 0.0;
     const auto delay_ns = static_cast<std::int64_t>(std::llround(delay_s * 1e9));
@@ -243,9 +246,11 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
       windows.emplace_back(t.t_start_ns - reach_ns + delay_ns - 180 * kNsPerSecond,
                            t.t_end_ns + reach_ns + delay_ns + 60 * kNsPerSecond);
     }
+    triax_windows = windows;
     pipeline.restrict_to_windows(std::move(windows));
   }
   auto triax = open_mission_triax(inputs);
+  if (!triax_windows.empty()) triax->restrict_to_windows(std::move(triax_windows));
   auto nav = open_mission_nav(inputs);
   feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
   rep.counters = pipeline.counters();

@@ -31,6 +31,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace auvgrav::io {
@@ -58,6 +59,9 @@ struct ReaderStats {
   static constexpr std::size_t kMaxMessages = 20;
   std::uint64_t lines_read = 0;    ///< data lines (binary: records) read, bad ones included; headers and blank lines not
   std::uint64_t samples = 0;       ///< samples returned by next()
+  /// Lines passed over by a light read (TriaxSource::restrict_to_windows): their time parsed and outside
+  /// every window, the rest of the line not looked at. lines_read = samples + skipped + bad_total().
+  std::uint64_t skipped = 0;
   std::array<std::uint64_t, kBadLineReasons> bad{};  ///< skipped lines by BadLine
   std::vector<std::string> messages;                 ///< first kMaxMessages skips, "file:line: reason"
   std::uint64_t files_opened = 0;
@@ -68,12 +72,20 @@ struct ReaderStats {
   void add_bad(BadLine r, std::string_view where, std::string_view detail);
 };
 
+/// Closed time windows [first, second], ns.
+using TimeWindows = std::vector<std::pair<std::int64_t, std::int64_t>>;
+
 /// A stream of triax samples (CSV, binary, later DDS). next() returns false at the end.
 class TriaxSource {
  public:
   virtual ~TriaxSource() = default;
   virtual bool next(TriaxSample& out) = 0;
   virtual const ReaderStats& stats() const = 0;
+  /// Light read, for a pass that needs only the samples inside these windows (the tie pass): a source
+  /// that supports it may pass over samples outside every window without reading them in full (counted
+  /// in ReaderStats::skipped); every sample inside a window is returned exactly as without the call.
+  /// Call before the first next(). Returns false when the source reads everything anyway (the default).
+  virtual bool restrict_to_windows(TimeWindows /*windows*/) { return false; }
 };
 
 /// A stream of navigation samples.
@@ -97,6 +109,13 @@ class TriaxReader final : public TriaxSource {
 
   bool next(TriaxSample& out) override;
   const ReaderStats& stats() const override;
+  /// Light read: a line whose time field parses to a time outside every window is passed over after
+  /// parsing that one field (no field count check, no other field parsed: the full pass reports those);
+  /// a line whose time does not parse, or lies inside a window, is read in full as usual (so bad times
+  /// are counted and reported the same). The file-overlap check sees the skipped lines' times too.
+  /// Windows may overlap and come in any order; none at all (empty) = read every line in full. Without a
+  /// seq column the passed-over lines are numbered too. Returns true.
+  bool restrict_to_windows(TimeWindows windows) override;
 
   /// Our column names, in csv.hpp order (the keys a ColumnMap may use).
   static const std::vector<std::string>& columns();
