@@ -440,3 +440,118 @@ TEST_F(CsvReaderTest, TiesConvertMgalAndRefuseBadLines) {
     EXPECT_NE(std::string(e.what()).find("g_mgal"), std::string::npos) << e.what();
   }
 }
+
+// ---------------------------------------------------------------------------------------------------------
+// Light read (TriaxReader::restrict_to_windows): the tie pass's time-only parse of lines outside its windows.
+
+namespace {
+bool inside(const TimeWindows& w, std::int64_t t) {
+  for (const auto& x : w)
+    if (t >= x.first && t <= x.second) return true;
+  return false;
+}
+}  // namespace
+
+TEST_F(CsvReaderTest, LightReadReturnsExactlyTheInWindowSamplesOfAFullRead) {
+  const auto in = random_triax(20000, 3);
+  write_triax(path("triax.csv"), in);
+  TriaxReader full({path("triax.csv")});
+  const auto all = read_all(full);
+  // Two windows given out of order, one overlapping the other, one edge exactly on a sample time.
+  const TimeWindows w = {{in[15000].t_ns, in[15999].t_ns},
+                         {in[100].t_ns - 1, in[2000].t_ns},
+                         {in[1500].t_ns, in[3000].t_ns + 1},
+                         {in[19990].t_ns, in[19990].t_ns - 1}};  // empty (end before start): ignored
+  TriaxReader light({path("triax.csv")});
+  EXPECT_TRUE(light.restrict_to_windows(w));
+  const auto got = read_all(light);
+  std::vector<TriaxSample> want;
+  for (const auto& s : all)
+    if (inside(w, s.t_ns)) want.push_back(s);
+  ASSERT_EQ(want.size(), 2901u + 1000u);
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) expect_same(want[i], got[i], i);
+  const ReaderStats& s = light.stats();
+  EXPECT_EQ(s.lines_read, full.stats().lines_read);
+  EXPECT_EQ(s.samples, want.size());
+  EXPECT_EQ(s.skipped, in.size() - want.size());
+  EXPECT_EQ(s.bad_total(), 0u);
+  EXPECT_EQ(full.stats().skipped, 0u);
+  // No windows at all: a full read.
+  TriaxReader none({path("triax.csv")});
+  none.restrict_to_windows({});
+  EXPECT_EQ(read_all(none).size(), in.size());
+  EXPECT_EQ(none.stats().skipped, 0u);
+}
+
+TEST_F(CsvReaderTest, LightReadRejectsBadTimesAsAFullReadAndBadLinesInsideTheWindows) {
+  const std::string p = write("bad.csv", kTriaxHead +                                              // 1
+                                             kGood +                                               // 2  t=0 outside
+                                             "2026-01-01T00:00:01Z,0.1,0.2,9.8,9.8,4.5,7\n" +      // 3  outside
+                                             "2026-01-01T00:00:02Z,abc,0.2,9.8,9.8,4.5,7,0\n" +    // 4  outside
+                                             "2026-01-01T00:00:03Z,9.8 m/s2,0.2,9.8,9.8,4.5,7,0\n" +  // 5 trailing text
+                                             "2026-01-01T00:00:04Z,0.1,nan,9.8,9.8,4.5,7,0\n" +    // 6 non-finite
+                                             "2026-01-01T00:00:05Z,0.1,0.2,9.8,9.8,4.5,7,0\n" +    // 7 good
+                                             "2026-13-01T00:00:06Z,0.1,0.2,9.8,9.8,4.5,7,0\n" +    // 8 bad time
+                                             "2026-01-01T00:00:07Z,0.1,0.2,9.8,9.8,4.5\n" +        // 9 field count
+                                             "2026-01-01T00:00:08Z,0.1,0.2,9.8,9.8,4.5,-1,0\n" +   // 10 seq negative
+                                             "\n" +                                                // 11 blank
+                                             "2026-01-01T00:00:09Z,0.1,0.2,9.8,9.8,4.5,8,0\r\n" +  // 12 outside
+                                             "noon,0.1,0.2,9.8,9.8,4.5,9,0\n" +                    // 13 bad time
+                                             " 2026-01-01T00:00:10Z ,x,0.2,1e999,9.8,4.5,7,0\n" +  // 14 outside
+                                             "2026-01-01T00:00:11Z,0.1,0.2,9.8,9.8,4.5,7,0,\n");   // 15 outside
+  TriaxReader r({p});
+  r.restrict_to_windows({{kT0 + 3'000'000'000, kT0 + 8'000'000'000}});
+  const auto v = read_all(r);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].t_ns, kT0 + 5'000'000'000);
+  const ReaderStats& s = r.stats();
+  EXPECT_EQ(s.lines_read, 13u);
+  EXPECT_EQ(s.skipped, 6u);  // lines 2, 3, 4, 12, 14, 15: time only
+  EXPECT_EQ(s.bad_count(BadLine::kTrailingText), 1u);
+  EXPECT_EQ(s.bad_count(BadLine::kNonFinite), 1u);
+  EXPECT_EQ(s.bad_count(BadLine::kFieldCount), 1u);
+  EXPECT_EQ(s.bad_count(BadLine::kNotANumber), 1u);
+  EXPECT_EQ(s.bad_count(BadLine::kBadTime), 2u);  // as the full read: lines 8 and 13, same messages
+  EXPECT_EQ(s.samples + s.skipped + s.bad_total(), s.lines_read);
+  TriaxReader full({p});
+  read_all(full);
+  std::vector<std::string> full_time_msgs, light_time_msgs;
+  for (const auto& m : full.stats().messages)
+    if (m.find("bad time") != std::string::npos) full_time_msgs.push_back(m);
+  for (const auto& m : s.messages)
+    if (m.find("bad time") != std::string::npos) light_time_msgs.push_back(m);
+  EXPECT_EQ(light_time_msgs, full_time_msgs);
+  EXPECT_EQ(s.bad_count(BadLine::kBadTime), full.stats().bad_count(BadLine::kBadTime));
+  ASSERT_EQ(s.messages.size(), 6u);
+  EXPECT_EQ(s.messages[0].rfind(p + ":5: ", 0), 0u) << s.messages[0];
+  EXPECT_EQ(s.messages[3].rfind(p + ":9: ", 0), 0u) << s.messages[3];
+}
+
+TEST_F(CsvReaderTest, LightReadFindsTheTimeColumnAnywhereAndNumbersSkippedLinesWithoutSeq) {
+  std::string text = "ax_mps2 , ay_mps2,stamp,az_mps2,v_mps2,temp_degC\n";
+  for (int i = 0; i < 100; ++i) {
+    text += "0.1,0.2, " + std::to_string(1767225600 + i) + ".5 ,9.8,9.80255," + std::to_string(4 + i) + "\n";
+  }
+  const std::string p = write("foreign.csv", text);
+  const ColumnMap map = {{"time", "stamp"}};
+  TriaxReader full({p}, map);
+  const auto all = read_all(full);
+  ASSERT_EQ(all.size(), 100u);
+  TriaxReader light({p}, map);
+  light.restrict_to_windows({{all[40].t_ns, all[59].t_ns}});
+  const auto got = read_all(light);
+  ASSERT_EQ(got.size(), 20u);
+  for (std::size_t i = 0; i < got.size(); ++i) expect_same(all[40 + i], got[i], i);
+  EXPECT_EQ(got[0].seq, 40u);
+  EXPECT_EQ(light.stats().skipped, 80u);
+}
+
+TEST_F(CsvReaderTest, LightReadStillRefusesOverlappingFiles) {
+  const auto in = random_triax(200, 4);
+  write_triax(path("a.csv"), std::vector<TriaxSample>(in.begin(), in.begin() + 150));
+  write_triax(path("b.csv"), std::vector<TriaxSample>(in.begin() + 100, in.end()));  // starts inside a.csv
+  TriaxReader light({path("a.csv"), path("b.csv")});
+  light.restrict_to_windows({{in[10].t_ns, in[20].t_ns}});  // b.csv's lines are all passed over
+  EXPECT_THROW(read_all(light), std::runtime_error);
+}
