@@ -9,9 +9,14 @@
 //   sim_engine       simulator streamed straight into the pipeline (no files)
 //   writers          the track writers (anomaly.csv, .geojson, .m77t), points held in memory
 //   process          `auvgrav process` path on the written files: tie fit (pass 1) + track (pass 2)
-// Rates are triax samples per second of wall time (one core) unless the key says otherwise.
+//   binary_*         the same mission as AUVGRAV1 binary files (binary.hpp): write, read, process
+// Every stage is timed by wall clock and by this process's CPU time (user + sys; the bench is single-
+// threaded): *_per_s keys are triax samples per second of wall time, *_per_cpu_s per second of CPU time
+// (the honest figure on a shared machine). projected_30day_* scale a stage to 30 days at the triax rate,
+// from its CPU-time rate.
 
 #include "auvgrav/engine/pipeline.hpp"
+#include "auvgrav/io/binary.hpp"
 #include "auvgrav/io/csv_reader.hpp"
 #include "auvgrav/io/mission_files.hpp"
 #include "auvgrav/io/mission_processing.hpp"
@@ -31,6 +36,8 @@
 #include <system_error>
 #include <vector>
 
+#include <ctime>
+
 #include <unistd.h>
 
 namespace auvgrav::cli {
@@ -38,6 +45,31 @@ namespace {
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double cpu_s() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Wall and CPU time of one stage.
+struct Stopwatch {
+  double wall0 = now_s(), cpu0 = cpu_s();
+  double wall() const { return now_s() - wall0; }
+  double cpu() const { return cpu_s() - cpu0; }
+};
+
+// Adds <key>_s, <key>_cpu_s, <key>_<unit>_per_s and _per_cpu_s (n items over the stage's time), and with
+// n30 > 0 projected_30day_<key>_s (CPU time for n30 items at the CPU rate).
+void add_stage(Report& r, const std::string& key, const Stopwatch& sw, double n, const std::string& unit = "triax",
+               double n30 = 0) {
+  const double wall = std::max(sw.wall(), 1e-9), cpu = std::max(sw.cpu(), 1e-9);
+  r.add(key + "_s", wall, "s");
+  r.add(key + "_cpu_s", cpu, "s");
+  r.add(key + "_" + unit + "_per_s", n / wall);
+  r.add(key + "_" + unit + "_per_cpu_s", n / cpu);
+  if (n30 > 0) r.add("projected_30day_" + key + "_s", n30 / (n / cpu), "s");
 }
 
 scenarios::Scenario bench_scenario(double hours, double triax_hz, double nav_hz, double internal_hz) {
@@ -168,20 +200,17 @@ void add_bench(CLI::App& app, Context& ctx) {
     r.add("internal_rate_hz", internal, "Hz");
     r.add("dir", dir.string());
 
+    const double n30 = 30.0 * 86400.0 * o->triax_hz;  // triax samples in 30 days
     // 1. Simulator core, null sink.
     scenarios::SimulationStats st;
     {
       scenarios::Simulator sim(sc);
       NullSink null;
-      const double t0 = now_s();
+      const Stopwatch sw;
       st = sim.run(null);
-      const double el = now_s() - t0;
       r.add("triax_samples", static_cast<double>(st.triax_samples));
       r.add("nav_samples", static_cast<double>(st.nav_samples));
-      r.add("sim_core_s", el, "s");
-      r.add("sim_core_internal_steps_per_s", static_cast<double>(st.internal_steps) / el);
-      r.add("sim_core_triax_per_s", static_cast<double>(st.triax_samples) / el);
-      r.add("projected_30day_sim_core_s", 30.0 * 86400.0 * internal / (static_cast<double>(st.internal_steps) / el), "s");
+      add_stage(r, "sim_core", sw, static_cast<double>(st.triax_samples), "triax", n30);
     }
     // Samples in memory (for the stages that must not include the simulator).
     MemorySink mem;
@@ -189,9 +218,10 @@ void add_bench(CLI::App& app, Context& ctx) {
       scenarios::Simulator sim(sc);
       sim.run(mem);
     }
+    const double n_triax = static_cast<double>(mem.triax.size()), n_nav = static_cast<double>(mem.nav.size());
     // 2. CSV writing.
     {
-      const double t0 = now_s();
+      const Stopwatch sw;
       io::MissionCsvWriter w(dir.string());
       for (std::size_t i = 0, j = 0; i < mem.triax.size() || j < mem.nav.size();) {
         if (j < mem.nav.size() && (i == mem.triax.size() || mem.nav[j].t_ns <= mem.triax[i].t_ns)) {
@@ -203,33 +233,60 @@ void add_bench(CLI::App& app, Context& ctx) {
       }
       for (const auto& t : mem.ties) w.on_tie(t);
       w.close();
-      const double el = now_s() - t0;
-      r.add("csv_write_s", el, "s");
-      r.add("csv_write_triax_per_s", static_cast<double>(mem.triax.size()) / el);
+      add_stage(r, "csv_write", sw, n_triax);
       const double bytes = static_cast<double>(fs::file_size(dir / "triax.csv") + fs::file_size(dir / "nav.csv") +
                                                fs::file_size(dir / "truth.csv"));
-      r.add("csv_write_mb_per_s", bytes / 1e6 / el, "MB/s");
+      r.add("csv_write_mb_per_s", bytes / 1e6 / sw.wall(), "MB/s");
     }
-    // 3. CSV reading.
+    // 2b. Binary writing (triax + nav as AUVGRAV1).
     {
-      io::TriaxReader tr({(dir / "triax.csv").string()});
+      const Stopwatch sw;
+      io::BinaryWriter bt((dir / "triax.bin").string(), io::BinaryRecordType::kTriax);
+      for (const auto& x : mem.triax) bt.write(x);
+      bt.close();
+      io::BinaryWriter bn((dir / "nav.bin").string(), io::BinaryRecordType::kNav);
+      for (const auto& x : mem.nav) bn.write(x);
+      bn.close();
+      add_stage(r, "binary_write", sw, n_triax);
+    }
+    // 3. Reading, CSV and binary; the light read of the tie pass (time field only outside the ties).
+    auto read_triax = [&](const std::string& key, io::TriaxSource& src, const fs::path& file) {
       TriaxSample t;
       std::uint64_t n = 0;
-      const double t0 = now_s();
-      while (tr.next(t)) ++n;
-      const double el = now_s() - t0;
-      r.add("csv_read_triax_per_s", static_cast<double>(n) / el);
-      r.add("csv_read_triax_mb_per_s", static_cast<double>(fs::file_size(dir / "triax.csv")) / 1e6 / el, "MB/s");
-    }
+      double sum = 0;
+      const Stopwatch sw;
+      while (src.next(t)) {
+        sum += t.az_mps2;
+        ++n;
+      }
+      add_stage(r, key, sw, static_cast<double>(src.stats().lines_read), "lines");
+      r.add(key + "_mb_per_cpu_s", static_cast<double>(fs::file_size(file)) / 1e6 / std::max(1e-9, sw.cpu()), "MB/s");
+      if (sum == 42.0) r.add(key + "_checksum", sum);  // keeps the loop
+      return n;
+    };
+    auto read_nav = [&](const std::string& key, io::NavSource& src, const fs::path& file) {
+      NavSample x;
+      double sum = 0;
+      const Stopwatch sw;
+      while (src.next(x)) sum += x.depth_m;
+      add_stage(r, key, sw, static_cast<double>(src.stats().lines_read), "lines");
+      r.add(key + "_mb_per_cpu_s", static_cast<double>(fs::file_size(file)) / 1e6 / std::max(1e-9, sw.cpu()), "MB/s");
+      if (sum == 42.0) r.add(key + "_checksum", sum);
+    };
     {
+      io::TriaxReader tr({(dir / "triax.csv").string()});
+      read_triax("csv_read_triax", tr, dir / "triax.csv");
       io::NavReader nr({(dir / "nav.csv").string()});
-      NavSample n;
-      std::uint64_t c = 0;
-      const double t0 = now_s();
-      while (nr.next(n)) ++c;
-      const double el = now_s() - t0;
-      r.add("csv_read_nav_per_s", static_cast<double>(c) / el);
-      r.add("csv_read_nav_mb_per_s", static_cast<double>(fs::file_size(dir / "nav.csv")) / 1e6 / el, "MB/s");
+      read_nav("csv_read_nav", nr, dir / "nav.csv");
+      io::TriaxReader light({(dir / "triax.csv").string()});
+      io::TimeWindows w;
+      for (const auto& t : mem.ties) w.emplace_back(t.t_start_ns, t.t_end_ns);
+      light.restrict_to_windows(w);
+      read_triax("csv_light_read_triax", light, dir / "triax.csv");
+      io::BinaryTriaxReader bt({(dir / "triax.bin").string()});
+      read_triax("binary_read_triax", bt, dir / "triax.bin");
+      io::BinaryNavReader bn({(dir / "nav.bin").string()});
+      read_nav("binary_read_nav", bn, dir / "nav.bin");
     }
     io::ProcessConfig cfg;
     io::fill_installation(cfg, sc.sensor);
@@ -238,21 +295,26 @@ void add_bench(CLI::App& app, Context& ctx) {
     std::vector<engine::TrackPoint> points;
     {
       engine::Pipeline p(cfg.engine, drift::CalibrationModel::none(), [&](const engine::TrackPoint& tp) { points.push_back(tp); });
-      const double t0 = now_s();
+      const Stopwatch sw;
       feed(p, mem.triax, mem.nav, cfg.engine.nav_time_offset_s);
-      const double el = now_s() - t0;
-      r.add("engine_s", el, "s");
-      r.add("engine_triax_per_s", static_cast<double>(mem.triax.size()) / el);
+      add_stage(r, "engine", sw, n_triax, "triax", n30);
       r.add("engine_outputs", static_cast<double>(points.size()));
     }
     {
       double sum = 0;
       engine::Pipeline p(cfg.engine, drift::CalibrationModel::none(), {},
                          [&](const engine::EpochTerms& e) { sum += e.g_obs_mps2; });
-      const double t0 = now_s();
+      const Stopwatch sw;
       feed(p, mem.triax, mem.nav, cfg.engine.nav_time_offset_s);
-      const double el = now_s() - t0;
-      r.add("engine_tap_triax_per_s", static_cast<double>(mem.triax.size()) / el);
+      add_stage(r, "engine_tap", sw, n_triax);
+    }
+    {
+      // The navigation stage alone (nav fixes, IIR model of 20 channels, no triax epoch).
+      engine::Pipeline p(cfg.engine, drift::CalibrationModel::none(), {});
+      const Stopwatch sw;
+      for (const auto& x : mem.nav) p.push_nav(x);
+      p.finish();
+      add_stage(r, "engine_nav_only", sw, n_nav, "nav");
     }
     // 5. Simulator streamed into the engine.
     {
@@ -260,44 +322,39 @@ void add_bench(CLI::App& app, Context& ctx) {
       engine::Pipeline p(cfg.engine, drift::CalibrationModel::none(), [&](const engine::TrackPoint&) { ++n; });
       scenarios::Simulator sim(sc);
       PipelineSink ps(p);
-      const double t0 = now_s();
+      const Stopwatch sw;
       sim.run(ps);
       p.finish();
-      const double el = now_s() - t0;
-      r.add("sim_engine_triax_per_s", static_cast<double>(st.triax_samples) / el);
+      add_stage(r, "sim_engine", sw, static_cast<double>(st.triax_samples));
     }
     // 6. Track writers.
     {
-      const double t0 = now_s();
+      const Stopwatch sw;
       io::TrackWriterSet w((dir / "writers").string());
       for (const auto& tp : points) w.write(tp);
       w.close();
-      const double el = now_s() - t0;
-      r.add("writers_points_per_s", static_cast<double>(points.size()) / std::max(el, 1e-9));
-      r.add("writers_triax_equiv_per_s", static_cast<double>(mem.triax.size()) / std::max(el, 1e-9));
+      add_stage(r, "writers", sw, static_cast<double>(points.size()), "points");
     }
     mem = MemorySink{};
-    // 7. End to end: process (tie fit + track) from the files.
-    {
+    // 7. End to end: process (tie fit + track) from the files, CSV then binary.
+    auto process = [&](const std::string& key, const std::string& triax, const std::string& nav) {
       io::MissionInputs in;
-      in.triax = {(dir / "triax.csv").string()};
-      in.nav = {(dir / "nav.csv").string()};
+      in.triax = {(dir / triax).string()};
+      in.nav = {(dir / nav).string()};
       in.ties = (dir / "ties.csv").string();
-      const double t0 = now_s();
-      const io::FitReport fit = io::fit_from_ties(cfg, in, std::nullopt);
-      const double el_fit = now_s() - t0;
-      r.add("process_tie_pass_triax_per_s", static_cast<double>(st.triax_samples) / el_fit);
-      const double t1 = now_s();
-      const io::ProcessSummary s = io::process_mission(cfg, in, std::nullopt, (dir / "process").string());
-      const double el = now_s() - t1;
-      r.add("process_s", el, "s");
-      r.add("process_triax_per_s", static_cast<double>(s.counters.triax_in) / el);
-      r.add("process_outputs", static_cast<double>(s.outputs));
-      r.add("process_calibration", s.calibration_source);
-      const double n30 = 30.0 * 86400.0 * o->triax_hz;
-      r.add("projected_30day_process_s", n30 / (static_cast<double>(s.counters.triax_in) / el), "s");
-      (void)fit;
-    }
+      {
+        const Stopwatch sw;
+        const io::FitReport fit = io::fit_from_ties(cfg, in, std::nullopt);
+        add_stage(r, key + "_tie_pass", sw, static_cast<double>(st.triax_samples));
+      }
+      const Stopwatch sw;
+      const io::ProcessSummary s = io::process_mission(cfg, in, std::nullopt, (dir / (key + "_out")).string());
+      add_stage(r, key, sw, static_cast<double>(s.counters.triax_in), "triax", n30);
+      r.add(key + "_outputs", static_cast<double>(s.outputs));
+      r.add(key + "_calibration", s.calibration_source);
+    };
+    process("process", "triax.csv", "nav.csv");
+    process("process_binary", "triax.bin", "nav.bin");
   });
 }
 

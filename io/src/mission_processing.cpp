@@ -215,8 +215,30 @@ engine::TimeOffsetEstimate estimate_offset(const ProcessConfig& config, const Mi
   return engine::estimate_time_offset(ts, ns, config.engine.max_time_offset_s, config.engine.iir_corner_hz);
 }
 
+namespace {
+
+// Pass 1's navigation, written to the NavCache file as it is read.
+class CachingNavSource final : public NavSource {
+ public:
+  CachingNavSource(NavSource& src, const std::string& path) : src_(src), out_(path, BinaryRecordType::kNav) {}
+  bool next(NavSample& s) override {
+    if (!src_.next(s)) return false;
+    out_.write(s);
+    return true;
+  }
+  const ReaderStats& stats() const override { return src_.stats(); }
+  void close() { out_.close(); }
+
+ private:
+  NavSource& src_;
+  BinaryWriter out_;
+};
+
+}  // namespace
+
 FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs,
-                        const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress) {
+                        const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress,
+                        NavCache* nav_cache) {
   if (inputs.ties.empty()) throw std::runtime_error("calibration.fit = ties needs a ties file (--ties)");
   FitReport rep;
   rep.ties = read_ties(inputs.ties);
@@ -252,7 +274,16 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
   auto triax = open_mission_triax(inputs);
   if (!triax_windows.empty()) triax->restrict_to_windows(std::move(triax_windows));
   auto nav = open_mission_nav(inputs);
-  feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
+  if (nav_cache) {
+    nav_cache->written = false;
+    CachingNavSource caching(*nav, nav_cache->path);
+    feed_pipeline(pipeline, *triax, caching, ec.nav_time_offset_s, progress);
+    caching.close();
+    nav_cache->stats = nav->stats();
+    nav_cache->written = true;
+  } else {
+    feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
+  }
   rep.counters = pipeline.counters();
   rep.observations = collector.finish();
   if (rep.observations.empty()) {
@@ -292,9 +323,23 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   std::filesystem::create_directories(out_dir);
   if (config.engine.estimate_time_offset) sum.time_offset = estimate_offset(config, inputs);
 
+  // Pass 1 keeps the navigation it parsed for pass 2 when it comes from CSV (parsing is most of the
+  // cost of a nav line; the binary copy reads back ~15x faster, bit for bit). AUVGRAV_NO_NAV_CACHE=1: not.
+  struct CacheFile {
+    NavCache cache;
+    ~CacheFile() {
+      std::error_code ec;
+      if (!cache.path.empty()) std::filesystem::remove(cache.path, ec);
+    }
+  } nav_cache;
+  if (inputs.record.empty() && !inputs.nav.empty() && !is_binary_file(inputs.nav.front()) &&
+      !std::getenv("AUVGRAV_NO_NAV_CACHE")) {
+    nav_cache.cache.path = (std::filesystem::path(out_dir) / ".nav_pass1.auvgrav1").string();
+  }
+
   // Calibration: fitted to the ties (pass 1), or the prior as it is, or none.
   if (config.calibration.fit == CalibrationPlan::Fit::kTies && !inputs.ties.empty()) {
-    FitReport rep = fit_from_ties(config, inputs, prior, progress);
+    FitReport rep = fit_from_ties(config, inputs, prior, progress, nav_cache.cache.path.empty() ? nullptr : &nav_cache.cache);
     sum.calibration = rep.model;
     sum.calibration_source = "fitted to " + std::to_string(rep.ties.size()) + " tie(s) (" +
                              std::to_string(rep.observations.size()) + " bins)" +
@@ -319,12 +364,18 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     if (p.speed_mps > 0.05 && speeds.size() < 100000) speeds.push_back(p.speed_mps);
   });
   auto triax = open_mission_triax(inputs);
-  auto nav = open_mission_nav(inputs);
+  const bool cached = nav_cache.cache.written;
+  std::unique_ptr<NavSource> nav;
+  if (cached) {
+    nav = std::make_unique<BinaryNavReader>(std::vector<std::string>{nav_cache.cache.path});
+  } else {
+    nav = open_mission_nav(inputs);
+  }
   feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
   writers.close();
   sum.counters = pipeline.counters();
   sum.triax_reader = triax->stats();
-  sum.nav_reader = nav->stats();
+  sum.nav_reader = cached ? nav_cache.cache.stats : nav->stats();
   sum.outputs = writers.points();
   sum.filter_taps = pipeline.filter_taps();
   sum.filter_delay_s = pipeline.filter_delay_s();

@@ -100,11 +100,22 @@ struct FitReport {
   engine::RunCounters counters;
 };
 
+/// The navigation as pass 1 read it, kept for pass 2 (process_mission) so that a CSV is parsed once:
+/// every sample the reader returned, in order, in an AUVGRAV1 binary file (binary.hpp: doubles stored
+/// bit for bit), and the reader's stats (bad lines, messages) for the run summary.
+struct NavCache {
+  std::string path;      ///< file to write (the caller removes it)
+  bool written = false;  ///< set when pass 1 read the whole stream into `path`
+  ReaderStats stats;     ///< the pass-1 reader's stats
+};
+
 /// Pass 1: runs the pipeline without the output filter over the inputs, collects the tie-window
 /// observations and fits the sensor-error model (FitOptions from the plan; the prior's thermal terms
-/// as a Gaussian prior). @throws std::runtime_error when there are no ties or no tie epochs.
+/// as a Gaussian prior). With nav_cache, the navigation read is also written there (NavCache).
+/// @throws std::runtime_error when there are no ties or no tie epochs.
 FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs,
-                        const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {});
+                        const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {},
+                        NavCache* nav_cache = nullptr);
 
 /// Everything `process` reports (summary.json / summary.txt).
 struct ProcessSummary {
