@@ -36,6 +36,7 @@ add_library(auvgrav_cli STATIC
   cli/scenario.cpp
   cli/live.cpp
   cli/bench.cpp
+  cli/convert.cpp
 )
 target_include_directories(auvgrav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auvgrav_cli PUBLIC auvgrav::io auvgrav::models auvgrav::engine auvgrav::scenarios

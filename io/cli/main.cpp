@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   add_process(app, ctx);
   add_fit(app, ctx);
   add_evaluate(app, ctx);
+  add_convert(app, ctx);
   add_scenario(app, ctx);
   add_live(app, ctx);
   add_replay(app, ctx);
