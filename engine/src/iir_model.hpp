@@ -31,8 +31,12 @@ class IirModel5 {
       primed_ = true;
       return;
     }
-    const double a = std::exp(-h / tau_);
-    const double c = 1.0 - (tau_ / h) * (1.0 - a);
+    if (h != h_) {  // the coefficients of the last interval are kept: navigation comes at a steady rate
+      h_ = h;
+      a_ = std::exp(-h / tau_);
+      c_ = 1.0 - (tau_ / h) * (1.0 - a_);
+    }
+    const double a = a_, c = c_;
     for (int s = 0; s < 5; ++s) {
       Vec& y = y_[s];
       Vec& xp = x_prev_[s];
@@ -47,6 +51,7 @@ class IirModel5 {
 
  private:
   double tau_;
+  double h_ = -1.0, a_ = 0.0, c_ = 0.0;  // coefficients for the interval h_ (s)
   bool primed_ = false;
   std::array<Vec, 5> y_{}, x_prev_{};
 };

@@ -383,8 +383,14 @@ struct Pipeline::Impl {
     const NavNode& a = nodes[0];
     const NavNode& b = exact ? nodes[0] : nodes[1];
     const double w = exact ? 0.0 : static_cast<double>(s.t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+    // (SISG does not read the ENU acceleration channels kAk, kAc: they are not interpolated there.)
     NavVec ch;
-    for (int i = 0; i < kNavChannels; ++i) ch[i] = a.ch[i] + w * (b.ch[i] - a.ch[i]);
+    if (cfg.mode == MotionMode::kSisg) {
+      for (int i = 0; i < kAk; ++i) ch[i] = a.ch[i] + w * (b.ch[i] - a.ch[i]);
+      for (int i = kFwCh; i < kNavChannels; ++i) ch[i] = a.ch[i] + w * (b.ch[i] - a.ch[i]);
+    } else {
+      for (int i = 0; i < kNavChannels; ++i) ch[i] = a.ch[i] + w * (b.ch[i] - a.ch[i]);
+    }
     // Position and reference terms as the sensor saw them (through the IIR); the epoch is restamped by
     // the IIR's delay, so that slowly varying gravity and the position it belongs to line up.
     const double lat = ch[kLatCh];
