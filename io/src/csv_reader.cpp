@@ -221,11 +221,53 @@ bool parse_time(std::string_view s, DateCache& cache, std::int64_t& t_ns, std::s
 
 enum class Num { kOk, kNotANumber, kTrailing, kNonFinite };
 
+// Exact fast path for a plain decimal "[-]d+[.d+]" whose digits form an integer w ≤ 2^53 (15–16
+// significant digits) with k ≤ 22 fraction digits: w and 10^k are exact doubles, and one IEEE division
+// (round to nearest even) gives the correctly rounded value, the one from_chars gives
+// (Clinger 1990, "How to read floating point numbers accurately", the fast path). Logger files
+// (7–9 decimals) take it; anything else (more digits, exponents, inf/nan, text) returns false and goes
+// to from_chars, which then classifies it exactly as before.
+inline bool fast_decimal(const char* b, const char* e, double& v) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* p = b;
+  const bool neg = p != e && *p == '-';
+  if (neg) ++p;
+  if (e - p > 16) return false;  // full-precision text (17 significant digits) cannot pass: do not scan it
+  std::uint64_t w = 0;
+  int digits = 0;  // digits taken into w (leading zeros included: at most 19 keep w below 2^64)
+  const char* q = p;
+  while (q != e && static_cast<unsigned>(*q - '0') <= 9 && digits < 19) {
+    w = w * 10 + static_cast<unsigned>(*q - '0');
+    ++digits;
+    ++q;
+  }
+  if (q == p) return false;  // no integer digit (".5", "-", "nan", …): from_chars decides
+  int frac = 0;
+  if (q != e && *q == '.') {
+    ++q;
+    const char* f = q;
+    while (q != e && static_cast<unsigned>(*q - '0') <= 9 && digits < 19) {
+      w = w * 10 + static_cast<unsigned>(*q - '0');
+      ++digits;
+      ++q;
+    }
+    frac = static_cast<int>(q - f);
+    if (frac == 0) return false;  // "1." : from_chars decides
+  }
+  if (q != e) return false;  // more digits than 19, an exponent, or text
+  if (w > (std::uint64_t{1} << 53) || frac > 22) return false;
+  const double x = static_cast<double>(w) / kPow10[frac];  // both exact: one rounding
+  v = neg ? -x : x;
+  return true;
+}
+
 inline Num parse_double(std::string_view s, double& v) {
   const char* b = s.data();
   const char* e = b + s.size();
   if (b != e && *b == '+' && e - b > 1 && b[1] != '-' && b[1] != '+') ++b;
   if (b == e) return Num::kNotANumber;
+  if (fast_decimal(b, e, v)) return Num::kOk;
   const auto r = std::from_chars(b, e, v);
   if (r.ec == std::errc::invalid_argument) return Num::kNotANumber;
   if (r.ec == std::errc::result_out_of_range) return Num::kNonFinite;

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -554,4 +556,64 @@ TEST_F(CsvReaderTest, LightReadStillRefusesOverlappingFiles) {
   TriaxReader light({path("a.csv"), path("b.csv")});
   light.restrict_to_windows({{in[10].t_ns, in[20].t_ns}});  // b.csv's lines are all passed over
   EXPECT_THROW(read_all(light), std::runtime_error);
+}
+
+// The readers' exact fast path for short decimals (csv_reader.cpp fast_decimal) must give the value
+// std::from_chars gives, bit for bit, for every text — and leave every other text to it.
+TEST_F(CsvReaderTest, NumbersParseBitForBitAsFromChars) {
+  std::mt19937_64 rng(11);
+  std::vector<std::string> texts = {"0", "-0", "0.0", "-0.000", "1", "9.8", "0.1", "0.3", "-2.5", "123.456",
+                                    "9007199254740992", "9007199254740993", "9007199254740991.5",
+                                    "900719925474099.3", "0.0000000000000000000001", "0.00000000000000000000001",
+                                    "1234567890123456789", "12345678901234567890", "00000000000000000001.25",
+                                    "4.000000000000000000001", "0.30000000000000004", "1e5", "1.5E-3", "1.",
+                                    ".5", "-.5", "17976931348623157e292", "2.2250738585072014e-308"};
+  auto digits = [&](int n) {
+    std::string d;
+    for (int i = 0; i < n; ++i) d += static_cast<char>('0' + rng() % 10);
+    return d;
+  };
+  for (int i = 0; i < 60000; ++i) {
+    std::string t = (rng() % 4 == 0) ? "-" : "";
+    const int n_int = 1 + static_cast<int>(rng() % 10), n_frac = static_cast<int>(rng() % 19);
+    t += digits(n_int);
+    if (n_frac > 0) t += "." + digits(n_frac);
+    texts.push_back(t);
+  }
+  std::string csv = kTriaxHead;
+  std::vector<std::string> used;
+  for (std::size_t i = 0; i + 2 < texts.size(); i += 3) {
+    csv += models::format_iso8601_utc_ns(kT0 + static_cast<std::int64_t>(i) * 1'000'000) + "," + texts[i] + "," +
+           texts[i + 1] + "," + texts[i + 2] + ",9.8,4.5,1,0\n";
+    used.insert(used.end(), {texts[i], texts[i + 1], texts[i + 2]});
+  }
+  TriaxReader r({write("numbers.csv", csv)});
+  const auto v = read_all(r);
+  ASSERT_EQ(v.size() * 3, used.size());  // every text above is a valid finite number
+  std::size_t checked = 0;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const double got[3] = {v[k].ax_mps2, v[k].ay_mps2, v[k].az_mps2};
+    for (int c = 0; c < 3; ++c) {
+      const std::string& t = used[3 * k + static_cast<std::size_t>(c)];
+      double want = 0;
+      const auto res = std::from_chars(t.data(), t.data() + t.size(), want);
+      ASSERT_EQ(res.ptr, t.data() + t.size()) << t;
+      std::uint64_t a = 0, b = 0;
+      std::memcpy(&a, &got[c], 8);
+      std::memcpy(&b, &want, 8);
+      EXPECT_EQ(a, b) << "'" << t << "': " << got[c] << " vs from_chars " << want;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, used.size());
+  // Texts that are not plain numbers are still refused by reason (trailing text, not a number).
+  TriaxReader bad({write("bad_numbers.csv", kTriaxHead + "2026-01-01T00:00:00Z,1.5x,0,9.8,9.8,4.5,1,0\n" +
+                                                "2026-01-01T00:00:01Z,-,0,9.8,9.8,4.5,1,0\n" +
+                                                "2026-01-01T00:00:02Z,1..5,0,9.8,9.8,4.5,1,0\n" +
+                                                "2026-01-01T00:00:03Z,1.5 ,0,9.8,9.8,4.5,1,0\n")});
+  const auto bv = read_all(bad);
+  ASSERT_EQ(bv.size(), 1u);  // "1.5 " is trimmed
+  EXPECT_EQ(bv[0].ax_mps2, 1.5);
+  EXPECT_EQ(bad.stats().bad_count(BadLine::kTrailingText), 2u);
+  EXPECT_EQ(bad.stats().bad_count(BadLine::kNotANumber), 1u);
 }
