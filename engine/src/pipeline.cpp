@@ -56,7 +56,13 @@ enum Out : int {
 struct NavNode {
   std::int64_t t_ns = 0;
   std::int64_t segment = 0;
-  double lat_deg = 0, lon_deg = 0, sensor_depth_m = 0, heading_rad = 0, speed_mps = 0;
+  double lat_deg = 0, lon_deg = 0, sensor_depth_m = 0, heading_rad = 0;
+  double v_east_mps = 0, v_north_mps = 0;
+  double speed_mps = -1;  // |v_EN|, computed at the first triax epoch that uses the node (-1: not yet)
+  double speed() {
+    if (speed_mps < 0) speed_mps = std::hypot(v_east_mps, v_north_mps);
+    return speed_mps;
+  }
   NavVec ch{};
 };
 
@@ -289,7 +295,8 @@ struct Pipeline::Impl {
     node.lon_deg = c.lon_deg;
     node.sensor_depth_m = sensor_depth;
     node.heading_rad = rad_from_deg(c.heading_deg);
-    node.speed_mps = std::hypot(c.v_east_mps, c.v_north_mps);
+    node.v_east_mps = c.v_east_mps;  // speed: at first use (the light pass never needs most nodes')
+    node.v_north_mps = c.v_north_mps;
     node.ch = x;
     nodes.push_back(node);
   }
@@ -401,7 +408,8 @@ struct Pipeline::Impl {
     if (dh > kPi) dh -= 2 * kPi;
     if (dh < -kPi) dh += 2 * kPi;
     const double heading = a.heading_rad + w * dh;
-    const double speed = a.speed_mps + w * (b.speed_mps - a.speed_mps);
+    const double speed_a = nodes[0].speed(), speed_b = exact ? speed_a : nodes[1].speed();
+    const double speed = speed_a + w * (speed_b - speed_a);
     const std::int64_t t_epoch = s.t_ns - iir_delay_ns;
     EpochTerms e;
     e.t_ns = t_epoch;
