@@ -221,11 +221,53 @@ bool parse_time(std::string_view s, DateCache& cache, std::int64_t& t_ns, std::s
 
 enum class Num { kOk, kNotANumber, kTrailing, kNonFinite };
 
+// Exact fast path for a plain decimal "[-]d+[.d+]" whose digits form an integer w ≤ 2^53 (15–16
+// significant digits) with k ≤ 22 fraction digits: w and 10^k are exact doubles, and one IEEE division
+// (round to nearest even) gives the correctly rounded value, the one from_chars gives
+// (Clinger 1990, "How to read floating point numbers accurately", the fast path). Logger files
+// (7–9 decimals) take it; anything else (more digits, exponents, inf/nan, text) returns false and goes
+// to from_chars, which then classifies it exactly as before.
+inline bool fast_decimal(const char* b, const char* e, double& v) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* p = b;
+  const bool neg = p != e && *p == '-';
+  if (neg) ++p;
+  if (e - p > 16) return false;  // full-precision text (17 significant digits) cannot pass: do not scan it
+  std::uint64_t w = 0;
+  int digits = 0;  // digits taken into w (leading zeros included: at most 19 keep w below 2^64)
+  const char* q = p;
+  while (q != e && static_cast<unsigned>(*q - '0') <= 9 && digits < 19) {
+    w = w * 10 + static_cast<unsigned>(*q - '0');
+    ++digits;
+    ++q;
+  }
+  if (q == p) return false;  // no integer digit (".5", "-", "nan", …): from_chars decides
+  int frac = 0;
+  if (q != e && *q == '.') {
+    ++q;
+    const char* f = q;
+    while (q != e && static_cast<unsigned>(*q - '0') <= 9 && digits < 19) {
+      w = w * 10 + static_cast<unsigned>(*q - '0');
+      ++digits;
+      ++q;
+    }
+    frac = static_cast<int>(q - f);
+    if (frac == 0) return false;  // "1." : from_chars decides
+  }
+  if (q != e) return false;  // more digits than 19, an exponent, or text
+  if (w > (std::uint64_t{1} << 53) || frac > 22) return false;
+  const double x = static_cast<double>(w) / kPow10[frac];  // both exact: one rounding
+  v = neg ? -x : x;
+  return true;
+}
+
 inline Num parse_double(std::string_view s, double& v) {
   const char* b = s.data();
   const char* e = b + s.size();
   if (b != e && *b == '+' && e - b > 1 && b[1] != '-' && b[1] != '+') ++b;
   if (b == e) return Num::kNotANumber;
+  if (fast_decimal(b, e, v)) return Num::kOk;
   const auto r = std::from_chars(b, e, v);
   if (r.ec == std::errc::invalid_argument) return Num::kNotANumber;
   if (r.ec == std::errc::result_out_of_range) return Num::kNonFinite;
@@ -464,6 +506,7 @@ class CsvStream {
       }
       if (blank(line)) continue;
       ++stats_.lines_read;
+      if (!windows_.empty() && skip_by_time(line)) continue;
       const Layout& lay = layouts_[file_index_];
       const std::size_t n = split_fields(line.data(), line.size(), fields_.data(), fields_.size());
       if (n != lay.n_fields) {
@@ -510,8 +553,32 @@ class CsvStream {
     return false;
   }
 
+  /// Light read: lines whose time lies outside these windows are passed over (sorted, merged here).
+  void set_windows(TimeWindows w) {
+    std::sort(w.begin(), w.end());
+    windows_.clear();
+    for (const auto& x : w) {
+      if (x.second < x.first) continue;
+      if (!windows_.empty() && x.first <= windows_.back().second) {
+        windows_.back().second = std::max(windows_.back().second, x.second);
+      } else {
+        windows_.push_back(x);
+      }
+    }
+    window_cursor_ = 0;
+  }
+
   /// A sample with time t_ns is about to be returned: check it does not start before the previous file ended.
   void accept(std::int64_t t_ns) {
+    note_time(t_ns);
+    ++stats_.samples;
+  }
+
+  const ReaderStats& stats() const { return stats_; }
+
+ private:
+  // The overlap check and the file's last time, for returned and light-skipped lines alike.
+  void note_time(std::int64_t t_ns) {
     if (first_in_file_) {
       first_in_file_ = false;
       if (have_prev_ && t_ns < prev_last_t_) {
@@ -524,12 +591,39 @@ class CsvStream {
     }
     last_t_ = t_ns;
     ++samples_in_file_;
-    ++stats_.samples;
   }
 
-  const ReaderStats& stats() const { return stats_; }
+  // Light read: parses the time field only (as time() does, same cache); true when it parses and lies
+  // outside every window: the line is then counted as skipped. A time that does not parse is left to
+  // the full path, which reports it as usual.
+  bool skip_by_time(std::string_view line) {
+    const char* p = line.data();
+    const char* const e = p + line.size();
+    for (int k = index_[0]; k > 0; --k) {
+      const void* c = std::memchr(p, ',', static_cast<std::size_t>(e - p));
+      if (!c) return false;  // too few fields: the full path counts it
+      p = static_cast<const char*>(c) + 1;
+    }
+    const char* c = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(e - p)));
+    std::int64_t t_ns = 0;
+    if (!parse_time(trim(p, c ? c : e), cache_, t_ns, nullptr)) return false;
+    if (in_windows(t_ns)) return false;
+    ++stats_.skipped;
+    note_time(t_ns);
+    return true;
+  }
 
- private:
+  // As the pipeline's light pass: the cursor follows the stream, and steps back for a time going back.
+  bool in_windows(std::int64_t t) {
+    if (window_cursor_ == windows_.size()) {
+      if (t > windows_.back().second) return false;
+      window_cursor_ = windows_.size() - 1;
+    }
+    while (window_cursor_ > 0 && t < windows_[window_cursor_].first) --window_cursor_;
+    while (window_cursor_ < windows_.size() && t > windows_[window_cursor_].second) ++window_cursor_;
+    return window_cursor_ < windows_.size() && t >= windows_[window_cursor_].first;
+  }
+
   struct Layout {
     std::vector<int> index;  // our column → field index in this file, -1 = absent (optional)
     std::size_t n_fields = 0;
@@ -656,6 +750,8 @@ class CsvStream {
   std::string prev_path_;
   DateCache cache_;
   ReaderStats stats_;
+  TimeWindows windows_;  // light read; empty: read every line in full
+  std::size_t window_cursor_ = 0;
 };
 
 const std::vector<ColumnSpec>& triax_spec() {
@@ -719,7 +815,9 @@ bool TriaxReader::next(TriaxSample& out) {
     if (has_seq && !s.u32(6, x.seq)) continue;
     if (s.has(7) && !s.u32(7, x.status)) continue;
     s.accept(x.t_ns);
-    if (!has_seq) x.seq = impl_->counter++;
+    // (A light read numbers the lines it passed over too, so the numbers are those of a full read
+    // unless a passed-over line would have been a bad one.)
+    if (!has_seq) x.seq = impl_->counter++ + static_cast<std::uint32_t>(s.stats().skipped);
     out = x;
     return true;
   }
@@ -727,6 +825,11 @@ bool TriaxReader::next(TriaxSample& out) {
 }
 
 const ReaderStats& TriaxReader::stats() const { return impl_->s.stats(); }
+
+bool TriaxReader::restrict_to_windows(TimeWindows windows) {
+  impl_->s.set_windows(std::move(windows));
+  return true;
+}
 
 const std::vector<std::string>& TriaxReader::columns() {
   static const std::vector<std::string> v = names(triax_spec());

@@ -477,8 +477,30 @@ engine::TimeOffsetEstimate estimate_offset(const ProcessConfig& config, const Mi
   return engine::estimate_time_offset(ts, ns, config.engine.max_time_offset_s, config.engine.iir_corner_hz);
 }
 
+namespace {
+
+// Pass 1's navigation, written to the NavCache file as it is read.
+class CachingNavSource final : public NavSource {
+ public:
+  CachingNavSource(NavSource& src, const std::string& path) : src_(src), out_(path, BinaryRecordType::kNav) {}
+  bool next(NavSample& s) override {
+    if (!src_.next(s)) return false;
+    out_.write(s);
+    return true;
+  }
+  const ReaderStats& stats() const override { return src_.stats(); }
+  void close() { out_.close(); }
+
+ private:
+  NavSource& src_;
+  BinaryWriter out_;
+};
+
+}  // namespace
+
 FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs,
-                        const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress) {
+                        const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress,
+                        NavCache* nav_cache) {
   if (inputs.ties.empty()) throw std::runtime_error("calibration.fit = ties needs a ties file (--ties)");
   FitReport rep;
   rep.ties = read_ties(inputs.ties);
@@ -494,8 +516,11 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
   // Light pass: the collector only needs the epochs (sensor time − the IIR delay) near the tie windows;
   // the pipeline processes the triax epochs of [tie start − one output-filter length − 180 s, tie end +
   // one filter length + 60 s] only (the tie margin is not subtracted; 180 s ≥ the 60 s dT/dt history).
-  // Every triax sample is still validated, and the navigation is fed in full (the IIR chain, the first
-  // fix), so these epochs are bit for bit those of a full run. AUVGRAV_FULL_TIE_PASS=1: process all.
+  // The navigation is fed in full (the IIR chain, the first fix), so these epochs are bit for bit those
+  // of a full run (for triax times that increase into each window). The triax reader passes over the
+  // lines outside the windows after parsing their time only (csv_reader.hpp; pass 2 reads, validates
+  // and reports every line). AUVGRAV_FULL_TIE_PASS=1: read and process all.
+  TimeWindows triax_windows;
   if (!std::getenv("AUVGRAV_FULL_TIE_PASS")) {
     const double delay_s = ec.iir_corner_hz > 0 ? 5.0 / (2.0 * kPi * ec.iir_corner_hz) : 0.0;
     const auto delay_ns = static_cast<std::int64_t>(std::llround(delay_s * 1e9));
@@ -505,11 +530,22 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
       windows.emplace_back(t.t_start_ns - reach_ns + delay_ns - 180 * kNsPerSecond,
                            t.t_end_ns + reach_ns + delay_ns + 60 * kNsPerSecond);
     }
+    triax_windows = windows;
     pipeline.restrict_to_windows(std::move(windows));
   }
   auto triax = open_mission_triax(inputs);
+  if (!triax_windows.empty()) triax->restrict_to_windows(std::move(triax_windows));
   auto nav = open_mission_nav(inputs);
-  feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
+  if (nav_cache) {
+    nav_cache->written = false;
+    CachingNavSource caching(*nav, nav_cache->path);
+    feed_pipeline(pipeline, *triax, caching, ec.nav_time_offset_s, progress);
+    caching.close();
+    nav_cache->stats = nav->stats();
+    nav_cache->written = true;
+  } else {
+    feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
+  }
   rep.counters = pipeline.counters();
   rep.observations = collector.finish();
   if (rep.observations.empty()) {
@@ -721,10 +757,11 @@ FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inpu
 }
 
 FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInputs& inputs,
-                                  const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress) {
+                                  const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress,
+                                  NavCache* nav_cache) {
   switch (config.calibration.fit) {
     case CalibrationPlan::Fit::kTies: {
-      FitReport rep = fit_from_ties(config, inputs, prior, progress);
+      FitReport rep = fit_from_ties(config, inputs, prior, progress, nav_cache);
       rep.parameter_sources = parameter_sources(rep.model, config.calibration, true, 0, prior && !prior->is_none());
       return rep;
     }
@@ -748,11 +785,26 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   std::filesystem::create_directories(out_dir);
   if (config.engine.estimate_time_offset) sum.time_offset = estimate_offset(config, inputs);
 
+  // Pass 1 keeps the navigation it parsed for pass 2 when it comes from CSV (parsing is most of the
+  // cost of a nav line; the binary copy reads back ~15x faster, bit for bit). AUVGRAV_NO_NAV_CACHE=1: not.
+  struct CacheFile {
+    NavCache cache;
+    ~CacheFile() {
+      std::error_code ec;
+      if (!cache.path.empty()) std::filesystem::remove(cache.path, ec);
+    }
+  } nav_cache;
+  if (inputs.record.empty() && !inputs.nav.empty() && !is_binary_file(inputs.nav.front()) &&
+      !std::getenv("AUVGRAV_NO_NAV_CACHE")) {
+    nav_cache.cache.path = (std::filesystem::path(out_dir) / ".nav_pass1.auvgrav1").string();
+  }
+
   // Calibration: fitted (pass 1) to the ties and/or static periods, or the prior as it is, or none.
   const auto fit = config.calibration.fit;
   const bool static_fit = fit == CalibrationPlan::Fit::kStatic || fit == CalibrationPlan::Fit::kTiesStatic;
   if ((fit == CalibrationPlan::Fit::kTies && !inputs.ties.empty()) || static_fit) {
-    FitReport rep = fit_mission_calibration(config, inputs, prior, progress);
+    FitReport rep = fit_mission_calibration(config, inputs, prior, progress,
+                                            nav_cache.cache.path.empty() ? nullptr : &nav_cache.cache);
     sum.calibration = rep.model;
     sum.static_periods = rep.static_periods;
     sum.parameter_sources = rep.parameter_sources;
@@ -790,12 +842,18 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     if (p.speed_mps > 0.05 && speeds.size() < 100000) speeds.push_back(p.speed_mps);
   });
   auto triax = open_mission_triax(inputs);
-  auto nav = open_mission_nav(inputs);
+  const bool cached = nav_cache.cache.written;
+  std::unique_ptr<NavSource> nav;
+  if (cached) {
+    nav = std::make_unique<BinaryNavReader>(std::vector<std::string>{nav_cache.cache.path});
+  } else {
+    nav = open_mission_nav(inputs);
+  }
   feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
   writers.close();
   sum.counters = pipeline.counters();
   sum.triax_reader = triax->stats();
-  sum.nav_reader = nav->stats();
+  sum.nav_reader = cached ? nav_cache.cache.stats : nav->stats();
   sum.outputs = writers.points();
   sum.filter_taps = pipeline.filter_taps();
   sum.filter_delay_s = pipeline.filter_delay_s();

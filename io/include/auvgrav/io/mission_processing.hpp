@@ -175,11 +175,6 @@ struct FitReport {
   std::vector<std::string> parameter_sources;
 };
 
-/// The calibration the plan asks for: fit_from_ties (fit: ties), or fit_from_static (static, ties+static).
-/// @throws std::runtime_error as those do; std::invalid_argument for fit: none.
-FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInputs& inputs,
-                                  const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {});
-
 /// Pass 1 over the whole mission (every epoch: detection needs them all) with the static collector, and
 /// the tie collector too for ties+static; fits with one offset per site/period. The static bins are
 /// correlated (low-passed epochs, slow residuals), so after a first fit their σ is raised to
@@ -191,11 +186,29 @@ FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInpu
 FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inputs,
                           const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {});
 
+/// The navigation as pass 1 read it, kept for pass 2 (process_mission) so that a CSV is parsed once:
+/// every sample the reader returned, in order, in an AUVGRAV1 binary file (binary.hpp: doubles stored
+/// bit for bit), and the reader's stats (bad lines, messages) for the run summary.
+struct NavCache {
+  std::string path;      ///< file to write (the caller removes it)
+  bool written = false;  ///< set when pass 1 read the whole stream into `path`
+  ReaderStats stats;     ///< the pass-1 reader's stats
+};
+
+/// The calibration the plan asks for: fit_from_ties (fit: ties), or fit_from_static (static, ties+static).
+/// With nav_cache, fit: ties keeps pass 1's navigation there for pass 2 (the static pass does not).
+/// @throws std::runtime_error as those do; std::invalid_argument for fit: none.
+FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInputs& inputs,
+                                  const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {},
+                                  NavCache* nav_cache = nullptr);
+
 /// Pass 1: runs the pipeline without the output filter over the inputs, collects the tie-window
 /// observations and fits the sensor-error model (FitOptions from the plan; the prior's thermal terms
-/// as a Gaussian prior). @throws std::runtime_error when there are no ties or no tie epochs.
+/// as a Gaussian prior). With nav_cache, the navigation read is also written there (NavCache).
+/// @throws std::runtime_error when there are no ties or no tie epochs.
 FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs,
-                        const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {});
+                        const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress = {},
+                        NavCache* nav_cache = nullptr);
 
 /// Everything `process` reports (summary.json / summary.txt).
 struct ProcessSummary {
