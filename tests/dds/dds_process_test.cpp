@@ -20,6 +20,7 @@
 #include "auvgrav/io/dds.hpp"
 #include "auvgrav/io/recording.hpp"
 #include "dds_test_util.hpp"
+#include "../support/dds_domain.hpp"
 
 using namespace std::chrono_literals;
 using auvgrav::test::identical;
@@ -237,22 +238,6 @@ TEST(DdsTwoProcess, TwoHundredSamplesOverUdpLoopback) {
 
 TEST(DdsTwoProcess, TwoHundredSamplesOverSharedMemory) { two_process_run(DdsConfig::Transport::kShm, "shm", 2); }
 
-/// A DDS domain id reserved for this process: the first id in [first, last] whose lock file
-/// /tmp/auvgrav_dds_domain_<id>.lock it can flock() exclusively, skipping `avoid`; the lock is held until
-/// the process exits (the descriptor is never closed), so concurrent runs of this test — by anyone on
-/// this host — never share a domain. -1 when every id is taken.
-int reserve_domain(int first, int last, const std::vector<int>& avoid) {
-  for (int d = first; d <= last; ++d) {
-    if (std::find(avoid.begin(), avoid.end(), d) != avoid.end()) continue;
-    const std::string path = "/tmp/auvgrav_dds_domain_" + std::to_string(d) + ".lock";
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return d;
-    ::close(fd);
-  }
-  return -1;
-}
-
 // A burst of 10 000 from another process into a consumer slower than the producer: reliability and
 // the bounded KEEP_ALL histories hold the producer back, nothing is lost, and everything received is
 // recorded (the recording holds exactly what arrived).
@@ -274,7 +259,7 @@ TEST(DdsTwoProcess, TenThousandBurstIntoASlowConsumerLosesNothingAndIsRecorded) 
   Input first;
   bool have_first = false;
   for (int attempt = 0; attempt < 5 && !have_first; ++attempt) {
-    const int domain = reserve_domain(20, 59, busy);
+    const int domain = test::reserve_dds_domain(20, 59, busy);
     ASSERT_GE(domain, 0) << "no free DDS domain id in 20..59 (lock files /tmp/auvgrav_dds_domain_*.lock)";
     sub.reset();
     node = std::make_unique<DdsNode>(parent_config(DdsConfig::Transport::kUdpLoopback, domain));

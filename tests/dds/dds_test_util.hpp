@@ -2,6 +2,11 @@
 // Helpers shared by the tests/dds/*_test.cpp executables: a domain id away from other test processes,
 // /dev/shm hygiene, bit-exact comparisons of the plain sample structs.
 
+#include "../support/dds_domain.hpp"
+
+#include <map>
+#include <stdexcept>
+#include <utility>
 #include <dirent.h>
 #include <unistd.h>
 
@@ -23,10 +28,20 @@ namespace auvgrav::test {
 /// each other when ctest runs them in parallel).
 enum class Suite { kPubSub = 0, kProcess = 1, kSecurity = 2, kSpare = 3 };
 
-/// A domain id in 100..199: the suite's block of 25, and within it the process id (so two runs of the
-/// same suite, e.g. by two people, rarely meet) plus a per-test offset 0..4.
+/// A domain id in 100..199 from the suite's block of 25, reserved for this process with a lock file
+/// (../support/dds_domain.hpp), one per (suite, offset 0..4) and the same on every call, so that a
+/// publisher and a subscriber configured separately meet, and no other run on this host is on it.
 inline int test_domain(Suite suite, int offset = 0) {
-  return 100 + 25 * static_cast<int>(suite) + static_cast<int>(getpid() % 20) + offset % 5;
+  static std::map<std::pair<int, int>, int> reserved;
+  const auto key = std::make_pair(static_cast<int>(suite), offset % 5);
+  auto it = reserved.find(key);
+  if (it == reserved.end()) {
+    const int first = 100 + 25 * static_cast<int>(suite);
+    const int d = reserve_dds_domain(first, first + 24);
+    if (d < 0) throw std::runtime_error("no free DDS domain id in the test block (/tmp/auvgrav_dds_domain_*.lock)");
+    it = reserved.emplace(key, d).first;
+  }
+  return it->second;
 }
 
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }

@@ -6,6 +6,7 @@
 // id, so parallel ctest runs and other people's runs rarely meet. Every case is bounded: live runs with
 // --idle-exit-s and --max-duration-s, the publishers with --wait-for-subscriber-s.
 #include "run_cli.hpp"
+#include "../support/dds_domain.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,8 +15,10 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -28,7 +31,15 @@ namespace {
 
 const std::string kScenario = std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml";
 
-int domain(int offset) { return 200 + static_cast<int>(::getpid() % 28) + offset % 5; }
+// A domain id in 200..239 reserved for this process and this offset (../support/dds_domain.hpp): the
+// dds_cli tests run in parallel under ctest -j, and pid-based ids collided between them.
+int domain(int offset) {
+  static std::map<int, int> reserved;
+  auto it = reserved.find(offset);
+  if (it == reserved.end()) it = reserved.emplace(offset, auvgrav::test::reserve_dds_domain(200, 239)).first;
+  if (it->second < 0) throw std::runtime_error("no free DDS domain id in 200..239 (/tmp/auvgrav_dds_domain_*.lock)");
+  return it->second;
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

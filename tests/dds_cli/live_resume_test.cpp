@@ -14,6 +14,7 @@
 // Real processes over shared memory on this host; every wait is bounded and the temp folder removed.
 #include "auvgrav/io/recording.hpp"
 #include "run_cli.hpp"
+#include "../support/dds_domain.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -28,6 +29,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,8 +44,15 @@ namespace {
 const std::string kScenario = std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml";
 const std::string kOtherConfig = std::string(AUVGRAV_SOURCE_DIR) + "/scenarios/demo_live_processing.yaml";
 
-// 200..232 as tests/dds_cli/live_cli_test.cpp (tests/dds use 100..199), offset from it by 14 per pid.
-int domain(int offset) { return 200 + static_cast<int>((::getpid() + 14) % 28) + offset % 5; }
+// A domain id in 200..239 reserved for this process and this offset (../support/dds_domain.hpp): the
+// dds_cli tests run in parallel under ctest -j, and pid-based ids collided between them.
+int domain(int offset) {
+  static std::map<int, int> reserved;
+  auto it = reserved.find(offset);
+  if (it == reserved.end()) it = reserved.emplace(offset, auvgrav::test::reserve_dds_domain(200, 239)).first;
+  if (it->second < 0) throw std::runtime_error("no free DDS domain id in 200..239 (/tmp/auvgrav_dds_domain_*.lock)");
+  return it->second;
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

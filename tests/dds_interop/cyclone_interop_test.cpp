@@ -13,9 +13,11 @@
 //       must be exactly the ROS 2 mapping of the ROS 2 names (/auvgrav/x → rt/auvgrav/x,
 //       auvgrav_msgs/msg/T → auvgrav_msgs::msg::dds_::T_), with the QoS dds.hpp documents.
 //
-// Domain ids 60..94 (tests/dds: 100..199 and the burst 20..59, tests/dds_cli: 200..231, the main job:
-// 100..199), reserved with a lock file so that two runs on one host never share one.
+// Domain ids 60..94 (tests/dds: 100..199 and the burst 20..59, tests/dds_cli: 200..239, the main job:
+// 240..249), reserved with a lock file so that two runs on one host never share one.
 // Every process is bounded: live by --max-duration-s, the peer by its own timeout and a kill here.
+#include "../support/dds_domain.hpp"
+
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -61,21 +63,8 @@ constexpr const char* kCycloneLoopback =
     "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/>"
     "</Interfaces></General><Internal><GenerateKeyhash>true</GenerateKeyhash></Internal></Domain></CycloneDDS>";
 
-/// A domain id in 60..94 that no other run of this test on this host holds: the first whose lock file
-/// /tmp/auvgrav_dds_domain_<id>.lock this process can flock() exclusively, starting at a pid-based offset;
-/// held until the process exits. -1 when all are taken.
-int domain() {
-  const int first = 60, n = 35;
-  for (int k = 0; k < n; ++k) {
-    const int d = first + static_cast<int>((::getpid() + k) % n);
-    const std::string path = "/tmp/auvgrav_dds_domain_" + std::to_string(d) + ".lock";
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return d;
-    ::close(fd);
-  }
-  return -1;
-}
+/// A domain id in 60..94 that no other run on this host holds (../support/dds_domain.hpp); -1 when all are taken.
+int domain() { return auvgrav::test::reserve_dds_domain(60, 94); }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

@@ -184,10 +184,13 @@ int main(int argc, char** argv) {
   const dds_entity_t subs_rd =
       check_entity(dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, NULL, NULL), "DCPSSubscription reader");
 
-  /* Inputs: reliable, volatile, keep-all (nothing overwritten), up to 10 s blocked per write. */
+  /* Inputs as a vehicle's publishers offer them (io/include/auvgrav/io/dds.hpp): reliable, transient-local
+     (a restarting engine gets the backlog), keep-all (nothing overwritten), up to 10 s blocked per write.
+     live's input readers are transient-local by default, which a VOLATILE writer (ROS 2's default) does not
+     match: for such writers, live takes --volatile-inputs. */
   dds_qos_t* wq = dds_create_qos();
   dds_qset_reliability(wq, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-  dds_qset_durability(wq, DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(wq, DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_history(wq, DDS_HISTORY_KEEP_ALL, 0);
   dds_entity_t w_triax = check_entity(dds_create_writer(pp, t_triax, wq, NULL), "triax writer");
   dds_entity_t w_nav = check_entity(dds_create_writer(pp, t_nav, wq, NULL), "nav writer");
