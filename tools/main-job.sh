@@ -13,15 +13,15 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc 2>/dev/null || echo 2)" --target auvgrav
 A=build/io/auvgrav
 OUT=${OUT:-out/main-job}
-# A DDS domain id of its own: 240..249, reserved with the lock files the tests use
+# A DDS domain id of its own: 225..232, reserved with the lock files the tests use
 # (tests/support/dds_domain.hpp), held by descriptor 9 until this script exits.
 if [ -z "${AUVGRAV_DOMAIN_ID:-}" ]; then
-  for d in $(seq 240 249); do
+  for d in $(seq 225 232); do
     exec 9>"/tmp/auvgrav_dds_domain_$d.lock"
     if flock -n 9; then DOMAIN=$d; break; fi
     exec 9>&-
   done
-  [ -n "${DOMAIN:-}" ] || { echo "main-job: no free DDS domain id in 240..249 (/tmp/auvgrav_dds_domain_*.lock)" >&2; exit 1; }
+  [ -n "${DOMAIN:-}" ] || { echo "main-job: no free DDS domain id in 225..232 (/tmp/auvgrav_dds_domain_*.lock)" >&2; exit 1; }
 else
   DOMAIN=$AUVGRAV_DOMAIN_ID
 fi

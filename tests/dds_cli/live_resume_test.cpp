@@ -44,13 +44,13 @@ namespace {
 const std::string kScenario = std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml";
 const std::string kOtherConfig = std::string(AUVGRAV_SOURCE_DIR) + "/scenarios/demo_live_processing.yaml";
 
-// A domain id in 200..239 reserved for this process and this offset (../support/dds_domain.hpp): the
+// A domain id in 200..224 reserved for this process and this offset (../support/dds_domain.hpp): the
 // dds_cli tests run in parallel under ctest -j, and pid-based ids collided between them.
 int domain(int offset) {
   static std::map<int, int> reserved;
   auto it = reserved.find(offset);
-  if (it == reserved.end()) it = reserved.emplace(offset, auvgrav::test::reserve_dds_domain(200, 239)).first;
-  if (it->second < 0) throw std::runtime_error("no free DDS domain id in 200..239 (/tmp/auvgrav_dds_domain_*.lock)");
+  if (it == reserved.end()) it = reserved.emplace(offset, auvgrav::test::reserve_dds_domain(200, 224)).first;
+  if (it->second < 0) throw std::runtime_error("no free DDS domain id in 200..224 (/tmp/auvgrav_dds_domain_*.lock)");
   return it->second;
 }
 

@@ -13,8 +13,8 @@
 //       must be exactly the ROS 2 mapping of the ROS 2 names (/auvgrav/x → rt/auvgrav/x,
 //       auvgrav_msgs/msg/T → auvgrav_msgs::msg::dds_::T_), with the QoS dds.hpp documents.
 //
-// Domain ids 60..94 (tests/dds: 100..199 and the burst 20..59, tests/dds_cli: 200..239, the main job:
-// 240..249), reserved with a lock file so that two runs on one host never share one.
+// Domain ids 60..94 (tests/dds: 100..199 and the burst 20..59, tests/dds_cli: 200..224, the main job:
+// 225..232), reserved with a lock file so that two runs on one host never share one.
 // Every process is bounded: live by --max-duration-s, the peer by its own timeout and a kill here.
 #include "../support/dds_domain.hpp"
 

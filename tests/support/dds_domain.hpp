@@ -4,7 +4,7 @@
 // a test's publisher back; pid-based ids alone collided (tests/dds/dds_process_test.cpp, the burst).
 //
 // Ranges: tests/dds 100..199 (25 per suite), the burst 20..59, tests/dds_interop 60..94,
-// tests/dds_cli 200..239, tools/main-job.sh 240..249 (flock(1) on the same lock files).
+// tests/dds_cli 200..224, tools/main-job.sh 225..232 (flock(1) on the same lock files; 232 is the largest id DDS maps to UDP ports).
 #pragma once
 
 #include <fcntl.h>
