@@ -36,6 +36,10 @@ void EngineConfig::validate() const {
           "must be >= 0", sensor_white_mps2_per_rthz);
   require(std::isfinite(velocity_noise_mps) && velocity_noise_mps >= 0, "velocity_noise_mps", "must be >= 0",
           velocity_noise_mps);
+  require(std::isfinite(horizontal_bias_mps2) && horizontal_bias_mps2 >= 0, "horizontal_bias_mps2", "must be >= 0",
+          horizontal_bias_mps2);
+  require(std::isfinite(tilt_leak_flag_mps2) && tilt_leak_flag_mps2 > 0, "tilt_leak_flag_mps2", "must be > 0",
+          tilt_leak_flag_mps2);
 }
 
 std::string to_string(MotionMode m) { return m == MotionMode::kSisg ? "sisg" : "risg"; }

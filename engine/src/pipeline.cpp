@@ -50,7 +50,7 @@ using NavVec = std::array<double, kNavChannels>;
 
 // Output-filter channels.
 enum Out : int {
-  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kOutN
+  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kLeakSigma, kOutN
 };
 
 struct NavNode {
@@ -426,6 +426,7 @@ struct Pipeline::Impl {
       e.kinematic_mps2 = u.dot(mk) / uu;
       e.g_obs_mps2 = u.dot(f) / uu - e.kinematic_mps2;
       e.eotvos_mps2 = -u.dot(mc) / uu;
+      e.tilt_leak_sigma_mps2 = cfg.horizontal_bias_mps2 * std::hypot(u.x(), u.y()) / uu;
     } else {
       const double aE = ch[9] + ch[12], aN = ch[10] + ch[13];
       const double r2 = s.v_mps2 * s.v_mps2 - aE * aE - aN * aN;
@@ -435,6 +436,7 @@ struct Pipeline::Impl {
       }
       const double root = std::sqrt(r2);
       e.g_obs_mps2 = root - ch[11];
+      e.tilt_leak_sigma_mps2 = cfg.horizontal_bias_mps2 * std::hypot(s.ax_mps2, s.ay_mps2) / s.v_mps2;
       e.kinematic_mps2 = (s.v_mps2 - root) + ch[11];
       e.eotvos_mps2 = -ch[14];
     }
@@ -480,7 +482,7 @@ struct Pipeline::Impl {
     const std::int64_t t_lp = e.t_sensor_ns - delay_round_ns;
     const double v[kOutN] = {e.g_obs_mps2, e.kinematic_mps2, e.eotvos_mps2, e.gamma_surface_mps2, e.free_water_mps2,
                              e.tide_mps2, e.drift_mps2, e.thermal_mps2, e.lat_deg, e.lon_deg, e.depth_m,
-                             std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma};
+                             std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.tilt_leak_sigma_mps2};
     lp->push(t_lp, v, e.flags);
     drain_lowpass();
   }
@@ -520,10 +522,14 @@ struct Pipeline::Impl {
         2.0 * kOmegaEarth_radps * std::cos(rad_from_deg(p.lat_deg)) * cfg.velocity_noise_mps * std::sqrt(h2);
     // The calibration error is slow: its σ averaged over the window stands for the window's σ.
     const double cal_sigma = v[kCalSigma];
-    p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + cal_sigma * cal_sigma);
+    // The horizontal biases are constant: their leak through the window is the window's mean leak.
+    const double leak_sigma = v[kLeakSigma];
+    p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + cal_sigma * cal_sigma +
+                             leak_sigma * leak_sigma);
     p.half_wavelength_m = p.speed_mps * cfg.filter_length_s / 2.0;
     p.flags = o.flags;
     if (p.speed_mps < 0.05) p.flags |= kFlagStatic;
+    if (leak_sigma > cfg.tilt_leak_flag_mps2) p.flags |= kFlagTiltLeak;
     ++counters.outputs;
     if (p.flags != 0 && p.flags != kFlagStatic) ++counters.outputs_flagged;
     sink(p);

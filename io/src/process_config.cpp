@@ -38,7 +38,8 @@ const std::vector<std::string> kTopKeys = {
     "max_time_offset_s", "max_nav_gap_s",     "max_triax_gap_s",   "water_density_kgm3", "geoid_height_m",
     "tide",           "filter",               "noise",             "calibration"};
 const std::vector<std::string> kFilterKeys = {"kind", "length_s", "mode", "output_interval_s", "emit_edges"};
-const std::vector<std::string> kNoiseKeys = {"sensor_white_mps2_per_rthz", "velocity_noise_mps"};
+const std::vector<std::string> kNoiseKeys = {"sensor_white_mps2_per_rthz", "velocity_noise_mps", "horizontal_bias_mps2",
+                                             "tilt_leak_flag_mps2"};
 const std::vector<std::string> kCalibrationKeys = {"fit",          "prior_file", "prior_scenario", "drift_rate",
                                                    "thermal",      "thermal_rate", "settling",     "average_s",
                                                    "tie_margin_s", "static"};
@@ -66,6 +67,8 @@ const std::map<std::string, std::string> kTopHints = {
     {"emit_edges", "emit_edges belongs in filter: {emit_edges: ...}"},
     {"sensor_white_mps2_per_rthz", "the sensor noise is noise: {sensor_white_mps2_per_rthz: ...}"},
     {"velocity_noise_mps", "the velocity noise is noise: {velocity_noise_mps: ...}"},
+    {"horizontal_bias_mps2", "the horizontal-bias σ is noise: {horizontal_bias_mps2: ...}"},
+    {"tilt_leak_flag_mps2", "the tilt-leak flag level is noise: {tilt_leak_flag_mps2: ...}"},
     {"fit", "the calibration plan is calibration: {fit: ...}"},
     {"prior_file", "the prior is calibration: {prior_file: ...}"},
     {"prior_scenario", "the prior is calibration: {prior_scenario: ...}"},
@@ -253,6 +256,8 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
   const MapView noise(ctx, top.node("noise"), top.path("noise"), kNoiseKeys);
   r.get(noise, "sensor_white_mps2_per_rthz", e.sensor_white_mps2_per_rthz);
   r.get(noise, "velocity_noise_mps", e.velocity_noise_mps);
+  r.get(noise, "horizontal_bias_mps2", e.horizontal_bias_mps2);
+  r.get(noise, "tilt_leak_flag_mps2", e.tilt_leak_flag_mps2);
 
   const MapView cal(ctx, top.node("calibration"), top.path("calibration"), kCalibrationKeys);
   r.choice(cal, "fit", p.fit, kFits);
@@ -340,6 +345,8 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
         {"sensor_white_mps2_per_rthz", &noise, "sensor_white_mps2_per_rthz",
          &EngineConfig::sensor_white_mps2_per_rthz},
         {"velocity_noise_mps", &noise, "velocity_noise_mps", &EngineConfig::velocity_noise_mps},
+        {"horizontal_bias_mps2", &noise, "horizontal_bias_mps2", &EngineConfig::horizontal_bias_mps2},
+        {"tilt_leak_flag_mps2", &noise, "tilt_leak_flag_mps2", &EngineConfig::tilt_leak_flag_mps2},
     };
     fail_validation(err.what(), fields, e, top);
   }
@@ -386,6 +393,8 @@ void write_process_keys(const ProcessConfig& c, std::ostream& out, int indent,
   out << pad << "noise:\n";
   write_num(out, sub, "sensor_white_mps2_per_rthz", e.sensor_white_mps2_per_rthz);
   write_num(out, sub, "velocity_noise_mps", e.velocity_noise_mps);
+  write_num(out, sub, "horizontal_bias_mps2", e.horizontal_bias_mps2);
+  write_num(out, sub, "tilt_leak_flag_mps2", e.tilt_leak_flag_mps2);
   out << pad << "calibration:\n";
   out << sub << "fit: " << choice_text(kFits, p.fit) << "\n";
   write_text(out, sub, "prior_file", p.prior_file);

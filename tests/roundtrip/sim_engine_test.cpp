@@ -139,6 +139,61 @@ TEST(RoundTrip, MotionLeverArmMountSisg) {
   EXPECT_LT(max_abs_anomaly_mgal(r), 0.2);
 }
 
+// Horizontal-axis biases leak into gravity when the sensor tilts: (u_x b_x + u_y b_y), u the up direction
+// in the sensor frame. In an 18° descent (0.5 m/s down at 1.5 m/s) the simulator's −15 mGal Y (forward)
+// bias moves the anomaly by 4.7 mGal. The engine cannot remove what it does not know, but it must say so:
+// sigma includes σ_h·|u_h| (σ_h = horizontal_bias_mps2, 20 mGal) and the outputs are flagged
+// kFlagTiltLeak; level outputs are not.
+TEST(RoundTrip, TiltedSensorHorizontalBiasLeakIsInSigmaAndFlagged) {
+  Scenario s = quiet();
+  s.sensor.bias_enabled = true;
+  s.sensor.bias_mgal[0] = 20.0;
+  s.sensor.bias_mgal[1] = -15.0;
+  s.sensor.bias_mgal[2] = 0.0;  // the vertical bias is what ties calibrate; here only the leak remains
+  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 0, 1800), leg(Leg::Kind::kCruise, 0, 1.5, 600, 4000)};
+  for (auto mode : {engine::MotionMode::kSisg, engine::MotionMode::kRisg}) {
+    auto cfg = config_for(s);
+    cfg.mode = mode;
+    auto r = run(s, cfg);
+    ASSERT_GT(r.track.size(), 300u);
+    // The true pitch over the output's window (120 s): its extremes.
+    auto pitch_range = [&](std::int64_t t_ns) {
+      double lo = 90, hi = -90;
+      for (const auto& x : r.truth) {
+        if (std::llabs(x.t_ns - t_ns) > 60 * kNsPerSecond) continue;
+        lo = std::min(lo, x.pitch_deg);
+        hi = std::max(hi, x.pitch_deg);
+      }
+      return std::make_pair(lo, hi);
+    };
+    int level = 0, steep = 0;
+    double max_leak = 0;
+    for (const auto& p : r.track) {
+      const auto [lo, hi] = pitch_range(p.t_ns);
+      const double e = mgal_from_mps2(p.anomaly_mps2), sigma = mgal_from_mps2(p.sigma_mps2);
+      if (std::max(std::abs(lo), std::abs(hi)) < 0.05) {  // level: no leak, no flag
+        ++level;
+        EXPECT_EQ(p.flags & engine::kFlagTiltLeak, 0u);
+        EXPECT_LT(std::abs(e), 0.05);
+        EXPECT_LT(sigma, 0.1);
+      } else if (std::abs(hi - lo) < 0.5 && std::abs(lo) > 15) {  // a steady, steep descent
+        ++steep;
+        const double expect = 20.0 * std::sin(rad_from_deg(std::abs(lo + hi) / 2));  // σ_h·|u_h|
+        EXPECT_NE(p.flags & engine::kFlagTiltLeak, 0u) << lo;
+        EXPECT_NEAR(sigma, expect, 0.05 * expect) << lo;
+        // The actual leak is b_y·sin(pitch): the sensor's Y axis is forward (body RFU), no roll. Real,
+        // and covered by sigma.
+        EXPECT_NEAR(std::abs(e), 15.0 * std::sin(rad_from_deg(std::abs(lo + hi) / 2)), 0.2) << lo;
+        EXPECT_LT(std::abs(e), 2 * sigma) << lo;
+        max_leak = std::max(max_leak, std::abs(e));
+      }
+    }
+    EXPECT_GT(level, 100) << engine::to_string(mode);
+    EXPECT_GT(steep, 10) << engine::to_string(mode);  // 16 outputs (160 s) of steady 18.4° pitch
+    RecordProperty("max_leak_mgal_" + engine::to_string(mode), std::to_string(max_leak));
+  }
+}
+
 // Nav–triax clock offset by cross-correlation of vertical accelerations (heave ±0.3 m): the simulator's
 // nav clock runs 0.35 s ahead; the estimate must find it.
 TEST(RoundTrip, TimeOffsetEstimate) {

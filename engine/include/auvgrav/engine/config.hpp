@@ -52,6 +52,13 @@ struct EngineConfig {
   // Noise assumed for the uncertainty (1σ per output).
   double sensor_white_mps2_per_rthz = 2.0e-7;
   double velocity_noise_mps = 0.01;
+  /// 1σ of each horizontal axis's uncalibrated bias (X, Y). A tilted sensor projects it into gravity,
+  /// (u_x b_x + u_y b_y) in SISG with u the measured up direction in the sensor frame, (f_x b_x + f_y b_y)/V
+  /// in RISG: σ_leak = σ_h·|u_h|, ≈ σ_h·sin(tilt). Enters sigma_mps2; 20 mGal is the magnitude of a
+  /// triax's horizontal biases without a multi-position (tumble) calibration.
+  double horizontal_bias_mps2 = 2.0e-4;
+  /// Outputs whose σ_leak exceeds this are flagged kFlagTiltLeak (e.g. pitched descents).
+  double tilt_leak_flag_mps2 = 1.0e-5;
 
   /// @throws std::invalid_argument naming the field (e.g. "filter_length_s must be > 0").
   void validate() const;

@@ -73,6 +73,8 @@ struct EpochTerms {
   double g_obs_mps2 = 0, kinematic_mps2 = 0, eotvos_mps2 = 0, gamma_surface_mps2 = 0, free_water_mps2 = 0,
          tide_mps2 = 0, drift_mps2 = 0, thermal_mps2 = 0;
   double temp_degC = 0, dtemp_dt_Kps = 0;
+  /// 1σ of the horizontal-axis biases' projection into g_obs at this tilt (EngineConfig::horizontal_bias_mps2).
+  double tilt_leak_sigma_mps2 = 0;
   std::uint32_t flags = 0;
   /// Gravity at the sensor after motion, Eötvös and tide, before the sensor-error model:
   /// the quantity a tie compares with its station value.

@@ -19,6 +19,7 @@ enum TrackFlag : std::uint32_t {
   kFlagStatic = 1u << 4,        ///< vehicle static (tie or bench)
   kFlagRejectedInput = 1u << 5, ///< some input samples in the window were rejected
   kFlagNoCalibration = 1u << 6, ///< no drift/thermal calibration applied
+  kFlagTiltLeak = 1u << 7,      ///< tilted sensor: the horizontal-bias leak σ exceeds tilt_leak_flag_mps2
 };
 
 struct TrackPoint {
