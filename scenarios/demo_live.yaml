@@ -48,4 +48,7 @@ expect:
 process:
   mode: sisg
   filter: {kind: blackman, length_s: 300, output_interval_s: 10, mode: zero_phase}
-  calibration: {fit: ties, prior_scenario: bench_calibration.yaml}
+  # Two dock ties 3.5 h apart cannot resolve a drift rate: with it free, the fit gave b1 = 28 ± 15
+  # mGal/day (seed 42), i.e. ±2 mGal over the mission against a true drift of 0.12 mGal over it. So b1 is
+  # not fitted here: the ties give b0, the bench prior the thermal terms.
+  calibration: {fit: ties, prior_scenario: bench_calibration.yaml, drift_rate: false}
