@@ -244,6 +244,9 @@ void add_evaluate(CLI::App& app, Context& ctx) {
     rep.add("rms_detrended_mgal", s.rms_detrended, "mGal");
     rep.add("heading_correlated_mgal", s.heading_amplitude, "mGal");
     rep.add("speed_correlated_mgal", s.speed_rms, "mGal");
+    rep.add("tilt_leak_points", static_cast<double>(r.tilt_leak_points));
+    rep.add("rms_error_without_tilt_leak_mgal", r.rms_error_without_tilt_leak_mgal, "mGal");
+    rep.add("max_abs_error_without_tilt_leak_mgal", r.max_abs_error_without_tilt_leak_mgal, "mGal");
     if (!o->without.empty()) {
       std::vector<std::pair<std::string, std::string>> w;
       for (const auto& text : o->without) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <optional>
@@ -149,8 +150,8 @@ EvaluationResult evaluate_track(const std::string& truth_csv, const std::string&
   std::vector<double> tv;
   std::int64_t tt = 0;
   bool have_track = track.next(tv, tt);
-  double sum_truth2 = 0;
-  std::uint64_t n_truth = 0;
+  double sum_truth2 = 0, ss_level = 0;
+  std::uint64_t n_truth = 0, n_level = 0;
   const std::int64_t skip_until = t0 + static_cast<std::int64_t>(skip_first_s * 1e9);
   auto consume = [&](std::int64_t t_out, double truth_value) {
     while (have_track && tt < t_out) {
@@ -163,6 +164,14 @@ EvaluationResult evaluate_track(const std::string& truth_csv, const std::string&
       ++res.skipped_flagged;
     } else {
       acc.add(tt, tv[1] - truth_value, rad_from_deg(tv[2]), tv[3]);
+      if ((flags & engine::kFlagTiltLeak) != 0) {
+        ++res.tilt_leak_points;
+      } else {
+        const double err = tv[1] - truth_value;
+        ss_level += err * err;
+        ++n_level;
+        res.max_abs_error_without_tilt_leak_mgal = std::max(res.max_abs_error_without_tilt_leak_mgal, std::abs(err));
+      }
       if (dump) {
         dump->time(tt).num(tv[1]).num(truth_value).num(tv[1] - truth_value).num(tv[2]).num(tv[3]).integer(flags);
         dump->end_row();
@@ -191,6 +200,7 @@ EvaluationResult evaluate_track(const std::string& truth_csv, const std::string&
   if (dump) dump->close();
   res.stats = acc.result();
   res.truth_rms_mgal = n_truth ? std::sqrt(sum_truth2 / static_cast<double>(n_truth)) : 0.0;
+  res.rms_error_without_tilt_leak_mgal = n_level ? std::sqrt(ss_level / static_cast<double>(n_level)) : 0.0;
   return res;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -181,6 +182,107 @@ TEST(CliEvaluate, BudgetOfAnIdenticalRunIsZeroAndAnInjectedOffsetShowsAsItself) 
   r = run_cli({"evaluate", "--truth", m.f("truth.csv"), "--track", track.string(), "--without", track.string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--without"), std::string::npos) << r.err;
+}
+
+// Outputs flagged kFlagTiltLeak (128) stay in the error statistics, and are also counted and left out of
+// a second RMS / max: here every other unflagged point is flagged too and given a 10 mGal error on top.
+TEST(CliEvaluate, TiltLeakFlaggedPointsAreCountedAndLeftOutOfTheSecondRms) {
+  const auto& m = mission();
+  const fs::path out = m.dir / "tilt_track";
+  std::ofstream(m.dir / "tcfg.yaml") << kInstallation << "calibration: {fit: ties, drift_rate: false, thermal: false}\n";
+  auto r = run_cli({"process", "--triax", m.f("triax.csv"), "--nav", m.f("nav.csv"), "--ties", m.f("ties.csv"),
+                    "--config", (m.dir / "tcfg.yaml").string(), "--out", out.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path errs = m.dir / "tilt_errors.csv";
+  r = run_cli({"evaluate", "--truth", m.f("truth.csv"), "--track", (out / "anomaly.csv").string(), "--errors-out",
+               errs.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto plain = r.json();
+  // The compared points: time → (error, flags), from --errors-out.
+  std::map<std::string, std::pair<double, unsigned long>> error_at;
+  {
+    std::ifstream in(errs);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      std::string x;
+      while (std::getline(ss, x, ',')) f.push_back(x);
+      error_at[f.at(0)] = {std::stod(f.at(3)), std::stoul(f.at(6))};
+    }
+  }
+  ASSERT_GT(error_at.size(), 50u);
+  {
+    // The mission's descents are flagged already; the second RMS leaves them out.
+    double ss0 = 0;
+    std::size_t n0 = 0, f0 = 0;
+    for (const auto& kv : error_at) {
+      if (kv.second.second & 128u) {
+        ++f0;
+      } else {
+        ss0 += kv.second.first * kv.second.first;
+        ++n0;
+      }
+    }
+    EXPECT_EQ(plain["tilt_leak_points"].get<double>(), static_cast<double>(f0));
+    EXPECT_NEAR(plain["rms_error_without_tilt_leak_mgal"].get<double>(), std::sqrt(ss0 / static_cast<double>(n0)), 1e-9);
+  }
+  // Flag every other compared row (+10 mGal); the RMS of the rest is what the second RMS must give.
+  std::ifstream in(out / "anomaly.csv");
+  std::ofstream mod(m.dir / "tilt_modified.csv");
+  std::string line;
+  std::getline(in, line);
+  mod << line << "\n";
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) head.push_back(x);
+  }
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  };
+  const std::size_t c_time = col("time"), c_anom = col("anomaly_mgal"), c_flags = col("flags");
+  ASSERT_LT(c_flags, head.size());
+  std::size_t k = 0, flagged = 0;
+  double ss_rest = 0, max_rest = 0;
+  std::size_t n_rest = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    const auto it = error_at.find(f.at(c_time));
+    if (it != error_at.end()) {
+      if ((it->second.second & 128u) != 0) {
+        ++flagged;
+      } else if (k++ % 2 == 0) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.17g", std::stod(f[c_anom]) + 10.0);
+        f[c_anom] = buf;
+        f[c_flags] = std::to_string(std::stoul(f[c_flags]) | 128u);
+        ++flagged;
+      } else {
+        ss_rest += it->second.first * it->second.first;
+        max_rest = std::max(max_rest, std::abs(it->second.first));
+        ++n_rest;
+      }
+    }
+    for (std::size_t i = 0; i < f.size(); ++i) mod << (i ? "," : "") << f[i];
+    mod << "\n";
+  }
+  mod.close();
+  r = run_cli({"evaluate", "--truth", m.f("truth.csv"), "--track", (m.dir / "tilt_modified.csv").string(), "--summary",
+               (out / "summary.json").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["matched_points"].get<double>(), plain["matched_points"].get<double>());  // still compared
+  EXPECT_EQ(j["tilt_leak_points"].get<double>(), static_cast<double>(flagged));
+  EXPECT_GT(j["rms_error_mgal"].get<double>(), 5.0);  // the flagged +10 mGal are in the main RMS
+  // error_at holds the errors as the CSV printed them (shortest round trip): equal to ~1e-9 mGal.
+  EXPECT_NEAR(j["rms_error_without_tilt_leak_mgal"].get<double>(), std::sqrt(ss_rest / static_cast<double>(n_rest)), 1e-9);
+  EXPECT_NEAR(j["max_abs_error_without_tilt_leak_mgal"].get<double>(), max_rest, 1e-9);
 }
 
 TEST(CliScenario, BudgetSwitchesSourcesOffInTurn) {

@@ -33,6 +33,10 @@ struct EvaluationResult {
   std::uint64_t skipped_flagged = 0;
   std::uint64_t unmatched = 0;     ///< track points without a truth output at the same stamp
   double truth_rms_mgal = 0;       ///< RMS of the filtered truth anomaly itself (signal size)
+  /// Of the compared points (they are in `stats`): those flagged kFlagTiltLeak, and the RMS / max |error|
+  /// of the others (the track a user keeps after dropping the flagged outputs).
+  std::uint64_t tilt_leak_points = 0;
+  double rms_error_without_tilt_leak_mgal = 0, max_abs_error_without_tilt_leak_mgal = 0;
 };
 
 /// Compares track (anomaly.csv) with truth (truth.csv) under the filter spec. Streaming in both files.
