@@ -600,13 +600,16 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
 
   const std::filesystem::path own(name);
   file.process = read_process_config(ctx, top.node("process"), "process", {own.parent_path().string(), name});
-  if (file.process.was_set("calibration.fit") && file.process.calibration.fit == CalibrationPlan::Fit::kTies) {
+  const auto fit = file.process.calibration.fit;
+  if (file.process.was_set("calibration.fit") &&
+      (fit == CalibrationPlan::Fit::kTies || fit == CalibrationPlan::Fit::kTiesStatic)) {
     const bool has_tie = std::any_of(s.trajectory.legs.begin(), s.trajectory.legs.end(),
                                      [](const Leg& leg) { return leg.tie; });
     if (!has_tie) {
       const YAML::Node& const_root = root;  // const: look up without inserting
       ctx.fail("process.calibration.fit", const_root["process"]["calibration"]["fit"].Mark(),
-               "fit: ties needs tie windows, but the plan has no tie leg (a static leg with tie: true)");
+               std::string("fit: ") + (fit == CalibrationPlan::Fit::kTies ? "ties" : "ties+static") +
+                   " needs tie windows, but the plan has no tie leg (a static leg with tie: true)");
     }
   }
   return file;

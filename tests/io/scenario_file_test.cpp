@@ -1018,6 +1018,8 @@ std::vector<Refusal> process_refusals() {
        "process.tide", "expected true or false"},
       {"override asks for ties without a tie leg", kMinimal, {"process.calibration.fit=ties"},
        "process.calibration.fit", "the plan has no tie leg"},
+      {"ties+static without a tie leg", kMinimal + "process:\n  calibration:\n    fit: ties+static  #<-\n", {},
+       "process.calibration.fit", "fit: ties+static needs tie windows, but the plan has no tie leg"},
       {"override prior missing", kWithTie, {"process.calibration.prior_scenario=/no/such/bench.yaml"},
        "process.calibration.prior_scenario", "no such file: /no/such/bench.yaml"},
   };
