@@ -50,9 +50,26 @@ void feed_pipeline(engine::Pipeline& pipeline, TriaxSource& triax, NavSource& na
 
 // ------------------------------------------------------------------------------------------ ties
 
+void EpochLowPass::make(double dt_s) {
+  engine::LowPassConfig lc;
+  lc.channels = 3;
+  lc.mode = engine::LowPassMode::kZeroPhase;
+  lc.output_interval_s = std::min(10.0, average_s_);
+  lc.max_gap_s = std::max(5.0, 1.5 * dt_s);
+  lp_ = std::make_unique<engine::LowPassFilter>(
+      engine::LowPassDesign(kind_ == engine::FilterKind::kBoxcar ? engine::LowPassKind::kBoxcar
+                                                                 : engine::LowPassKind::kBlackman,
+                            length_s_, dt_s),
+      lc);
+}
+
 TieObservationCollector::TieObservationCollector(std::vector<GravityTie> ties, const CalibrationPlan& plan,
                                                  engine::FilterKind filter_kind, double filter_length_s)
-    : ties_(std::move(ties)), kind_(filter_kind), length_s_(filter_length_s), plan_(plan), n_per_tie_(ties_.size(), 0) {
+    : ties_(std::move(ties)),
+      length_s_(filter_length_s),
+      plan_(plan),
+      lp_(filter_kind, filter_length_s, plan.average_s),
+      n_per_tie_(ties_.size(), 0) {
   std::sort(ties_.begin(), ties_.end(),
             [](const GravityTie& a, const GravityTie& b) { return a.t_start_ns < b.t_start_ns; });
 }
@@ -63,30 +80,8 @@ void TieObservationCollector::on_epoch(const engine::EpochTerms& e) {
   bool near = false;
   for (const auto& t : ties_) near = near || (e.t_ns >= t.t_start_ns - reach && e.t_ns <= t.t_end_ns + reach);
   if (!near) return;
-  if (!lp_) {
-    if (first_t_ == INT64_MIN) {
-      first_t_ = e.t_ns;
-      first_ = e;
-      return;
-    }
-    const double dt = seconds_from_ns(e.t_ns - first_t_);
-    engine::LowPassConfig lc;
-    lc.channels = 3;
-    lc.mode = engine::LowPassMode::kZeroPhase;
-    lc.output_interval_s = std::min(10.0, plan_.average_s);
-    lc.max_gap_s = std::max(5.0, 1.5 * dt);
-    lp_ = std::make_unique<engine::LowPassFilter>(
-        engine::LowPassDesign(kind_ == engine::FilterKind::kBoxcar ? engine::LowPassKind::kBoxcar
-                                                                   : engine::LowPassKind::kBlackman,
-                              length_s_, dt),
-        lc);
-    const double v0[3] = {first_.gravity_at_sensor_mps2(), first_.temp_degC, first_.dtemp_dt_Kps};
-    lp_->push(first_.t_ns, v0);
-  }
-  const double v[3] = {e.gravity_at_sensor_mps2(), e.temp_degC, e.dtemp_dt_Kps};
-  lp_->push(e.t_ns, v);
-  engine::LowPassOutput o;
-  while (lp_->pop(o)) on_filtered(o.t_ns, o.values[0], o.values[1], o.values[2]);
+  lp_.push(e.t_ns, e.gravity_at_sensor_mps2(), e.temp_degC, e.dtemp_dt_Kps,
+           [this](std::int64_t t, double g, double temp, double dtemp) { on_filtered(t, g, temp, dtemp); });
 }
 
 void TieObservationCollector::on_filtered(std::int64_t t_ns, double g, double temp, double dtemp) {
@@ -136,11 +131,7 @@ void TieObservationCollector::close_bin() {
 }
 
 std::vector<drift::CalibrationObservation> TieObservationCollector::finish() {
-  if (lp_) {
-    lp_->flush();
-    engine::LowPassOutput o;
-    while (lp_->pop(o)) on_filtered(o.t_ns, o.values[0], o.values[1], o.values[2]);
-  }
+  lp_.flush([this](std::int64_t t, double g, double temp, double dtemp) { on_filtered(t, g, temp, dtemp); });
   if (bin_.n > 0) close_bin();
   // Noise per bin from successive differences (robust: 1.4826·MAD / √2), over all ties.
   std::vector<double> diffs;
@@ -244,39 +235,15 @@ StaticObservationCollector::StaticObservationCollector(const CalibrationPlan& pl
                                                        std::vector<std::pair<std::int64_t, std::int64_t>> declared,
                                                        engine::FilterKind filter_kind, double filter_length_s)
     : plan_(plan),
-      kind_(filter_kind),
       length_s_(filter_length_s),
       detector_(plan.static_periods.detector, trimmed(declared, plan.static_periods.margin_s)),
-      declared_(trimmed(declared, plan.static_periods.margin_s)) {}
+      declared_(trimmed(declared, plan.static_periods.margin_s)),
+      lp_(filter_kind, filter_length_s, plan.average_s) {}
 
 void StaticObservationCollector::on_epoch(const engine::EpochTerms& e) {
   detector_.on_epoch(e);
-  const double u = e.gravity_at_sensor_mps2() + e.free_water_mps2 - e.gamma_surface_mps2;
-  if (!lp_) {
-    if (first_t_ == INT64_MIN) {
-      first_t_ = e.t_ns;
-      first_ = e;
-      return;
-    }
-    const double dt = seconds_from_ns(e.t_ns - first_t_);
-    engine::LowPassConfig lc;
-    lc.channels = 3;
-    lc.mode = engine::LowPassMode::kZeroPhase;
-    lc.output_interval_s = std::min(10.0, plan_.average_s);
-    lc.max_gap_s = std::max(5.0, 1.5 * dt);
-    lp_ = std::make_unique<engine::LowPassFilter>(
-        engine::LowPassDesign(kind_ == engine::FilterKind::kBoxcar ? engine::LowPassKind::kBoxcar
-                                                                   : engine::LowPassKind::kBlackman,
-                              length_s_, dt),
-        lc);
-    const double v0[3] = {first_.gravity_at_sensor_mps2() + first_.free_water_mps2 - first_.gamma_surface_mps2,
-                          first_.temp_degC, first_.dtemp_dt_Kps};
-    lp_->push(first_.t_ns, v0);
-  }
-  const double v[3] = {u, e.temp_degC, e.dtemp_dt_Kps};
-  lp_->push(e.t_ns, v);
-  engine::LowPassOutput o;
-  while (lp_->pop(o)) on_filtered(o.t_ns, o.values[0], o.values[1], o.values[2]);
+  lp_.push(e.t_ns, e.gravity_at_sensor_mps2() + e.free_water_mps2 - e.gamma_surface_mps2, e.temp_degC,
+           e.dtemp_dt_Kps, [this](std::int64_t t, double u, double temp, double dtemp) { on_filtered(t, u, temp, dtemp); });
 }
 
 void StaticObservationCollector::on_filtered(std::int64_t t_ns, double u, double temp, double dtemp) {
@@ -340,11 +307,7 @@ void StaticObservationCollector::prune(bool all) {
 
 std::vector<drift::CalibrationObservation> StaticObservationCollector::finish(std::vector<StaticPeriodUse>& periods,
                                                                              int& n_groups) {
-  if (lp_) {
-    lp_->flush();
-    engine::LowPassOutput o;
-    while (lp_->pop(o)) on_filtered(o.t_ns, o.values[0], o.values[1], o.values[2]);
-  }
+  lp_.flush([this](std::int64_t t, double u, double temp, double dtemp) { on_filtered(t, u, temp, dtemp); });
   if (bin_.n > 0) close_bin();
   detector_.finish();
   prune(true);

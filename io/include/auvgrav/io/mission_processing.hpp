@@ -11,9 +11,9 @@
 #include "auvgrav/engine/time_offset.hpp"
 #include "auvgrav/io/csv_reader.hpp"
 #include "auvgrav/io/process_config.hpp"
+#include "auvgrav/models/conventions.hpp"
 
 #include <functional>
-#include <memory>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +44,52 @@ using PassProgress = std::function<void(std::int64_t data_t_ns, std::uint64_t tr
 void feed_pipeline(engine::Pipeline& pipeline, TriaxSource& triax, NavSource& nav, double nav_time_offset_s,
                    const PassProgress& progress = {});
 
+/// The calibration collectors' low-pass of (value, temp_degC, dT/dt) per epoch: the engine's output filter
+/// (kind, length), zero-phase, designed at the interval of the first two epochs pushed, output every
+/// min(10 s, average_s). Each filtered output goes to out(t_ns, value, temp, dtemp).
+class EpochLowPass {
+ public:
+  EpochLowPass(engine::FilterKind kind, double length_s, double average_s)
+      : kind_(kind), length_s_(length_s), average_s_(average_s) {}
+  template <class Out>
+  void push(std::int64_t t_ns, double value, double temp, double dtemp, Out&& out) {
+    if (!lp_) {
+      if (first_t_ == INT64_MIN) {
+        first_t_ = t_ns;
+        first_[0] = value;
+        first_[1] = temp;
+        first_[2] = dtemp;
+        return;
+      }
+      make(seconds_from_ns(t_ns - first_t_));
+      lp_->push(first_t_, first_);
+    }
+    const double v[3] = {value, temp, dtemp};
+    lp_->push(t_ns, v);
+    drain(out);
+  }
+  /// The filter's tail (the last windows) at the end of the data.
+  template <class Out>
+  void flush(Out&& out) {
+    if (!lp_) return;
+    lp_->flush();
+    drain(out);
+  }
+
+ private:
+  void make(double dt_s);
+  template <class Out>
+  void drain(Out& out) {
+    engine::LowPassOutput o;
+    while (lp_->pop(o)) out(o.t_ns, o.values[0], o.values[1], o.values[2]);
+  }
+  engine::FilterKind kind_;
+  double length_s_, average_s_;
+  std::unique_ptr<engine::LowPassFilter> lp_;
+  std::int64_t first_t_ = INT64_MIN;
+  double first_[3] = {0, 0, 0};
+};
+
 /// Calibration observations from the tie windows: per tie, the epochs in [t_start + margin,
 /// t_end − margin] are averaged over `average_s` bins; each bin gives error = mean(g at the sensor) −
 /// tie g, at the bin's mean time and temperature. σ per bin: the bins' own scatter (1.4826·MAD of
@@ -72,12 +118,9 @@ class TieObservationCollector {
   void close_bin();
   void on_filtered(std::int64_t t_ns, double g, double temp, double dtemp);
   std::vector<GravityTie> ties_;
-  engine::FilterKind kind_;
   double length_s_;
-  std::unique_ptr<engine::LowPassFilter> lp_;
-  std::int64_t first_t_ = INT64_MIN;
-  engine::EpochTerms first_{};
   CalibrationPlan plan_;
+  EpochLowPass lp_;
   double noise_floor_mps2_ = 0;
   std::vector<std::int64_t> n_per_tie_;
   struct Bin {
@@ -145,13 +188,10 @@ class StaticObservationCollector {
   int period_of(const Bin& b) const;
 
   CalibrationPlan plan_;
-  engine::FilterKind kind_;
   double length_s_;
   engine::StaticDetector detector_;
   std::vector<std::pair<std::int64_t, std::int64_t>> declared_;  // trimmed by the margin
-  std::unique_ptr<engine::LowPassFilter> lp_;
-  std::int64_t first_t_ = INT64_MIN;
-  engine::EpochTerms first_{};
+  EpochLowPass lp_;
   double noise_floor_mps2_ = 0;
   std::vector<std::pair<std::int64_t, std::int64_t>> exclusions_;
   Bin bin_;
