@@ -4,9 +4,6 @@
 
 #include "../support/dds_domain.hpp"
 
-#include <map>
-#include <stdexcept>
-#include <utility>
 #include <dirent.h>
 #include <unistd.h>
 
@@ -32,16 +29,8 @@ enum class Suite { kPubSub = 0, kProcess = 1, kSecurity = 2, kSpare = 3 };
 /// (../support/dds_domain.hpp), one per (suite, offset 0..4) and the same on every call, so that a
 /// publisher and a subscriber configured separately meet, and no other run on this host is on it.
 inline int test_domain(Suite suite, int offset = 0) {
-  static std::map<std::pair<int, int>, int> reserved;
-  const auto key = std::make_pair(static_cast<int>(suite), offset % 5);
-  auto it = reserved.find(key);
-  if (it == reserved.end()) {
-    const int first = 100 + 25 * static_cast<int>(suite);
-    const int d = reserve_dds_domain(first, first + 24);
-    if (d < 0) throw std::runtime_error("no free DDS domain id in the test block (/tmp/auvgrav_dds_domain_*.lock)");
-    it = reserved.emplace(key, d).first;
-  }
-  return it->second;
+  const int first = 100 + 25 * static_cast<int>(suite);
+  return reserved_dds_domain(first, first + 24, offset % 5);
 }
 
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }

@@ -2,11 +2,12 @@
 // `process --record` on the recording, and the faults: a second triax publisher, a navigation outage,
 // the publisher stopping and restarting mid-mission. Runs the real binary (two processes per case).
 //
-// Each case uses its own DDS domain id in 200..232 (the tests/dds suites use 100..199), from the process
-// id, so parallel ctest runs and other people's runs rarely meet. Every case is bounded: live runs with
+// Each case uses its own DDS domain id in 200..224 (the tests/dds suites use 100..199), reserved with a
+// lock file, so parallel ctest runs and other people's runs never meet. Every case is bounded: live runs with
 // --idle-exit-s and --max-duration-s, the publishers with --wait-for-subscriber-s.
 #include "run_cli.hpp"
 #include "../support/dds_domain.hpp"
+#include "../support/files.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -29,38 +30,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using auvgrav::test::slurp;
+
 const std::string kScenario = std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml";
 
 // A domain id in 200..224 reserved for this process and this offset (../support/dds_domain.hpp): the
 // dds_cli tests run in parallel under ctest -j, and pid-based ids collided between them.
-int domain(int offset) {
-  static std::map<int, int> reserved;
-  auto it = reserved.find(offset);
-  if (it == reserved.end()) it = reserved.emplace(offset, auvgrav::test::reserve_dds_domain(200, 224)).first;
-  if (it->second < 0) throw std::runtime_error("no free DDS domain id in 200..224 (/tmp/auvgrav_dds_domain_*.lock)");
-  return it->second;
-}
+int domain(int offset) { return auvgrav::test::reserved_dds_domain(200, 224, offset); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// A temporary folder, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("auvgrav_dds_cli_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& s) const { return (path / s).string(); }
+// A temporary folder, removed at the end of the test (../support/files.hpp).
+struct TempDir : auvgrav::test::TempDir {
+  explicit TempDir(const std::string& name) : auvgrav::test::TempDir("dds_cli", name) {}
 };
 
 // `auvgrav live` in a thread (run_cli blocks until the process exits).

@@ -15,6 +15,7 @@
 #include "auvgrav/io/recording.hpp"
 #include "run_cli.hpp"
 #include "../support/dds_domain.hpp"
+#include "../support/files.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -41,38 +42,18 @@ using namespace std::chrono_literals;
 
 namespace {
 
+using auvgrav::test::slurp;
+
 const std::string kScenario = std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml";
 const std::string kOtherConfig = std::string(AUVGRAV_SOURCE_DIR) + "/scenarios/demo_live_processing.yaml";
 
 // A domain id in 200..224 reserved for this process and this offset (../support/dds_domain.hpp): the
 // dds_cli tests run in parallel under ctest -j, and pid-based ids collided between them.
-int domain(int offset) {
-  static std::map<int, int> reserved;
-  auto it = reserved.find(offset);
-  if (it == reserved.end()) it = reserved.emplace(offset, auvgrav::test::reserve_dds_domain(200, 224)).first;
-  if (it->second < 0) throw std::runtime_error("no free DDS domain id in 200..224 (/tmp/auvgrav_dds_domain_*.lock)");
-  return it->second;
-}
+int domain(int offset) { return auvgrav::test::reserved_dds_domain(200, 224, offset); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("auvgrav_resume_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& s) const { return (path / s).string(); }
+// A temporary folder, removed at the end of the test (../support/files.hpp).
+struct TempDir : auvgrav::test::TempDir {
+  explicit TempDir(const std::string& name) : auvgrav::test::TempDir("resume", name) {}
 };
 
 // A process of the real binary that the test can signal (run_cli only waits). Killed if still running

@@ -17,6 +17,7 @@
 // 225..232), reserved with a lock file so that two runs on one host never share one.
 // Every process is bounded: live by --max-duration-s, the peer by its own timeout and a kill here.
 #include "../support/dds_domain.hpp"
+#include "../support/files.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -52,6 +53,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
+using auvgrav::test::slurp;
+
 const std::string kScenario = std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml";
 // Cyclone on the loopback interface only (toolchain.md §4: multicast discovery on lo works with Fast DDS's
 // 127.0.0.1 whitelist; Cyclone's unicast-only peer mode was unreliable there). GenerateKeyhash: Fast DDS 2.9
@@ -68,13 +71,6 @@ int domain() { return auvgrav::test::reserve_dds_domain(60, 94); }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::string cur;
@@ -90,18 +86,9 @@ double to_double(const std::string& s) {
   return v;
 }
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("auvgrav_dds_interop_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& s) const { return (path / s).string(); }
+// A temporary folder, removed at the end of the test (../support/files.hpp).
+struct TempDir : auvgrav::test::TempDir {
+  explicit TempDir(const std::string& name) : auvgrav::test::TempDir("dds_interop", name) {}
 };
 
 // The simulated mission, in the order the simulator produced it (as `simulate --publish` sends it).

@@ -12,7 +12,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <map>
+#include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace auvgrav::test {
@@ -32,6 +35,23 @@ inline int reserve_dds_domain(int first, int last, const std::vector<int>& avoid
     ::close(fd);
   }
   return -1;
+}
+
+/// reserve_dds_domain(first, last) once per `key` in this process, the same id on every later call (so that
+/// a test's publisher and subscriber, configured separately, meet). @throws std::runtime_error when every
+/// id in the range is taken.
+inline int reserved_dds_domain(int first, int last, int key) {
+  static std::map<std::tuple<int, int, int>, int> reserved;
+  const auto k = std::make_tuple(first, last, key);
+  auto it = reserved.find(k);
+  if (it == reserved.end()) {
+    const int d = reserve_dds_domain(first, last);
+    if (d < 0)
+      throw std::runtime_error("no free DDS domain id in " + std::to_string(first) + ".." + std::to_string(last) +
+                               " (/tmp/auvgrav_dds_domain_*.lock)");
+    it = reserved.emplace(k, d).first;
+  }
+  return it->second;
 }
 
 }  // namespace auvgrav::test
