@@ -766,7 +766,13 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   const auto fit = config.calibration.fit;
   const bool static_fit = fit == CalibrationPlan::Fit::kStatic || fit == CalibrationPlan::Fit::kTiesStatic;
   if ((fit == CalibrationPlan::Fit::kTies && !inputs.ties.empty()) || static_fit) {
-    FitReport rep = fit_mission_calibration(config, inputs, prior, progress,
+    // The fit pass uses the offset estimated above (not estimated a second time).
+    ProcessConfig fit_config = config;
+    if (sum.time_offset) {
+      fit_config.engine = engine_config(config, sum.time_offset);
+      fit_config.engine.estimate_time_offset = false;
+    }
+    FitReport rep = fit_mission_calibration(fit_config, inputs, prior, progress,
                                             nav_cache.cache.path.empty() ? nullptr : &nav_cache.cache);
     sum.calibration = rep.model;
     sum.static_periods = rep.static_periods;
