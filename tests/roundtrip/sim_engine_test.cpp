@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <vector>
 
 using namespace auvgrav;
@@ -215,4 +217,86 @@ TEST(RoundTrip, TimeOffsetEstimate) {
   const auto est = engine::estimate_time_offset(k.t, k.n, 2.0, 0.16);
   EXPECT_TRUE(est.reliable) << est.message;
   EXPECT_NEAR(est.offset_s, 0.35, 0.05) << "correlation " << est.correlation;
+}
+
+// Irregular navigation: fixes missing at random and time stamps with ±20 ms of jitter must leave the
+// track where the intact record puts it. Kinematic accelerations are second differences of the pressure
+// depth (1 cm noise here): on the raw uneven steps the stencils do not telescope through the IIR and
+// the noise leaks into gravity (tens of mGal for 5 % dropped fixes, before the engine put the fixes on a
+// uniform grid); on the grid the difference to the intact run is a small fraction of a mGal.
+namespace {
+
+struct IrregularFeed : SimulationSink {
+  engine::Pipeline* p = nullptr;
+  double drop = 0, jitter_s = 0;
+  std::mt19937_64 rng{20261218};
+  void on_triax(const TriaxSample& x, const TruthSample&) override { p->push_triax(x); }
+  void on_nav(const NavSample& x) override {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    if (drop > 0 && u(rng) < drop) return;
+    NavSample y = x;
+    if (jitter_s > 0) y.t_ns += static_cast<std::int64_t>(std::llround((2 * u(rng) - 1) * jitter_s * 1e9));
+    p->push_nav(y);
+  }
+  void on_tie(const GravityTie&) override {}
+};
+
+std::vector<engine::TrackPoint> run_irregular(const Scenario& s, const engine::EngineConfig& cfg, double drop,
+                                              double jitter_s) {
+  std::vector<engine::TrackPoint> track;
+  engine::Pipeline p(cfg, drift::CalibrationModel::none(), [&](const engine::TrackPoint& t) { track.push_back(t); });
+  IrregularFeed f;
+  f.p = &p;
+  f.drop = drop;
+  f.jitter_s = jitter_s;
+  Simulator sim(s);
+  sim.run(f);
+  p.finish();
+  return track;
+}
+
+// RMS anomaly of the unflagged-by-edge/gap outputs: with no bodies, the truth is zero and this is the error.
+double rms_error_mgal(const std::vector<engine::TrackPoint>& t, std::size_t* n_out) {
+  double ss = 0;
+  std::size_t n = 0;
+  for (const auto& p : t) {
+    if ((p.flags & (engine::kFlagFilterEdge | engine::kFlagNavGap)) != 0) continue;
+    ss += std::pow(mgal_from_mps2(p.anomaly_mps2), 2);
+    ++n;
+  }
+  *n_out = n;
+  return n ? std::sqrt(ss / static_cast<double>(n)) : INFINITY;
+}
+
+}  // namespace
+
+TEST(RoundTrip, DroppedAndJitteredNavFixesLeaveTheTrack) {
+  Scenario s = quiet();
+  s.motion = Motion{};
+  s.sensor.lever_arm_m[1] = 0.5;
+  s.navigation.errors_enabled = true;  // only the pressure depth's noise: the term that leaked
+  auto& nv = s.navigation;
+  nv.position_drift_fraction = 0, nv.fix_interval_s = 0, nv.fix_sigma_m = 0;
+  nv.velocity_noise_mps = nv.velocity_bias_mps = 0;
+  nv.heading_noise_deg = nv.heading_bias_deg = nv.pitch_roll_noise_deg = nv.pitch_roll_bias_deg = 0;
+  nv.depth_noise_m = 0.01;
+  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 3600), leg(Leg::Kind::kCruise, 90, 1.5, 200, 1800)};
+  auto cfg = config_for(s);
+  cfg.filter_length_s = 300;
+  std::size_t n0 = 0;
+  const double e0 = rms_error_mgal(run_irregular(s, cfg, 0, 0), &n0);
+  ASSERT_GT(n0, 400u);
+  std::printf("intact: RMS error %.4f mGal over %zu outputs\n", e0, n0);
+  EXPECT_GT(e0, 0.005);  // the depth noise is visible at all (else the comparison says nothing)
+  EXPECT_LT(e0, 0.2);
+  for (auto [drop, jitter] : {std::pair{0.01, 0.0}, std::pair{0.05, 0.0}, std::pair{0.30, 0.0}, std::pair{0.0, 0.02},
+                              std::pair{0.05, 0.02}}) {
+    std::size_t n = 0;
+    const double e = rms_error_mgal(run_irregular(s, cfg, drop, jitter), &n);
+    std::printf("drop %.2f jitter %.3f s: RMS error %.4f mGal over %zu outputs\n", drop, jitter, e, n);
+    EXPECT_GE(n, n0 * 9 / 10) << "drop " << drop << " jitter " << jitter;
+    // Target of the issue: within 10 % of the intact run's RMS (the noise realisation differs, so a
+    // floor of 0.02 mGal on top).
+    EXPECT_LT(e, 1.1 * e0 + 0.02) << "drop " << drop << " jitter " << jitter;
+  }
 }
