@@ -143,7 +143,12 @@ class Fitter {
   std::vector<ceres::LossFunction*> losses_;
   std::vector<double> loss_scale_whitened_;
   ceres::CostFunction* prior_cost_ = nullptr;
+  // Scalar priors (FitOptions::priors) in solver units; sigma 0 = none. held_: fixed at the prior value.
+  std::array<double, kNumParameters> prior_value_{}, prior_sigma_{};
+  std::array<bool, kNumParameters> held_{};
+  std::array<double, kNumParameters> prior_sigma_report_{};  // solver units, thermal_prior included
   std::vector<std::string> warnings_;
+  bool plausible_checked_ = false;
   Eigen::MatrixXd covariance_block_;  // covariance of the free parameters, solver units
 };
 
@@ -218,6 +223,19 @@ void Fitter::validate_and_set_up() {
       bad("options.tau_initial_day", "must be finite and > 0 (got " + num(opt_.tau_initial_day) + ")");
     tau_init_day_ = opt_.tau_initial_day;
   }
+  for (int k = 0; k < kNumParameters; ++k) {
+    const auto& pr = opt_.priors[static_cast<std::size_t>(k)];
+    const std::string f = "options.priors." + std::string(parameter_name(kAllParameters[static_cast<std::size_t>(k)]));
+    if (pr.set) {
+      if (!std::isfinite(pr.value)) bad(f + ".value", "not finite (" + num(pr.value) + ")");
+      if (!std::isfinite(pr.sigma) || !(pr.sigma > 0)) bad(f + ".sigma", "must be finite and > 0 (got " + num(pr.sigma) + ")");
+      if (k == kTau && !(pr.value > 0)) bad(f + ".value", "tau must be > 0 day (got " + num(pr.value) + ")");
+    }
+    const double b = opt_.plausible_abs[static_cast<std::size_t>(k)];
+    if (!std::isfinite(b) || b < 0) bad("options.plausible_abs", "must be finite and >= 0 (got " + num(b) + ")");
+  }
+  // With a prior on a (and settling not fitted), τ is the prior's value.
+  if (!opt_.settling && opt_.priors[kA].set && opt_.priors[kTau].set) tau_init_day_ = opt_.priors[kTau].value;
   tau_lo_ = std::min(span_for_tau / 1000.0, tau_init_day_);
   tau_hi_ = std::max(100.0 * span_for_tau, tau_init_day_);
 }
@@ -226,6 +244,20 @@ void Fitter::build_problem() {
   p_[kTau] = tau_init_day_;
   free_ = {true, opt_.drift_rate, opt_.thermal, opt_.thermal_rate, opt_.settling, opt_.settling};
   if (!opt_.settling) p_[kA] = 0.0;
+  for (int k = 0; k < kNumParameters; ++k) {
+    const auto& pr = opt_.priors[static_cast<std::size_t>(k)];
+    if (!pr.set || k == kTau) continue;
+    prior_value_[static_cast<std::size_t>(k)] = block_from_si(k, pr.value);
+    prior_sigma_[static_cast<std::size_t>(k)] = block_from_si(k, pr.sigma);
+  }
+  // The settling amplitude with a prior is estimated (MAP) at the prior's τ even without `settling`.
+  if (!opt_.settling && prior_sigma_[kA] > 0) free_[kA] = true;
+  // Not requested but known: held at the prior, its variance carried (result()).
+  for (int k : {kB1, kC, kD})
+    if (!free_[static_cast<std::size_t>(k)] && prior_sigma_[static_cast<std::size_t>(k)] > 0) {
+      held_[static_cast<std::size_t>(k)] = true;
+      p_[k] = prior_value_[static_cast<std::size_t>(k)];
+    }
 
   costs_.reserve(obs_.size());
   losses_.reserve(obs_.size());
@@ -276,6 +308,8 @@ void Fitter::build_problem() {
       d0 = block_from_si(kD, prior.parameter(Parameter::kD).value);
       prior_cost_ = detail::ThermalPriorResidual::Create(c0, d0, r00, r01, r11);
       problem_.AddResidualBlock(prior_cost_, nullptr, &p_[kC], &p_[kD]);
+      for (int k : idx) prior_sigma_[static_cast<std::size_t>(k)] = 0;  // (no scalar prior on top)
+      for (int k : idx) prior_sigma_report_[static_cast<std::size_t>(k)] = std::sqrt(cov(k == kC ? 0 : m - 1, k == kC ? 0 : m - 1));
       std::string names;
       for (int k : idx) names += std::string(names.empty() ? "" : ", ") + std::string(parameter_name(kAllParameters[static_cast<std::size_t>(k)]));
       notes_.push_back("Gaussian prior on " + names + " from an earlier calibration (t0 " +
@@ -283,6 +317,20 @@ void Fitter::build_problem() {
     }
   }
 
+  for (int k = 0; k < kNumParameters; ++k) {
+    const double sg = prior_sigma_[static_cast<std::size_t>(k)];
+    if (sg > 0) prior_sigma_report_[static_cast<std::size_t>(k)] = sg;
+    if (sg > 0 && free_[static_cast<std::size_t>(k)])
+      problem_.AddResidualBlock(detail::ScalarPriorResidual::Create(prior_value_[static_cast<std::size_t>(k)], sg), nullptr, &p_[k]);
+  }
+  {
+    std::string names;
+    for (int k = 0; k < kNumParameters; ++k)
+      if (prior_sigma_[static_cast<std::size_t>(k)] > 0)
+        names += std::string(names.empty() ? "" : ", ") + std::string(parameter_name(kAllParameters[static_cast<std::size_t>(k)])) +
+                 (held_[static_cast<std::size_t>(k)] ? " (held)" : "");
+    if (!names.empty()) notes_.push_back("Gaussian priors on " + names);
+  }
   for (int k = 0; k < kNumParameters; ++k)
     if (!free_[static_cast<std::size_t>(k)]) problem_.SetParameterBlockConstant(&p_[k]);
   // The zero-offset block exists only if some observation has a known reference.
@@ -306,7 +354,7 @@ void Fitter::reset_initial_values() {
   }
   if (free_[kB0]) p_[kB0] = known.empty() ? 0.0 : median(known);
   for (int k : {kB1, kC, kD, kA})
-    if (free_[static_cast<std::size_t>(k)]) p_[k] = 0.0;
+    if (free_[static_cast<std::size_t>(k)]) p_[k] = prior_sigma_[static_cast<std::size_t>(k)] > 0 ? prior_value_[static_cast<std::size_t>(k)] : 0.0;
   for (std::size_t g = 0; g < grouped.size(); ++g) offsets_[g] = median(grouped[g]) - p_[kB0];
 }
 
@@ -425,6 +473,10 @@ Fitter::Conditioning Fitter::conditioning(bool robust_weights, double nominal_a_
         N(id, ic) += jc[e] * jd[e];
       }
     }
+  }
+  for (int c = 0; c < n_model; ++c) {
+    const double sg = prior_sigma_[static_cast<std::size_t>(cols[static_cast<std::size_t>(c)])];
+    if (sg > 0) N(c, c) += 1.0 / (sg * sg);
   }
   p_[kA] = saved_a;
 
@@ -595,6 +647,32 @@ CalibrationModel Fitter::run() {
         continue;
       }
     }
+    // Plausibility: an estimate beyond its bound is not believed (held at its prior, or 0).
+    bool refit = false;
+    for (int k = 0; k < kNumParameters; ++k) {
+      const double bound = opt_.plausible_abs[static_cast<std::size_t>(k)];
+      if (!(bound > 0) || !free_[static_cast<std::size_t>(k)]) continue;
+      const double v = si_from_block(k, p_[k]);
+      if (std::abs(v) <= bound) continue;
+      const Parameter par = kAllParameters[static_cast<std::size_t>(k)];
+      const bool has_prior = prior_sigma_[static_cast<std::size_t>(k)] > 0;
+      const double back = has_prior ? prior_value_[static_cast<std::size_t>(k)] : (k == kTau ? tau_init_day_ : 0.0);
+      warnings_.push_back(std::string(parameter_name(par)) + " implausible: the fit gave " + num(v) + " " +
+                          std::string(parameter_unit(par)) + ", beyond the bound " + num(bound) +
+                          " of this sensor class; held at " + (has_prior ? "its prior " : "") + num(si_from_block(k, back)) +
+                          " instead (check the ties and the data)");
+      free_[static_cast<std::size_t>(k)] = false;
+      held_[static_cast<std::size_t>(k)] = has_prior;
+      p_[k] = back;
+      problem_.SetParameterBlockConstant(&p_[k]);
+      if (k == kA && free_[kTau]) {
+        free_[kTau] = false;
+        p_[kTau] = tau_init_day_;
+        problem_.SetParameterBlockConstant(&p_[kTau]);
+      }
+      refit = true;
+    }
+    if (refit) continue;
     if (c.rcond < kPoorReciprocalCondition)
       warnings_.push_back("poorly conditioned (reciprocal condition number " + num(c.rcond) +
                           "): the estimates are strongly correlated; read their sigmas and the covariance");
@@ -617,6 +695,16 @@ CalibrationModel Fitter::result() {
     for (std::size_t v = 0; v < free_idx.size(); ++v)
       out.covariance(free_idx[u], free_idx[v]) = covariance_block_(static_cast<Eigen::Index>(u), static_cast<Eigen::Index>(v)) *
                                                   detail::kBlockToSI[free_idx[u]] * detail::kBlockToSI[free_idx[v]];
+  // Held at the prior: estimated in the sense of carrying a σ — the prior's (correlations ignored).
+  for (int k = 0; k < kNumParameters; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    out.prior_sigma[uk] = si_from_block(k, prior_sigma_report_[uk]);
+    out.held_at_prior[uk] = held_[uk];
+    if (held_[uk]) {
+      out.parameters[uk].estimated = true;
+      out.covariance(k, k) = std::pow(si_from_block(k, prior_sigma_[uk]), 2);
+    }
+  }
   out.covariance = 0.5 * (out.covariance + out.covariance.transpose()).eval();
 
   // Residuals at the solution.

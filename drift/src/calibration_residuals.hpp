@@ -87,4 +87,20 @@ struct ThermalPriorResidual {
   double c0_, d0_, r00_, r01_, r11_;
 };
 
+/// Gaussian prior on one parameter block in solver units: r = (p − p0) / σ.
+struct ScalarPriorResidual {
+  ScalarPriorResidual(double p0, double sigma) : p0_(p0), sigma_(sigma) {}
+  template <typename T>
+  bool operator()(const T* const p, T* residual) const {
+    residual[0] = (p[0] - T(p0_)) / T(sigma_);
+    return true;
+  }
+  static ceres::CostFunction* Create(double p0, double sigma) {
+    return new ceres::AutoDiffCostFunction<ScalarPriorResidual, 1, 1>(new ScalarPriorResidual(p0, sigma));
+  }
+
+ private:
+  double p0_, sigma_;
+};
+
 }  // namespace auvgrav::drift::detail

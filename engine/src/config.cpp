@@ -36,6 +36,7 @@ void EngineConfig::validate() const {
           "must be >= 0", sensor_white_mps2_per_rthz);
   require(std::isfinite(velocity_noise_mps) && velocity_noise_mps >= 0, "velocity_noise_mps", "must be >= 0",
           velocity_noise_mps);
+  require(std::isfinite(depth_noise_m) && depth_noise_m >= 0, "depth_noise_m", "must be >= 0", depth_noise_m);
   require(std::isfinite(horizontal_bias_mps2) && horizontal_bias_mps2 >= 0, "horizontal_bias_mps2", "must be >= 0",
           horizontal_bias_mps2);
   require(std::isfinite(tilt_leak_flag_mps2) && tilt_leak_flag_mps2 > 0, "tilt_leak_flag_mps2", "must be > 0",

@@ -114,6 +114,35 @@ double d2_3pt(double p, double c, double n, double h1, double h2) {
   return 2.0 * (h1 * n - (h1 + h2) * c + h2 * p) / (h1 * h2 * (h1 + h2));
 }
 
+// Robust running estimate of a white noise from the deviations of fixes from the line through their
+// neighbours (see NoiseEstimates). Bounded memory: one block of residuals.
+class NoiseEstimator {
+ public:
+  static constexpr std::size_t kBlock = 256;
+  // r: deviation of the middle of three values from the line through the outer two; h1, h2: the steps.
+  void add(double r, double h1, double h2) {
+    const double k = 1.0 + (h1 * h1 + h2 * h2) / ((h1 + h2) * (h1 + h2));  // Var(r) / σ²
+    block_[n_++] = std::abs(r) / std::sqrt(k);
+    if (n_ < kBlock) return;
+    std::nth_element(block_.begin(), block_.begin() + kBlock / 2, block_.end());
+    const double b = 1.4826 * block_[kBlock / 2];
+    n_ = 0;
+    // A noise-free channel (a simulator without errors) estimates as practically zero.
+    const double b_pos = std::max(b, 1e-12);
+    ++blocks_;
+    const double w = 1.0 / static_cast<double>(std::min<std::int64_t>(blocks_, 64));
+    log_est_ = blocks_ == 1 ? std::log(b_pos) : (1 - w) * log_est_ + w * std::log(b_pos);
+  }
+  bool ready() const { return blocks_ > 0; }
+  double value() const { return std::exp(log_est_); }
+
+ private:
+  std::array<double, kBlock> block_{};
+  std::size_t n_ = 0;
+  std::int64_t blocks_ = 0;
+  double log_est_ = 0;
+};
+
 }  // namespace
 
 struct Pipeline::Impl {
@@ -193,6 +222,7 @@ struct Pipeline::Impl {
     for (double h : design.taps()) sum_h2 += h * h;
     fs_triax = 1.0 / dt_s;
     delay_round_ns = static_cast<std::int64_t>(std::llround(std::round(iir.delay_s() / dt_s) * dt_s * 1e9));
+    compute_depth_noise_gain(design, dt_s);
     lp.emplace(design, lc);
   }
 
@@ -231,6 +261,7 @@ struct Pipeline::Impl {
     const bool gap = last_nav_t != INT64_MIN && seconds_from_ns(s.t_ns - last_nav_t) > cfg.max_nav_gap_s;
     if (gap) ++counters.nav_gaps;
     last_nav_t = s.t_ns;
+    observe_noise(s, gap);
     // The grid step is the median of the first kStepFixes intervals: the fixes are held until then.
     if (grid_step_ns == 0) {
       if (gap) {
@@ -244,6 +275,74 @@ struct Pipeline::Impl {
       }
     }
     resample(s, gap);
+  }
+
+  // The noise of the raw fixes (NoiseEstimates), from every three successive ones within a segment.
+  NoiseEstimator depth_noise, velocity_noise;
+  std::array<NavSample, 2> noise_prev{};
+  int noise_n = 0;
+  std::int64_t irregular_steps = 0;
+  void observe_noise(const NavSample& s, bool gap) {
+    if (gap) noise_n = 0;
+    if (noise_n == 2) {
+      const NavSample &p = noise_prev[0], &c = noise_prev[1];
+      const double h1 = seconds_from_ns(c.t_ns - p.t_ns), h2 = seconds_from_ns(s.t_ns - c.t_ns);
+      const auto dev = [&](double yp, double yc, double yn) { return yc - (h2 * yp + h1 * yn) / (h1 + h2); };
+      depth_noise.add(dev(p.depth_m, c.depth_m, s.depth_m), h1, h2);
+      velocity_noise.add(dev(p.v_east_mps, c.v_east_mps, s.v_east_mps), h1, h2);
+      velocity_noise.add(dev(p.v_north_mps, c.v_north_mps, s.v_north_mps), h1, h2);
+      if (grid_step_ns > 0 && std::abs(static_cast<double>(s.t_ns - c.t_ns - grid_step_ns)) > 0.25 * static_cast<double>(grid_step_ns))
+        ++irregular_steps;
+      noise_prev[0] = noise_prev[1];
+      noise_prev[1] = s;
+    } else {
+      noise_prev[static_cast<std::size_t>(noise_n++)] = s;
+    }
+  }
+  double depth_noise_m() const { return depth_noise.ready() ? depth_noise.value() : cfg.depth_noise_m; }
+  double velocity_noise_mps() const { return velocity_noise.ready() ? velocity_noise.value() : cfg.velocity_noise_mps; }
+
+  // Output σ per metre of white depth noise on the nav grid: a unit impulse in one fix's depth gives
+  // vertical accelerations −[1, −2, 1]/h² at three nodes; the sensor-IIR model's response to them is
+  // sampled at the triax epochs (linear between nodes) and weighed by the output taps. Summing the
+  // squared responses over every node position the taps can see gives the variance gain.
+  double depth_gain = 0;
+  void compute_depth_noise_gain(const LowPassDesign& design, double dt_s) {
+    depth_gain = 0;
+    if (grid_step_ns <= 0) return;
+    const double h = seconds_from_ns(grid_step_ns);
+    IirModel5<1> model(cfg.iir_corner_hz);
+    const int settle = static_cast<int>(std::ceil((model.enabled() ? 12.0 * model.delay_s() : 0.0) / h)) + 3;
+    std::vector<double> y(static_cast<std::size_t>(settle) + 1, 0.0);  // y[k]: response k − 1 nodes after the impulse
+    std::array<double, 1> x{0.0};
+    model.step(h, x);  // prime at zero
+    for (int k = 0; k <= settle; ++k) {
+      const double a = k == 0 ? 1.0 / (h * h) : k == 1 ? -2.0 / (h * h) : k == 2 ? 1.0 / (h * h) : 0.0;
+      x[0] = a;
+      model.step(h, x);
+      y[static_cast<std::size_t>(k)] = x[0];
+    }
+    const auto response = [&](double tau_s) {  // at tau_s after the first node of the impulse response
+      const double u = tau_s / h;
+      if (u < 0 || u >= static_cast<double>(settle)) return 0.0;
+      const auto i = static_cast<std::size_t>(u);
+      const double w = u - static_cast<double>(i);
+      return y[i] + w * (y[i + 1] - y[i]);
+    };
+    const auto& taps = design.taps();
+    const double span = static_cast<double>(taps.size()) * dt_s;
+    double sum = 0;
+    for (double t_n = -static_cast<double>(settle) * h; t_n <= span; t_n += h) {
+      double c = 0;
+      const auto j0 = static_cast<std::size_t>(std::max(0.0, std::ceil(t_n / dt_s)));
+      for (std::size_t j = j0; j < taps.size(); ++j) {
+        const double tau = static_cast<double>(j) * dt_s - t_n;
+        if (tau >= static_cast<double>(settle) * h) break;
+        c += taps[j] * response(tau);
+      }
+      sum += c * c;
+    }
+    depth_gain = std::sqrt(sum);
   }
 
   // Sets the grid step from the held fixes (median interval) and processes them; with fewer than two
@@ -609,13 +708,15 @@ struct Pipeline::Impl {
     const double noise_in = cfg.sensor_white_mps2_per_rthz * std::sqrt(0.5 * fs_triax);
     const double sensor_sigma = noise_in * std::sqrt(h2);
     const double eot_sigma =
-        2.0 * kOmegaEarth_radps * std::cos(rad_from_deg(p.lat_deg)) * cfg.velocity_noise_mps * std::sqrt(h2);
+        2.0 * kOmegaEarth_radps * std::cos(rad_from_deg(p.lat_deg)) * velocity_noise_mps() * std::sqrt(h2);
+    // The pressure depth's white noise through its second difference (compute_depth_noise_gain).
+    const double depth_sigma = depth_noise_m() * depth_gain / o.weight;
     // The calibration error is slow: its σ averaged over the window stands for the window's σ.
     const double cal_sigma = v[kCalSigma];
     // The horizontal biases are constant: their leak through the window is the window's mean leak.
     const double leak_sigma = v[kLeakSigma];
-    p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + cal_sigma * cal_sigma +
-                             leak_sigma * leak_sigma);
+    p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + depth_sigma * depth_sigma +
+                             cal_sigma * cal_sigma + leak_sigma * leak_sigma);
     p.half_wavelength_m = p.speed_mps * cfg.filter_length_s / 2.0;
     p.flags = o.flags;
     if (p.speed_mps < 0.05) p.flags |= kFlagStatic;
@@ -661,6 +762,17 @@ void Pipeline::push_nav(const NavSample& s) { impl_->push_nav(s); }
 void Pipeline::push_triax(const TriaxSample& s) { impl_->push_triax(s); }
 void Pipeline::finish() { impl_->finish(); }
 const RunCounters& Pipeline::counters() const { return impl_->counters; }
+NoiseEstimates Pipeline::noise_estimates() const {
+  NoiseEstimates n;
+  n.depth_noise_m = impl_->depth_noise_m();
+  n.velocity_noise_mps = impl_->velocity_noise_mps();
+  n.depth_estimated = impl_->depth_noise.ready();
+  n.velocity_estimated = impl_->velocity_noise.ready();
+  n.depth_noise_gain_mps2_per_m = impl_->depth_gain;
+  n.nav_grid_step_ns = impl_->grid_step_ns;
+  n.nav_irregular_steps = impl_->irregular_steps;
+  return n;
+}
 double Pipeline::filter_delay_s() const { return impl_->lp ? impl_->lp->delay_s() : 0.0; }
 double Pipeline::filter_length_s() const { return impl_->lp ? impl_->lp->design().length_s() : impl_->cfg.filter_length_s; }
 int Pipeline::filter_taps() const { return impl_->lp ? static_cast<int>(impl_->lp->design().num_taps()) : 0; }

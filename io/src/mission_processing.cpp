@@ -412,10 +412,50 @@ drift::FitOptions fit_options(const CalibrationPlan& plan, const std::optional<d
   o.thermal = plan.thermal;
   o.thermal_rate = plan.thermal_rate;
   o.settling = plan.settling;
-  if (prior && !prior->is_none()) {
+  const bool bench = prior && !prior->is_none();
+  if (bench) {
     o.thermal_prior = *prior;
     o.t_ref_degC = prior->t_ref_degC();
   }
+  // Priors (CalibrationPlan::Prior): the bench's values where it estimated them, else the class defaults.
+  const auto& pr = plan.prior;
+  const auto set = [&](drift::Parameter p, double value, double sigma) {
+    auto& x = o.priors[static_cast<std::size_t>(p)];
+    x.set = true;
+    x.value = value;
+    x.sigma = sigma;
+  };
+  using drift::Parameter;
+  const auto from_bench = [&](Parameter p) { return bench && prior->parameter(p).estimated; };
+  if (from_bench(Parameter::kB1)) {
+    const auto e = prior->parameter(Parameter::kB1);
+    set(Parameter::kB1, e.value, std::hypot(e.sigma, kMps2PerMgal * pr.b1_change_sigma_mgal_per_day));
+  } else {
+    set(Parameter::kB1, 0.0, kMps2PerMgal * pr.b1_sigma_mgal_per_day);
+  }
+  if (from_bench(Parameter::kC)) {
+    const auto e = prior->parameter(Parameter::kC);
+    set(Parameter::kC, e.value, e.sigma);
+  } else {
+    set(Parameter::kC, 0.0, kMps2PerMgal * pr.thermal_sigma_mgal_per_K);
+  }
+  // d only when it is in the model (thermal_rate): held at 0 ± a broad σ it would swamp sigma in every
+  // descent, for a term most missions never show.
+  if (plan.thermal_rate) {
+    if (from_bench(Parameter::kD)) {
+      const auto e = prior->parameter(Parameter::kD);
+      set(Parameter::kD, e.value, e.sigma);
+    } else {
+      set(Parameter::kD, 0.0, kMps2PerMgal * 3600.0 * pr.thermal_rate_sigma_mgal_per_K_per_h);
+    }
+  }
+  if (pr.settling_sigma_mgal > 0) {
+    set(Parameter::kA, 0.0, kMps2PerMgal * pr.settling_sigma_mgal);
+    set(Parameter::kTau, pr.settling_tau_day, pr.settling_tau_day);
+  }
+  o.plausible_abs[static_cast<std::size_t>(Parameter::kB1)] = kMps2PerMgal * pr.max_abs_b1_mgal_per_day;
+  o.plausible_abs[static_cast<std::size_t>(Parameter::kC)] = kMps2PerMgal * pr.max_abs_thermal_mgal_per_K;
+  o.plausible_abs[static_cast<std::size_t>(Parameter::kA)] = kMps2PerMgal * pr.max_abs_settling_mgal;
   return o;
 }
 
@@ -549,14 +589,24 @@ std::vector<std::string> parameter_sources(const drift::CalibrationModel& m, con
     const std::string name(drift::parameter_name(p));
     const auto e = m.parameter(p);
     std::string src;
-    if (e.estimated) {
+    const auto uk = static_cast<std::size_t>(k);
+    const double prior_sigma = m.contents().prior_sigma[uk];
+    const std::string prior_name = prior && p != drift::Parameter::kA ? "bench prior" : "default prior";
+    if (m.contents().held_at_prior[uk]) {
+      src = prior_name + " (held, not fitted)";
+    } else if (e.estimated && prior_sigma > 0 && e.sigma > 0.7 * prior_sigma) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s (the data add little: sigma %.3g of the prior's %.3g %s)", prior_name.c_str(),
+                    e.sigma, prior_sigma, std::string(drift::parameter_unit(p)).c_str());
+      src = buf;
+    } else if (e.estimated) {
       if (p == drift::Parameter::kB0) {
         src = "ties";  // the static periods' offsets absorb the level: only the ties fix it
       } else {
         if (ties) src = "ties";
         if (static_groups > 0)
           src += std::string(src.empty() ? "" : " + ") + "static periods (" + std::to_string(static_groups) + " groups)";
-        if (prior && (p == drift::Parameter::kC || p == drift::Parameter::kD)) src += " + prior";
+        if (prior_sigma > 0) src += " + " + prior_name;
       }
     } else if (!requested[k]) {
       src = "not estimated (not requested)";

@@ -38,11 +38,20 @@ const std::vector<std::string> kTopKeys = {
     "max_time_offset_s", "max_nav_gap_s",     "max_triax_gap_s",   "water_density_kgm3", "geoid_height_m",
     "tide",           "filter",               "noise",             "calibration"};
 const std::vector<std::string> kFilterKeys = {"kind", "length_s", "mode", "output_interval_s", "emit_edges"};
-const std::vector<std::string> kNoiseKeys = {"sensor_white_mps2_per_rthz", "velocity_noise_mps", "horizontal_bias_mps2",
+const std::vector<std::string> kNoiseKeys = {"sensor_white_mps2_per_rthz", "velocity_noise_mps", "depth_noise_m", "horizontal_bias_mps2",
                                              "tilt_leak_flag_mps2"};
 const std::vector<std::string> kCalibrationKeys = {"fit",          "prior_file", "prior_scenario", "drift_rate",
                                                    "thermal",      "thermal_rate", "settling",     "average_s",
-                                                   "tie_margin_s", "static"};
+                                                   "tie_margin_s", "prior",        "static"};
+const std::vector<std::string> kPriorKeys = {"b1_sigma_mgal_per_day",
+                                             "b1_change_sigma_mgal_per_day",
+                                             "thermal_sigma_mgal_per_K",
+                                             "thermal_rate_sigma_mgal_per_K_per_h",
+                                             "settling_sigma_mgal",
+                                             "settling_tau_day",
+                                             "max_abs_b1_mgal_per_day",
+                                             "max_abs_thermal_mgal_per_K",
+                                             "max_abs_settling_mgal"};
 const std::vector<std::string> kStaticKeys = {"detect",
                                               "block_s",
                                               "min_duration_s",
@@ -256,6 +265,7 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
   const MapView noise(ctx, top.node("noise"), top.path("noise"), kNoiseKeys);
   r.get(noise, "sensor_white_mps2_per_rthz", e.sensor_white_mps2_per_rthz);
   r.get(noise, "velocity_noise_mps", e.velocity_noise_mps);
+  r.get(noise, "depth_noise_m", e.depth_noise_m);
   r.get(noise, "horizontal_bias_mps2", e.horizontal_bias_mps2);
   r.get(noise, "tilt_leak_flag_mps2", e.tilt_leak_flag_mps2);
 
@@ -279,6 +289,25 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
   positive(cal, "average_s", p.average_s);
   r.get(cal, "tie_margin_s", p.tie_margin_s);
   non_negative(cal, "tie_margin_s", p.tie_margin_s);
+
+  {
+    auto& pr = p.prior;
+    const MapView prior(ctx, cal.node("prior"), cal.path("prior"), kPriorKeys);
+    for (const auto& [key, value, lo, hi] :
+         {std::tuple<const char*, double*, double, double>{"b1_sigma_mgal_per_day", &pr.b1_sigma_mgal_per_day, 1e-6, 1000},
+          {"b1_change_sigma_mgal_per_day", &pr.b1_change_sigma_mgal_per_day, 1e-6, 1000},
+          {"thermal_sigma_mgal_per_K", &pr.thermal_sigma_mgal_per_K, 1e-6, 1000},
+          {"thermal_rate_sigma_mgal_per_K_per_h", &pr.thermal_rate_sigma_mgal_per_K_per_h, 1e-6, 1e4},
+          {"settling_sigma_mgal", &pr.settling_sigma_mgal, 0, 1000},
+          {"settling_tau_day", &pr.settling_tau_day, 1e-3, 1000},
+          {"max_abs_b1_mgal_per_day", &pr.max_abs_b1_mgal_per_day, 1e-3, 1e4},
+          {"max_abs_thermal_mgal_per_K", &pr.max_abs_thermal_mgal_per_K, 1e-3, 1e4},
+          {"max_abs_settling_mgal", &pr.max_abs_settling_mgal, 1e-3, 1e4}}) {
+      r.get(prior, key, *value);
+      prior.check(key, std::isfinite(*value) && *value >= lo && *value <= hi,
+                  "must be in [" + number_text(lo) + ", " + number_text(hi) + "]");
+    }
+  }
 
   auto& st = p.static_periods;
   const MapView stat(ctx, cal.node("static"), cal.path("static"), kStaticKeys);
@@ -345,6 +374,7 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
         {"sensor_white_mps2_per_rthz", &noise, "sensor_white_mps2_per_rthz",
          &EngineConfig::sensor_white_mps2_per_rthz},
         {"velocity_noise_mps", &noise, "velocity_noise_mps", &EngineConfig::velocity_noise_mps},
+        {"depth_noise_m", &noise, "depth_noise_m", &EngineConfig::depth_noise_m},
         {"horizontal_bias_mps2", &noise, "horizontal_bias_mps2", &EngineConfig::horizontal_bias_mps2},
         {"tilt_leak_flag_mps2", &noise, "tilt_leak_flag_mps2", &EngineConfig::tilt_leak_flag_mps2},
     };
@@ -393,6 +423,7 @@ void write_process_keys(const ProcessConfig& c, std::ostream& out, int indent,
   out << pad << "noise:\n";
   write_num(out, sub, "sensor_white_mps2_per_rthz", e.sensor_white_mps2_per_rthz);
   write_num(out, sub, "velocity_noise_mps", e.velocity_noise_mps);
+  write_num(out, sub, "depth_noise_m", e.depth_noise_m);
   write_num(out, sub, "horizontal_bias_mps2", e.horizontal_bias_mps2);
   write_num(out, sub, "tilt_leak_flag_mps2", e.tilt_leak_flag_mps2);
   out << pad << "calibration:\n";
@@ -405,6 +436,20 @@ void write_process_keys(const ProcessConfig& c, std::ostream& out, int indent,
   write_bool(out, sub, "settling", p.settling);
   write_num(out, sub, "average_s", p.average_s);
   write_num(out, sub, "tie_margin_s", p.tie_margin_s);
+  {
+    const std::string sub2 = sub + "  ";
+    const auto& pr = p.prior;
+    out << sub << "prior:\n";
+    write_num(out, sub2, "b1_sigma_mgal_per_day", pr.b1_sigma_mgal_per_day);
+    write_num(out, sub2, "b1_change_sigma_mgal_per_day", pr.b1_change_sigma_mgal_per_day);
+    write_num(out, sub2, "thermal_sigma_mgal_per_K", pr.thermal_sigma_mgal_per_K);
+    write_num(out, sub2, "thermal_rate_sigma_mgal_per_K_per_h", pr.thermal_rate_sigma_mgal_per_K_per_h);
+    write_num(out, sub2, "settling_sigma_mgal", pr.settling_sigma_mgal);
+    write_num(out, sub2, "settling_tau_day", pr.settling_tau_day);
+    write_num(out, sub2, "max_abs_b1_mgal_per_day", pr.max_abs_b1_mgal_per_day);
+    write_num(out, sub2, "max_abs_thermal_mgal_per_K", pr.max_abs_thermal_mgal_per_K);
+    write_num(out, sub2, "max_abs_settling_mgal", pr.max_abs_settling_mgal);
+  }
   const auto& st = p.static_periods;
   const std::string sub2 = sub + "  ";
   out << sub << "static:\n";
@@ -442,11 +487,13 @@ const std::vector<std::string>& process_config_keys() {
   static const std::vector<std::string> kCalibrationKeysFlat = [] {
     std::vector<std::string> keys;
     for (const std::string& k : kCalibrationKeys) {
-      if (k != "static") {
+      if (k == "static") {
+        for (const std::string& s : kStaticKeys) keys.push_back("static." + s);
+      } else if (k == "prior") {
+        for (const std::string& s : kPriorKeys) keys.push_back("prior." + s);
+      } else {
         keys.push_back(k);
-        continue;
       }
-      for (const std::string& s : kStaticKeys) keys.push_back("static." + s);
     }
     return keys;
   }();

@@ -359,7 +359,8 @@ TEST(CliFit, DeclaredStaticWindowsAreUsedAndChecked) {
   // b0 is absorbed by the period's unknown gravity: reported, not invented.
   EXPECT_FALSE(j.contains("b0_mgal"));
   EXPECT_NE(j["source_b0"].get<std::string>().find("not observable"), std::string::npos) << j["source_b0"];
-  EXPECT_NE(j["source_b1"].get<std::string>().find("static periods"), std::string::npos) << j["source_b1"];
+  // One 15-min rest cannot tell a drift rate: b1 stays at its prior, and says so.
+  EXPECT_NE(j["source_b1"].get<std::string>().find("prior (the data add little"), std::string::npos) << j["source_b1"];
 
   // ties+static: the tie gives b0 (the simulator's truth 14.8 mGal at the dock, see above).
   r = run_cli({"fit", "--fit", "ties+static", "--config", (m.dir / "static_ok.yaml").string(), "--triax",

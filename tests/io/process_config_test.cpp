@@ -153,6 +153,7 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"filter.emit_edges", "false"},
       {"noise.sensor_white_mps2_per_rthz", "3.5e-7"},
       {"noise.velocity_noise_mps", "0.02"},
+      {"noise.depth_noise_m", "0.03"},
       {"noise.horizontal_bias_mps2", "5.0e-5"},
       {"noise.tilt_leak_flag_mps2", "2.0e-5"},
       {"calibration.fit", "none"},
@@ -164,6 +165,15 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"calibration.settling", "true"},
       {"calibration.average_s", "120"},
       {"calibration.tie_margin_s", "0"},
+      {"calibration.prior.b1_sigma_mgal_per_day", "2"},
+      {"calibration.prior.b1_change_sigma_mgal_per_day", "0.5"},
+      {"calibration.prior.thermal_sigma_mgal_per_K", "3"},
+      {"calibration.prior.thermal_rate_sigma_mgal_per_K_per_h", "20"},
+      {"calibration.prior.settling_sigma_mgal", "1"},
+      {"calibration.prior.settling_tau_day", "2"},
+      {"calibration.prior.max_abs_b1_mgal_per_day", "5"},
+      {"calibration.prior.max_abs_thermal_mgal_per_K", "10"},
+      {"calibration.prior.max_abs_settling_mgal", "15"},
       {"calibration.static.detect", "false"},
       {"calibration.static.block_s", "30"},
       {"calibration.static.min_duration_s", "900"},
@@ -303,6 +313,7 @@ filter: {kind: boxcar, length_s: 60, mode: causal, output_interval_s: 60, emit_e
 noise:
   sensor_white_mps2_per_rthz: 3.5e-7
   velocity_noise_mps: 0.02
+  depth_noise_m: 0.03
   horizontal_bias_mps2: 5.0e-5
   tilt_leak_flag_mps2: 2.0e-5
 calibration:
@@ -314,6 +325,16 @@ calibration:
   settling: true
   average_s: 120
   tie_margin_s: 0
+  prior:
+    b1_sigma_mgal_per_day: 2
+    b1_change_sigma_mgal_per_day: 0.5
+    thermal_sigma_mgal_per_K: 3
+    thermal_rate_sigma_mgal_per_K_per_h: 20
+    settling_sigma_mgal: 1
+    settling_tau_day: 2
+    max_abs_b1_mgal_per_day: 5
+    max_abs_thermal_mgal_per_K: 10
+    max_abs_settling_mgal: 15
   static:
     detect: false
     block_s: 30
@@ -463,7 +484,7 @@ std::vector<Refusal> refusals() {
       {"other unit", "filter:\n  length_min: 5  #<-\n", "filter.length_min",
        "did you mean length_s? units are part of the key name"},
       {"far-off key lists the known ones", "noise: {zzz: 1}  #<-\n", "noise.zzz",
-       "known keys: sensor_white_mps2_per_rthz, velocity_noise_mps, horizontal_bias_mps2, tilt_leak_flag_mps2"},
+       "known keys: sensor_white_mps2_per_rthz, velocity_noise_mps, depth_noise_m, horizontal_bias_mps2, tilt_leak_flag_mps2"},
       {"engine field name instead of the section", "mode: sisg\nfilter_length_s: 60  #<-\n", "filter_length_s",
        "filter: {length_s: ...}"},
       {"output interval at the top", "output_interval_s: 60  #<-\n", "output_interval_s",

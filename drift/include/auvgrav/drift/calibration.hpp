@@ -105,6 +105,10 @@ class CalibrationModel {
     int n_downweighted = 0;        ///< of them, in the robust loss's outlier region at the solution
     std::string data_used;         ///< free text: what the fit was made from
     std::vector<std::string> warnings;  ///< unobservable parameters, poor conditioning, σ mismatch
+    /// Per parameter: the prior σ the fit used (0: none), and whether the value was held at the prior
+    /// (not fitted; its σ is the prior's). Written to calibration.json; for the parameter sources.
+    std::array<double, kNumParameters> prior_sigma{};
+    std::array<bool, kNumParameters> held_at_prior{};
   };
 
   /// Validates: finite numbers; τ > 0; n_downweighted ∈ [0, n_observations]; covariance finite,
@@ -156,6 +160,17 @@ class CalibrationModel {
   Contents c_;
 };
 
+/// A Gaussian prior on one parameter, SI (parameter_unit): what is known before these data — a bench
+/// calibration propagated to the mission, or a documented default for the sensor class
+/// (io/process_config.hpp, calibration.prior). With a prior the fit is a MAP estimate: the parameter
+/// can never be "not observable"; it stays near the prior where the data say little (compare the
+/// posterior σ with the prior's: CalibrationModel::Contents::prior_sigma).
+struct ParameterPrior {
+  bool set = false;
+  double value = 0;
+  double sigma = 0;  ///< > 0 when set
+};
+
 /// How fit_calibration models and weighs the data.
 struct FitOptions {
   enum class Loss { kNone, kHuber, kCauchy };
@@ -184,6 +199,19 @@ struct FitOptions {
   std::optional<CalibrationModel> thermal_prior;
   /// Free text prepended to the generated data_used summary.
   std::string data_used;
+  /// Priors per parameter (Parameter order; b0's is usually left unset: the ties set the level).
+  /// - a requested parameter with a prior is estimated MAP (prior residual (p − value)/σ);
+  /// - a parameter not requested but with a prior is held at the prior value, and its prior variance
+  ///   enters the covariance ("held at prior"), so that sigma carries it (e.g. drift_rate false: b1
+  ///   from the bench, with the bench's σ and the change since);
+  /// - a (the settling amplitude) with a prior is estimated MAP at τ = priors[τ].value even when
+  ///   `settling` is false (τ then fixed): the settling is modelled as far as the data show it, and
+  ///   its uncertainty is carried otherwise.
+  /// thermal_prior, when given, supplies c and d instead (with their correlation).
+  std::array<ParameterPrior, kNumParameters> priors{};
+  /// Plausibility bounds |value| ≤ bound per parameter, SI (0 = none): an estimate beyond its bound is
+  /// not believed; the parameter is held at its prior (or 0) and a warning says why.
+  std::array<double, kNumParameters> plausible_abs{};
 };
 
 /// Fits the model to the observations: one AutoDiff residual per observation (whitened by its σ,

@@ -49,9 +49,13 @@ struct EngineConfig {
   double output_interval_s = 10.0;
   bool emit_edges = true;                   ///< emit flagged outputs at data edges instead of dropping them
 
-  // Noise assumed for the uncertainty (1σ per output).
+  // Noise assumed for the uncertainty (1σ per output). The navigation's white noise (velocity_noise_mps,
+  // depth_noise_m) is estimated from the data as soon as there are enough fixes (NoiseEstimates); the
+  // configured values stand until then, and a summary warns when the data disagree with them.
   double sensor_white_mps2_per_rthz = 2.0e-7;
   double velocity_noise_mps = 0.01;
+  /// 1σ white noise of the pressure depth, m: its second differences enter the vertical acceleration.
+  double depth_noise_m = 0.01;
   /// 1σ of each horizontal axis's uncalibrated bias (X, Y). A tilted sensor projects it into gravity,
   /// (u_x b_x + u_y b_y) in SISG with u the measured up direction in the sensor frame, (f_x b_x + f_y b_y)/V
   /// in RISG: σ_leak = σ_h·|u_h|, ≈ σ_h·sin(tilt). Enters sigma_mps2; 20 mGal is the magnitude of a

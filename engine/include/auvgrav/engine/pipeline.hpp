@@ -81,6 +81,21 @@ struct EpochTerms {
   double gravity_at_sensor_mps2() const { return g_obs_mps2 + eotvos_mps2 + tide_mps2; }
 };
 
+/// The navigation's white noise as the data show it (pipeline.cpp, NoiseEstimator): from each three
+/// successive fixes, the middle one's deviation from the line through its neighbours (uneven steps
+/// allowed), normalised to the noise of one fix; 1.4826·median per block of 256 triples, blocks combined
+/// geometrically (the most recent ~64 weigh most). Until the first block is complete, the configured value.
+struct NoiseEstimates {
+  double depth_noise_m = 0;          ///< in use (estimated, or configured until estimated)
+  double velocity_noise_mps = 0;     ///< DVL horizontal velocity, per axis
+  bool depth_estimated = false, velocity_estimated = false;
+  /// Output σ per metre of depth noise: the gain of second difference → sensor IIR → triax epochs →
+  /// output filter, computed from the configured chain (0 until the filter is built).
+  double depth_noise_gain_mps2_per_m = 0;
+  std::int64_t nav_grid_step_ns = 0;  ///< the uniform grid the fixes are put on (0: not yet known)
+  std::int64_t nav_irregular_steps = 0;  ///< fix intervals more than 25 % off the grid step
+};
+
 class Pipeline {
  public:
   using TrackSink = std::function<void(const TrackPoint&)>;
@@ -107,6 +122,7 @@ class Pipeline {
   void finish();
 
   const RunCounters& counters() const;
+  NoiseEstimates noise_estimates() const;
   /// Output filter: taps, delay (s; 0 in zero-phase mode), and half-wavelength at 1 m/s.
   double filter_delay_s() const;
   double filter_length_s() const;

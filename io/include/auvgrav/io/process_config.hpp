@@ -63,6 +63,28 @@ struct CalibrationPlan {
   double average_s = 60.0;     ///< observations = averages over this long within each tie window
   double tie_margin_s = 60.0;  ///< skip this much at both ends of a tie window (settling, filter edges)
 
+  /// What is known of the sensor error before this mission's data (calibration.prior): the fit is a MAP
+  /// estimate with these Gaussian priors, so that a parameter the data cannot constrain stays near its
+  /// prior and its σ carries the prior's (drift/calibration.hpp, FitOptions::priors). With a bench
+  /// calibration (prior_file / prior_scenario): b1 = the bench's, σ² = σ_bench² + b1_change_sigma²;
+  /// c, d = the bench's with their covariance. Without one, the defaults below for the sensor class.
+  /// b0 has no prior: it moves between calibrations (transport, power cycles) and comes from the ties.
+  struct Prior {
+    double b1_sigma_mgal_per_day = 1.0;         ///< no bench: b1 = 0 ± this (the seed's 1 mGal/day class)
+    double b1_change_sigma_mgal_per_day = 0.3;  ///< with a bench: change of b1 between bench and mission
+    double thermal_sigma_mgal_per_K = 2.0;      ///< no bench (or bench without c): c = 0 ± this
+    double thermal_rate_sigma_mgal_per_K_per_h = 10.0;  ///< no bench d: d = 0 ± this, mGal/(K/h)
+    /// The settling amplitude a = 0 ± this (0: no settling term) at τ = settling_tau_day, estimated as far
+    /// as the data show it even with settling false; a freshly powered quartz triax settles by a few mGal
+    /// over about half a day (physics.md: linear + exponential drift).
+    double settling_sigma_mgal = 2.0;
+    double settling_tau_day = 0.5;
+    /// Plausibility: estimates beyond these are not believed (held at the prior, with a warning).
+    double max_abs_b1_mgal_per_day = 10.0;
+    double max_abs_thermal_mgal_per_K = 20.0;
+    double max_abs_settling_mgal = 20.0;
+  } prior;
+
   /// Static periods as calibration data (engine/static_detector.hpp): the vehicle at rest at a site of
   /// unknown gravity; one free offset per site (periods within site_radius_m / site_depth_tolerance_m) or
   /// per period.
