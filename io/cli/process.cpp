@@ -138,6 +138,12 @@ void add_process(CLI::App& app, Context& ctx) {
     r.add("half_wavelength_m", s.half_wavelength_m, "m");
     r.add("calibration", s.calibration_source);
     r.add("calibration_fit", io::to_string(cfg.calibration.fit));
+    if (!s.calibration.is_none()) report_calibration(r, s.calibration);
+    for (std::size_t k = 0; k < s.parameter_sources.size(); ++k)
+      r.add("source_" + std::string(drift::parameter_name(drift::kAllParameters[k])), s.parameter_sources[k]);
+    for (const auto& w : s.calibration.warnings()) std::cerr << "auvgrav process: calibration: " << w << "\n";
+    for (const auto& w : s.warnings) std::cerr << "auvgrav process: warning: " << w << "\n";
+    r.add("warnings", static_cast<double>(s.warnings.size() + s.calibration.warnings().size()));
     if (!s.static_periods.empty()) {
       int used = 0;
       for (const auto& p : s.static_periods) used += p.bins > 0 ? 1 : 0;

@@ -796,7 +796,24 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   sum.inputs = inputs;
   sum.out_dir = out_dir;
   std::filesystem::create_directories(out_dir);
-  if (config.engine.estimate_time_offset) sum.time_offset = estimate_offset(config, inputs);
+  if (config.engine.estimate_time_offset) {
+    sum.time_offset = estimate_offset(config, inputs);
+  } else {
+    // Not asked to estimate the clock offset: check the configured one against the data all the same.
+    // A reliable estimate more than kOffsetTolerance_s away is used instead, and said so: a wrong offset
+    // turns every vertical acceleration into an error (0.5 s: 0.28 → 0.48 mGal RMS on the survey).
+    constexpr double kOffsetTolerance_s = 0.05;
+    const auto check = estimate_offset(config, inputs);
+    if (check.reliable && std::abs(check.offset_s - config.engine.nav_time_offset_s) > kOffsetTolerance_s) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "the data show a nav-triax clock offset of %.3f s (correlation %.2f), the configured "
+                    "nav_time_offset_s is %.3f s: using %.3f s; set nav_time_offset_s or estimate_time_offset: true",
+                    check.offset_s, check.correlation, config.engine.nav_time_offset_s, check.offset_s);
+      sum.warnings.push_back(buf);
+      sum.time_offset = check;
+    }
+  }
 
   // Pass 1 keeps the navigation it parsed for pass 2 when it comes from CSV (parsing is most of the
   // cost of a nav line; the binary copy reads back ~15x faster, bit for bit). AUVGRAV_NO_NAV_CACHE=1: not.
@@ -871,6 +888,25 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
   writers.close();
   sum.counters = pipeline.counters();
+  sum.noise = pipeline.noise_estimates();
+  {
+    // The navigation noise the sigma uses is the data's; say when it disagrees with the configuration.
+    const auto disagree = [&](const char* what, double est, double cfg, const char* unit) {
+      if (!(cfg > 0) || (est <= 2.0 * cfg && est >= 0.5 * cfg)) return;
+      char buf[300];
+      std::snprintf(buf, sizeof buf, "the %s noise in the data is %.3g %s, the configuration says %.3g %s: sigma uses the data's",
+                    what, est, unit, cfg, unit);
+      sum.warnings.push_back(buf);
+    };
+    if (sum.noise.depth_estimated) disagree("pressure depth", sum.noise.depth_noise_m, ec.depth_noise_m, "m");
+    if (sum.noise.velocity_estimated) disagree("DVL velocity", sum.noise.velocity_noise_mps, ec.velocity_noise_mps, "m/s");
+    if (sum.noise.nav_irregular_steps > 0) {
+      sum.warnings.push_back(std::to_string(sum.noise.nav_irregular_steps) +
+                             " navigation intervals are more than 25 % off the grid step of " +
+                             std::to_string(seconds_from_ns(sum.noise.nav_grid_step_ns)) +
+                             " s (dropped fixes or jitter): the fixes were put on the uniform grid");
+    }
+  }
   sum.triax_reader = triax->stats();
   sum.nav_reader = cached ? nav_cache.cache.stats : nav->stats();
   sum.outputs = writers.points();
@@ -978,6 +1014,14 @@ void write_summary_json(const ProcessSummary& s, const std::string& path) {
                                  {"reliable", s.time_offset->reliable},
                                  {"message", s.time_offset->message}};
   }
+  j["navigation_noise"] = {{"depth_noise_m", s.noise.depth_noise_m},
+                           {"depth_estimated", s.noise.depth_estimated},
+                           {"velocity_noise_mps", s.noise.velocity_noise_mps},
+                           {"velocity_estimated", s.noise.velocity_estimated},
+                           {"depth_noise_gain_mgal_per_m", mgal_from_mps2(s.noise.depth_noise_gain_mps2_per_m)},
+                           {"nav_grid_step_s", seconds_from_ns(s.noise.nav_grid_step_ns)},
+                           {"nav_irregular_steps", s.noise.nav_irregular_steps}};
+  j["warnings"] = s.warnings;
   j["filter"] = {{"kind", engine::to_string(e.filter_kind)},
                  {"length_s", e.filter_length_s},
                  {"mode", engine::to_string(e.filter_mode)},
@@ -1056,6 +1100,7 @@ void write_summary_text(const ProcessSummary& s, std::ostream& out) {
         << "\n";
   }
   for (const auto& w : s.calibration.warnings()) out << "  warning          " << w << "\n";
+  for (const auto& w : s.warnings) out << "warning            " << w << "\n";
   out << "  outputs          " << s.outputs << " points (" << c.outputs_flagged << " flagged)\n";
   out << "  time             " << s.elapsed_s << " s (" << s.samples_per_s << " triax samples/s)\n";
 }

@@ -270,6 +270,8 @@ struct ProcessSummary {
   double elapsed_s = 0;
   double samples_per_s = 0;
   std::string out_dir;
+  engine::NoiseEstimates noise;        ///< the navigation noise the sigma used (pass 2)
+  std::vector<std::string> warnings;   ///< what the data disagree with (clock offset, noise levels)
 };
 
 /// Estimates the nav–triax time offset from the first `window_s` of the inputs (bounded).
