@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "auvgrav/models/conventions.hpp"
 
 namespace auvgrav::engine {
 
-void ErrorStatsAccumulator::add(std::int64_t t_ns, double error, double heading_rad, double speed_mps) {
+void ErrorStatsAccumulator::add(std::int64_t t_ns, double error, double heading_rad, double speed_mps, double sigma,
+                                bool flagged) {
   if (!std::isfinite(error)) {
     ++n_nonfinite_;
     return;
@@ -18,6 +20,20 @@ void ErrorStatsAccumulator::add(std::int64_t t_ns, double error, double heading_
   }
   const double t_day = seconds_from_ns(t_ns - t_ref_ns_) / kSecondsPerDay;
   te_.add({t_day, error});
+  if (!flagged) {
+    td_.add({t_day, error});
+    if (have_prev_) lag_.add({t_day, error, prev_t_day_, prev_e_});
+    have_prev_ = true;
+    prev_t_day_ = t_day;
+    prev_e_ = error;
+    if (std::isfinite(sigma) && sigma > 0.0) {
+      const double z = error / sigma;
+      ++n_cov_;
+      if (std::fabs(z) <= 1.0) ++n_within1_;
+      if (std::fabs(z) <= 2.0) ++n_within2_;
+      sum_z2_ += z * z;
+    }
+  }
   const double a = std::fabs(error);
   if (a > max_abs_) {
     max_abs_ = a;
@@ -41,14 +57,47 @@ ErrorStats ErrorStatsAccumulator::result() const {
   r.max_abs = max_abs_;
   r.t_max_abs_ns = t_max_abs_ns_;
 
-  // Drift: slope = S_te / S_tt; RSS = S_ee − S_te²/S_tt.
-  const double stt = te_.m2[0][0], ste = te_.m2[0][1], see = te_.m2[1][1];
-  if (r.n >= 2 && stt > 0.0) {
-    r.drift_per_day = ste / stt;
-    r.drift_intercept = te_.mean[1] - r.drift_per_day * te_.mean[0];
+  // Drift over the unflagged samples: slope = S_te / S_tt; RSS = S_ee − S_te²/S_tt.
+  r.n_drift = td_.n;
+  const double nd = static_cast<double>(td_.n);
+  const double stt = td_.m2[0][0], ste = td_.m2[0][1], see = td_.m2[1][1];
+  if (td_.n >= 2 && stt > 0.0) {
+    const double c1 = ste / stt;
+    r.drift_per_day = c1;
+    r.drift_intercept = td_.mean[1] - c1 * td_.mean[0];
     const double rss = std::max(0.0, see - ste * ste / stt);
-    r.rms_detrended = std::sqrt(rss / n);
-    if (r.n >= 3) r.drift_per_day_sigma = std::sqrt(rss / (n - 2.0) / stt);
+    r.rms_detrended = std::sqrt(rss / nd);
+    if (td_.n >= 3) {
+      r.drift_per_day_sigma_iid = std::sqrt(rss / (nd - 2.0) / stt);
+      // Σ r_k r_{k−1} with r = (e − ē) − c1 (t − t̄), the means over all fit samples. The pair co-moments are
+      // about the pair means p; Σ(x − X)(y − Y) = Σ(x − x̄)(y − ȳ) + n (x̄ − X)(ȳ − Y) moves them (exact).
+      const auto& a = lag_.m2;
+      const auto& p = lag_.mean;
+      const double np = static_cast<double>(lag_.n);
+      const double mean_of[4] = {td_.mean[0], td_.mean[1], td_.mean[0], td_.mean[1]};
+      const auto S = [&](std::size_t i, std::size_t j) { return a[i][j] + np * (p[i] - mean_of[i]) * (p[j] - mean_of[j]); };
+      const double s_rr = S(1, 3) - c1 * S(1, 2) - c1 * S(0, 3) + c1 * c1 * S(0, 2);
+      if (rss > 0.0) {
+        r.residual_lag1_corr = s_rr / rss;
+        const double rho = std::clamp(r.residual_lag1_corr, 0.0, 1.0);
+        r.n_effective = nd * (1.0 - rho) / (1.0 + rho);  // AR(1): Bayley & Hammersley 1946
+        r.drift_per_day_sigma = rho < 1.0 ? r.drift_per_day_sigma_iid * std::sqrt((1.0 + rho) / (1.0 - rho))
+                                          : std::numeric_limits<double>::infinity();
+      } else {
+        // A perfect line: no residual, no correlation to speak of.
+        r.residual_lag1_corr = 0.0;
+        r.n_effective = nd;
+        r.drift_per_day_sigma = r.drift_per_day_sigma_iid;
+      }
+    }
+  }
+
+  r.n_coverage = n_cov_;
+  if (n_cov_ > 0) {
+    const double nc = static_cast<double>(n_cov_);
+    r.within_1sigma_fraction = static_cast<double>(n_within1_) / nc;
+    r.within_2sigma_fraction = static_cast<double>(n_within2_) / nc;
+    r.sigma_ratio_rms = std::sqrt(sum_z2_ / nc);
   }
 
   // Heading: centred normal equations [Sss Ssc; Ssc Scc]·[a1 a2] = [Ses Sec], a0 = ē − a1 s̄ − a2 c̄.

@@ -5,10 +5,24 @@
 /// and "per day" for the drift).
 ///
 ///   n, mean, RMS, std (population, ddof = 0, so RMS² = mean² + std²), max |e| and its time;
-///   linear drift: least-squares e = c0 + c1·(t − t_ref), t in days, t_ref = first sample; c1 with its
-///     standard error σ(c1) = √(RSS/(n − 2) / Σ(t − t̄)²) (assumes independent residuals: a filtered error
-///     series is autocorrelated, so this σ is optimistic by about √(correlation length / sample spacing));
-///     RMS after removing the trend = √(RSS/n);
+///   linear drift: least-squares e = c0 + c1·(t − t_ref), t in days, t_ref = first sample (of any kind),
+///     over the samples *not flagged* (ErrorSample::flagged: the caller's choice, `auvgrav evaluate` flags
+///     every output carrying a track flag other than kFlagStatic). n_drift samples. Its standard error:
+///       σ_iid(c1) = √(RSS/(n − 2) / Σ(t − t̄)²)            (independent residuals, ordinary least squares)
+///       ρ = Σ r_k r_{k−1} / Σ r_k²                        (lag-1 autocorrelation of the fit residuals r_k,
+///                                                           consecutive samples of the fit in add() order)
+///       n_eff = n·(1 − ρ)/(1 + ρ), ρ clamped to [0, 1)    (AR(1) effective sample count; Bayley &
+///                                                           Hammersley 1946; von Storch & Zwiers 1999
+///                                                           §6.6.8; a negative ρ is taken as 0, never
+///                                                           making the σ smaller than σ_iid)
+///       σ(c1) = σ_iid(c1)·√(n/n_eff) = σ_iid·√((1 + ρ)/(1 − ρ))
+///     A low-passed error series sampled faster than the filter length is strongly autocorrelated, so
+///     σ_iid is optimistic by about √(correlation length / spacing); σ(c1) is the honest one. Samples are
+///     expected in time order (the lag is between consecutive add() calls). RMS after removing the trend
+///     = √(RSS/n_drift), over the same samples;
+///   coverage: of the unflagged samples with a finite σ > 0 (ErrorSample::sigma, the track's own 1σ),
+///     the fractions with |e| ≤ σ and |e| ≤ 2σ (0.683 and 0.954 for Gaussian errors of that σ) and
+///     RMS(e/σ) (1 when σ is right);
 ///   heading: least-squares e = a0 + a1 sin ψ + a2 cos ψ → amplitude √(a1² + a2²). If the headings do not
 ///     span both regressors (e.g. only north/south lines: sin ψ constant) the fit drops the regressor with
 ///     no variance and reports heading_rank = 1 (amplitude = |the other coefficient|); rank 0 (one
@@ -34,6 +48,8 @@ struct ErrorSample {
   double error = 0.0;                                             ///< e = track − truth (any unit)
   double heading_rad = std::numeric_limits<double>::quiet_NaN();  ///< ψ, rad (NaN: not in the heading fit)
   double speed_mps = std::numeric_limits<double>::quiet_NaN();    ///< v, m/s (NaN: not in the speed fit)
+  double sigma = std::numeric_limits<double>::quiet_NaN();        ///< stated 1σ of e (unit of e; NaN: not in the coverage)
+  bool flagged = false;  ///< left out of the drift fit and the coverage (still in mean/RMS/max/heading/speed)
 };
 
 struct ErrorStats {
@@ -43,12 +59,22 @@ struct ErrorStats {
   double mean = kNaN, rms = kNaN, std = kNaN, max_abs = kNaN;
   std::int64_t t_max_abs_ns = 0;
 
-  // Linear drift (needs n ≥ 2 distinct times; σ needs n ≥ 3).
-  std::int64_t t_ref_ns = 0;          ///< time origin of the fit (first sample)
-  double drift_intercept = kNaN;      ///< c0, e at t_ref
-  double drift_per_day = kNaN;        ///< c1, unit of e per day
-  double drift_per_day_sigma = kNaN;  ///< σ(c1) (independent residuals)
-  double rms_detrended = kNaN;        ///< √(RSS/n) after removing c0 + c1 t
+  // Linear drift over the unflagged samples (needs n_drift ≥ 2 distinct times; σ needs n_drift ≥ 3).
+  std::size_t n_drift = 0;                ///< unflagged finite samples in the fit
+  std::int64_t t_ref_ns = 0;              ///< time origin of the fit (first sample, flagged or not)
+  double drift_intercept = kNaN;          ///< c0, e at t_ref
+  double drift_per_day = kNaN;            ///< c1, unit of e per day
+  double drift_per_day_sigma = kNaN;      ///< σ(c1) for AR(1) residuals: σ_iid·√(n_drift/n_effective)
+  double drift_per_day_sigma_iid = kNaN;  ///< σ(c1) for independent residuals (plain OLS)
+  double residual_lag1_corr = kNaN;       ///< ρ of the fit residuals (unclamped; needs n_drift ≥ 3)
+  double n_effective = kNaN;              ///< n_drift·(1 − ρ)/(1 + ρ), ρ clamped to [0, 1)
+  double rms_detrended = kNaN;            ///< √(RSS/n_drift) after removing c0 + c1 t
+
+  // Coverage of the stated σ over the unflagged samples with a finite σ > 0.
+  std::size_t n_coverage = 0;
+  double within_1sigma_fraction = kNaN;  ///< fraction with |e| ≤ σ
+  double within_2sigma_fraction = kNaN;  ///< fraction with |e| ≤ 2σ
+  double sigma_ratio_rms = kNaN;         ///< √(mean (e/σ)²)
 
   // Heading fit e = a0 + a1 sin ψ + a2 cos ψ.
   std::size_t n_heading = 0;
@@ -89,8 +115,11 @@ class ErrorStatsAccumulator {
   /// @param error        e = track − truth
   /// @param heading_rad  ψ, rad, or NaN to leave the sample out of the heading fit
   /// @param speed_mps    v, m/s, or NaN to leave it out of the speed fit
-  void add(std::int64_t t_ns, double error, double heading_rad = ErrorStats::kNaN, double speed_mps = ErrorStats::kNaN);
-  void add(const ErrorSample& s) { add(s.t_ns, s.error, s.heading_rad, s.speed_mps); }
+  /// @param sigma        stated 1σ of the error (unit of e), or NaN to leave it out of the coverage
+  /// @param flagged      leave it out of the drift fit and the coverage
+  void add(std::int64_t t_ns, double error, double heading_rad = ErrorStats::kNaN, double speed_mps = ErrorStats::kNaN,
+           double sigma = ErrorStats::kNaN, bool flagged = false);
+  void add(const ErrorSample& s) { add(s.t_ns, s.error, s.heading_rad, s.speed_mps, s.sigma, s.flagged); }
   /// The statistics of everything added so far.
   ErrorStats result() const;
   std::size_t count() const { return te_.n; }
@@ -101,7 +130,13 @@ class ErrorStatsAccumulator {
   std::int64_t t_ref_ns_ = 0;
   double max_abs_ = -1.0;
   std::int64_t t_max_abs_ns_ = 0;
-  detail::CoMoments<2> te_;   // (t_day, e)
+  detail::CoMoments<2> te_;   // (t_day, e), every finite sample
+  detail::CoMoments<2> td_;   // (t_day, e), the unflagged ones (drift fit)
+  detail::CoMoments<4> lag_;  // (t_k, e_k, t_{k−1}, e_{k−1}) over consecutive unflagged samples
+  bool have_prev_ = false;
+  double prev_t_day_ = 0.0, prev_e_ = 0.0;
+  std::size_t n_cov_ = 0, n_within1_ = 0, n_within2_ = 0;
+  double sum_z2_ = 0.0;
   detail::CoMoments<3> hsc_;  // (e, sin ψ, cos ψ)
   detail::CoMoments<2> ve_;   // (v, e)
 };
