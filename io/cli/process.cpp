@@ -239,9 +239,19 @@ void add_evaluate(CLI::App& app, Context& ctx) {
     rep.add("rms_error_mgal", s.rms, "mGal");
     rep.add("std_error_mgal", s.std, "mGal");
     rep.add("max_abs_error_mgal", s.max_abs, "mGal");
+    // Drift and coverage: over the unflagged points only (evaluation.hpp); the σ allows for the
+    // autocorrelation of the filtered error (AR(1), engine/error_stats.hpp), the _iid one does not.
+    rep.add("drift_points", static_cast<double>(s.n_drift));
     rep.add("drift_mgal_per_day", s.drift_per_day, "mGal/day");
     rep.add("drift_sigma_mgal_per_day", s.drift_per_day_sigma, "mGal/day");
+    rep.add("drift_sigma_iid_mgal_per_day", s.drift_per_day_sigma_iid, "mGal/day");
+    rep.add("residual_lag1_corr", s.residual_lag1_corr);
+    rep.add("n_effective", s.n_effective);
     rep.add("rms_detrended_mgal", s.rms_detrended, "mGal");
+    rep.add("coverage_points", static_cast<double>(s.n_coverage));
+    rep.add("within_1sigma_fraction", s.within_1sigma_fraction);
+    rep.add("within_2sigma_fraction", s.within_2sigma_fraction);
+    rep.add("sigma_ratio_rms", s.sigma_ratio_rms);
     rep.add("heading_correlated_mgal", s.heading_amplitude, "mGal");
     rep.add("speed_correlated_mgal", s.speed_rms, "mGal");
     rep.add("tilt_leak_points", static_cast<double>(r.tilt_leak_points));

@@ -20,6 +20,7 @@
 #include <vector>
 
 namespace auvgrav::io {
+
 namespace {
 
 // A small streaming reader for our own output tables (truth.csv, anomaly.csv): named columns, one
@@ -122,7 +123,7 @@ EvaluationResult evaluate_track(const std::string& truth_csv, const std::string&
   std::optional<CsvWriter> dump;
   if (!errors_csv.empty()) dump.emplace(errors_csv, "time,track_mgal,truth_mgal,error_mgal,heading_deg,speed_mps,flags");
   Table truth(truth_csv, {"time", "anomaly_mgal"});
-  Table track(track_csv, {"time", "anomaly_mgal", "heading_deg", "speed_mps", "flags"});
+  Table track(track_csv, {"time", "anomaly_mgal", "heading_deg", "speed_mps", "flags", "sigma_mgal"});
   EvaluationResult res;
   engine::ErrorStatsAccumulator acc;
 
@@ -163,7 +164,7 @@ EvaluationResult evaluate_track(const std::string& truth_csv, const std::string&
     if ((flags & (engine::kFlagFilterEdge | engine::kFlagNavGap)) != 0 || tt < skip_until) {
       ++res.skipped_flagged;
     } else {
-      acc.add(tt, tv[1] - truth_value, rad_from_deg(tv[2]), tv[3]);
+      acc.add(tt, tv[1] - truth_value, rad_from_deg(tv[2]), tv[3], tv[5], (flags & kDriftFitExcludedFlags) != 0);
       if ((flags & engine::kFlagTiltLeak) != 0) {
         ++res.tilt_leak_points;
       } else {

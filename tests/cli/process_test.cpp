@@ -285,6 +285,77 @@ TEST(CliEvaluate, TiltLeakFlaggedPointsAreCountedAndLeftOutOfTheSecondRms) {
   EXPECT_NEAR(j["max_abs_error_without_tilt_leak_mgal"].get<double>(), max_rest, 1e-9);
 }
 
+// The drift fit and the σ coverage use only unflagged outputs (any flag but static): a track where every
+// fourth row is flagged (turn, 8) and given a ramp of +50 … +150 mGal reports the same drift, σ, ρ and
+// coverage as the same track with those rows deleted; the flagged rows are still in the RMS.
+TEST(CliEvaluate, FlaggedOutputsStayOutOfTheDriftFitAndTheCoverage) {
+  const auto& m = mission();
+  const fs::path out = m.dir / "drift_track";
+  std::ofstream(m.dir / "dcfg.yaml") << kInstallation << "calibration: {fit: ties, drift_rate: false, thermal: false}\n";
+  auto r = run_cli({"process", "--triax", m.f("triax.csv"), "--nav", m.f("nav.csv"), "--ties", m.f("ties.csv"),
+                    "--config", (m.dir / "dcfg.yaml").string(), "--out", out.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out / "anomaly.csv");
+  std::ofstream flagged(m.dir / "drift_flagged.csv"), removed(m.dir / "drift_removed.csv");
+  std::string line;
+  std::getline(in, line);
+  flagged << line << "\n";
+  removed << line << "\n";
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) head.push_back(x);
+  }
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  };
+  const std::size_t c_anom = col("anomaly_mgal"), c_flags = col("flags");
+  ASSERT_LT(c_flags, head.size());
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line);
+  ASSERT_GT(rows.size(), 50u);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (k % 4 != 1) {
+      flagged << rows[k] << "\n";
+      removed << rows[k] << "\n";
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream ss(rows[k]);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", std::stod(f[c_anom]) + 50.0 + 100.0 * static_cast<double>(k) / static_cast<double>(rows.size()));
+    f[c_anom] = buf;
+    f[c_flags] = std::to_string(std::stoul(f[c_flags]) | 8u);
+    for (std::size_t i = 0; i < f.size(); ++i) flagged << (i ? "," : "") << f[i];
+    flagged << "\n";
+  }
+  flagged.close();
+  removed.close();
+  const auto eval = [&](const fs::path& track) {
+    const auto res = run_cli({"evaluate", "--truth", m.f("truth.csv"), "--track", track.string(), "--summary",
+                              (out / "summary.json").string(), "--json"});
+    EXPECT_EQ(res.exit_code, 0) << res.err;
+    return res.json();
+  };
+  const auto a = eval(m.dir / "drift_flagged.csv"), b = eval(m.dir / "drift_removed.csv");
+  EXPECT_GT(a["matched_points"].get<double>(), b["matched_points"].get<double>());
+  EXPECT_GT(b["drift_points"].get<double>(), 50);
+  for (const char* key : {"drift_points", "drift_mgal_per_day", "drift_sigma_mgal_per_day", "drift_sigma_iid_mgal_per_day",
+                          "residual_lag1_corr", "n_effective", "rms_detrended_mgal", "coverage_points",
+                          "within_1sigma_fraction", "within_2sigma_fraction", "sigma_ratio_rms"}) {
+    EXPECT_EQ(a[key].get<double>(), b[key].get<double>()) << key;
+  }
+  EXPECT_GT(a["rms_error_mgal"].get<double>(), 40.0);  // the flagged rows' +50 … +150 mGal are in the RMS
+  // Within [0, 1], and the AR(1) σ is never below the independent-residual one.
+  EXPECT_GE(b["within_1sigma_fraction"].get<double>(), 0.0);
+  EXPECT_LE(b["within_1sigma_fraction"].get<double>(), b["within_2sigma_fraction"].get<double>());
+  EXPECT_LE(b["within_2sigma_fraction"].get<double>(), 1.0);
+  EXPECT_GE(b["drift_sigma_mgal_per_day"].get<double>(), b["drift_sigma_iid_mgal_per_day"].get<double>());
+}
+
 TEST(CliScenario, BudgetSwitchesSourcesOffInTurn) {
   const auto& m = mission();
   const fs::path out = m.dir / "scenario_budget";

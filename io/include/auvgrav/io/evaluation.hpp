@@ -7,15 +7,27 @@
 /// sample grid — the engine feeds its filter on the sensor's own time grid (engine/pipeline.hpp, "Time") —
 /// so the two series are compared output by output at identical time stamps. Track points flagged as
 /// filter edges or navigation gaps are left out of the statistics (and counted).
+///
+/// Of the compared points, mean / RMS / std / max |e| and the heading and speed fits use all; the drift
+/// fit (mGal/day ± σ, with σ for AR(1)-correlated residuals: engine/error_stats.hpp) and the coverage of
+/// the track's own `sigma_mgal` (fractions of |e| within 1σ and 2σ, RMS(e/σ)) use only the *unflagged*
+/// ones: no flag set other than kFlagStatic (kDriftFitExcludedFlags: tilt leak, turn, clipped, rejected
+/// input, no calibration — and nav gap / filter edge, which are not compared at all). A flagged output
+/// is one the engine itself says not to trust; fitting a drift through it reports the flag, not the drift.
 
 #include "auvgrav/engine/config.hpp"
 #include "auvgrav/engine/error_stats.hpp"
+#include "auvgrav/engine/track.hpp"
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace auvgrav::io {
+
+/// Track flags that leave a compared point out of the drift fit and the coverage: all but kFlagStatic.
+inline constexpr std::uint32_t kDriftFitExcludedFlags = ~static_cast<std::uint32_t>(engine::kFlagStatic);
 
 struct TrackFilterSpec {
   engine::FilterKind kind = engine::FilterKind::kBlackman;
@@ -28,7 +40,9 @@ struct TrackFilterSpec {
 TrackFilterSpec read_filter_spec(const std::string& summary_json_path);
 
 struct EvaluationResult {
-  engine::ErrorStats stats;        ///< errors in mGal (track anomaly − filtered truth anomaly)
+  /// Errors in mGal (track anomaly − filtered truth anomaly); the drift (stats.drift_per_day …, n_drift)
+  /// and coverage (stats.within_1sigma_fraction …, n_coverage) over the unflagged points only.
+  engine::ErrorStats stats;
   std::uint64_t matched = 0;       ///< track points compared
   std::uint64_t skipped_flagged = 0;
   std::uint64_t unmatched = 0;     ///< track points without a truth output at the same stamp
