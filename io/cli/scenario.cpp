@@ -4,6 +4,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -55,7 +56,8 @@ void add_scenario(CLI::App& app, Context& ctx) {
     rep.add("process_s", r.process_s, "s");
     for (const auto& m : r.metrics) {
       rep.add(m.metric, m.value);
-      rep.add(m.metric + "_max", m.max);
+      if (std::isfinite(m.min)) rep.add(m.metric + "_min", m.min);
+      if (std::isfinite(m.max)) rep.add(m.metric + "_max", m.max);
       rep.add(m.metric + "_pass", m.pass ? "pass" : "FAIL");
     }
     if (budget) add_budget(rep, budget->budget, budget->sources_off);

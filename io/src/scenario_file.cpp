@@ -58,7 +58,8 @@ const std::vector<std::string>& expectation_metrics() {
       "rms_error_mgal",          "max_abs_error_mgal",    "mean_error_mgal",
       "drift_mgal_per_day",      "rms_60s_error_mgal",    "heading_correlated_mgal",
       "speed_correlated_mgal",   "tilt_error_rad",        "gravity_vector_change_mgal",
-      "noise_floor_ratio"};
+      "noise_floor_ratio",       "drift_sigma_mgal_per_day", "within_1sigma_fraction",
+      "within_2sigma_fraction",  "sigma_ratio_rms"};
   return kMetrics;
 }
 
@@ -479,9 +480,11 @@ void read_expectations(const Ctx& ctx, const YAML::Node& n, std::vector<scenario
   out.clear();
   const std::vector<std::string>& metrics = expectation_metrics();
   for (std::size_t i = 0; i < items.size(); ++i) {
-    const MapView m(ctx, items[i], index_path("expect", i), {"metric", "max"});
+    const MapView m(ctx, items[i], index_path("expect", i), {"metric", "min", "max"});
     m.require("metric");
-    m.require("max");
+    if (!m.has("min") && !m.has("max")) {
+      ctx.fail(m.path(), m.mark(), "an expectation needs a bound: max, min or both");
+    }
     scenarios::Expectation e;
     m.read("metric", e.metric);
     if (std::find(metrics.begin(), metrics.end(), e.metric) == metrics.end()) {
@@ -490,8 +493,15 @@ void read_expectations(const Ctx& ctx, const YAML::Node& n, std::vector<scenario
     for (const scenarios::Expectation& prev : out) {
       m.check("metric", prev.metric != e.metric, "metric \"" + e.metric + "\" is given twice");
     }
-    m.read("max", e.max);
-    positive(m, "max", e.max);
+    if (m.read("max", e.max)) positive(m, "max", e.max);
+    if (m.read("min", e.min)) {
+      m.check("min", e.min > 0.0,
+              "must be > 0, got " + number_text(e.min) + " (every metric is >= 0: min 0 bounds nothing)");
+      if (m.has("max")) {
+        m.check_pair("min", "max", e.min < e.max,
+                     "min = " + number_text(e.min) + " is not below max = " + number_text(e.max));
+      }
+    }
     out.push_back(e);
   }
 }
@@ -767,7 +777,10 @@ void write_resolved_scenario(const Scenario& s, std::ostream& out) {
   }
   out << "expect:" << (s.expect.empty() ? " []" : "") << "\n";
   for (const scenarios::Expectation& e : s.expect) {
-    out << "  - {metric: " << quoted(e.metric) << ", max: " << number_text(e.max) << "}\n";
+    out << "  - {metric: " << quoted(e.metric);
+    if (std::isfinite(e.min)) out << ", min: " << number_text(e.min);
+    if (std::isfinite(e.max)) out << ", max: " << number_text(e.max);
+    out << "}\n";
   }
 }
 

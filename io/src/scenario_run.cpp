@@ -256,10 +256,15 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
     MetricResult m;
     m.metric = e.metric;
     m.max = e.max;
+    m.min = e.min;
     if (e.metric == "rms_error_mgal") m.value = ev->stats.rms;
     else if (e.metric == "max_abs_error_mgal") m.value = ev->stats.max_abs;
     else if (e.metric == "mean_error_mgal") m.value = std::abs(ev->stats.mean);
     else if (e.metric == "drift_mgal_per_day") m.value = std::abs(ev->stats.drift_per_day);
+    else if (e.metric == "drift_sigma_mgal_per_day") m.value = ev->stats.drift_per_day_sigma;
+    else if (e.metric == "within_1sigma_fraction") m.value = ev->stats.within_1sigma_fraction;
+    else if (e.metric == "within_2sigma_fraction") m.value = ev->stats.within_2sigma_fraction;
+    else if (e.metric == "sigma_ratio_rms") m.value = ev->stats.sigma_ratio_rms;
     else if (e.metric == "heading_correlated_mgal") m.value = ev->stats.heading_amplitude;
     else if (e.metric == "speed_correlated_mgal") m.value = ev->stats.speed_rms;
     else if (e.metric == "rms_60s_error_mgal") {
@@ -295,7 +300,7 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
     } else if (e.metric == "tilt_error_rad") m.value = tilt_error_rad(sf, sim_dir);
     else if (e.metric == "gravity_vector_change_mgal") m.value = gravity_vector_change_mgal(sf, sim_dir);
     else throw std::runtime_error("unknown metric " + e.metric);
-    m.pass = std::isfinite(m.value) && m.value <= m.max;
+    m.pass = std::isfinite(m.value) && m.value <= m.max && m.value >= m.min;
     res.metrics.push_back(m);
   }
   if (!opt.keep_files) {

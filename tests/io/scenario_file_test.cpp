@@ -219,6 +219,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   for (std::size_t i = 0; i < a.expect.size(); ++i) {
     EXPECT_EQ(a.expect[i].metric, b.expect[i].metric);
     EXPECT_EQ(a.expect[i].max, b.expect[i].max);
+    EXPECT_EQ(a.expect[i].min, b.expect[i].min);
   }
 }
 
@@ -307,6 +308,8 @@ plan:
   - cruise: {label: a, heading_deg: 45, speed_mps: 2, depth_m: 50, duration_s: 100, line_id: 7}
 expect:
   - {metric: max_abs_error_mgal, max: 3}
+  - {metric: within_2sigma_fraction, min: 0.9, max: 0.99}
+  - {metric: within_1sigma_fraction, min: 0.5}
 )";
   const Scenario s = parse_scenario(yaml, "values.yaml");
   EXPECT_EQ(s.description, "two\nlines");
@@ -342,9 +345,15 @@ expect:
   EXPECT_EQ(leg.duration_s, 100.0);
   EXPECT_EQ(leg.length_m, 0.0);
   EXPECT_EQ(leg.line_id, 7);
-  ASSERT_EQ(s.expect.size(), 1u);
+  ASSERT_EQ(s.expect.size(), 3u);
   EXPECT_EQ(s.expect[0].metric, "max_abs_error_mgal");
   EXPECT_EQ(s.expect[0].max, 3.0);
+  EXPECT_TRUE(std::isinf(s.expect[0].min) && s.expect[0].min < 0);  // no lower bound
+  EXPECT_EQ(s.expect[1].metric, "within_2sigma_fraction");
+  EXPECT_EQ(s.expect[1].min, 0.9);
+  EXPECT_EQ(s.expect[1].max, 0.99);
+  EXPECT_EQ(s.expect[2].min, 0.5);
+  EXPECT_TRUE(std::isinf(s.expect[2].max) && s.expect[2].max > 0);  // no upper bound
   expect_round_trip(s, "values");
 }
 
@@ -496,6 +505,17 @@ const std::vector<Refusal>& refusals() {
        {}, "expect[1].metric", "given twice"},
       {"expectation bound not positive", with_plan("expect:\n  - {metric: rms_error_mgal, max: 0}  #<-\n", ""), {},
        "expect[0].max", "must be > 0"},
+      {"expectation without a bound", with_plan("expect:\n  - {metric: rms_error_mgal}  #<-\n", ""), {},
+       "expect[0]", "needs a bound: max, min or both"},
+      {"expectation min not positive",
+       with_plan("expect:\n  - {metric: within_2sigma_fraction, min: 0, max: 1}  #<-\n", ""), {}, "expect[0].min",
+       "must be > 0, got 0"},
+      {"expectation min above max",
+       with_plan("expect:\n  - {metric: within_2sigma_fraction, min: 0.99, max: 0.9}  #<-\n", ""), {},
+       "expect[0].min", "min = 0.99 is not below max = 0.9"},
+      {"unknown expectation metric near a new one",
+       with_plan("expect:\n  - {metric: within_2_sigma_fraction, min: 0.9}  #<-\n", ""), {}, "expect[0].metric",
+       "(did you mean within_2sigma_fraction?)"},
       {"duplicate key", with_plan("sensor:\n  log_rate_hz: 1\n  log_rate_hz: 2  #<-\n", ""), {},
        "sensor.log_rate_hz", "duplicate key (first given on line 3)"},
       {"band inverted", with_plan("motion:\n  roll: {f_min_hz: 0.5, f_max_hz: 0.1}  #<-\n", ""), {},

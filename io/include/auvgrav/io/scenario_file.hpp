@@ -31,8 +31,9 @@
 ///                   turn: left|right (all required), first_line_id (default 0)}  → scenarios/plan.hpp
 ///     - return:    {speed_mps, depth_m (both required)}: straight leg from the dead-reckoned end of
 ///                   the legs before it back to the origin  → scenarios/plan.hpp
-///   expect: [{metric, max}] (both required; max > 0; a metric at most once). Metrics (all magnitudes,
-///           evaluated by `auvgrav scenario run` against the truth):
+///   expect: [{metric, min, max}] (metric required, and max, min or both; max > 0, min > 0, min < max; a
+///           metric at most once; it passes when min ≤ value ≤ max). Metrics (all ≥ 0, evaluated by
+///           `auvgrav scenario run` against the truth; drift and coverage over the unflagged outputs):
 ///       rms_error_mgal              RMS of (estimated − true) anomaly over the mission
 ///       max_abs_error_mgal          largest |estimated − true| anomaly
 ///       mean_error_mgal             |mean of (estimated − true)|
@@ -44,6 +45,10 @@
 ///       speed_correlated_mgal       error component correlated with speed
 ///       tilt_error_rad              |estimated − true| tilt (seafloor sensors)
 ///       gravity_vector_change_mgal  |ΔV| of the aligned gravity vector, before vs after shaking
+///       drift_sigma_mgal_per_day    σ of that drift rate, allowing for correlated residuals (AR(1))
+///       within_1sigma_fraction      fraction of outputs with |error| ≤ the track's sigma_mgal (0.683 if
+///                                   Gaussian and sigma right), within_2sigma_fraction the same for 2σ (0.954)
+///       sigma_ratio_rms             RMS(error / sigma_mgal): 1 when sigma_mgal is right
 ///   process: how `auvgrav scenario run` processes the simulated mission: the keys of a processing
 ///           configuration (process_config.hpp), all optional. Read by load_scenario_file (ScenarioFile::
 ///           process); load_scenario accepts the section and ignores it. Relative paths in it

@@ -6,6 +6,10 @@
 /// Metrics (scenario_file.hpp lists the names):
 ///   rms_error_mgal, max_abs_error_mgal, mean_error_mgal, drift_mgal_per_day, heading_correlated_mgal,
 ///   speed_correlated_mgal — of track anomaly − truth anomaly through the same low-pass (evaluation.hpp);
+///   drift_sigma_mgal_per_day — the drift's σ for AR(1)-correlated residuals; within_1sigma_fraction,
+///   within_2sigma_fraction, sigma_ratio_rms — how well the track's own sigma_mgal covers its error
+///   (drift and coverage over the unflagged outputs, evaluation.hpp);
+/// A bound is `max`, `min` or both: the metric passes when finite and within them.
 ///   rms_60s_error_mgal — the scatter (std about the mean) of the error when the track's filter is the
 ///     seed's 60-s boxcar (refused otherwise); the mean is the tie reference's own error (mean_error_mgal);
 ///   noise_floor_ratio — rms_60s scatter ÷ the scatter of a second run of the same scenario (same seed)
@@ -24,6 +28,7 @@
 #include "auvgrav/scenarios/scenario.hpp"
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,8 +38,9 @@ namespace auvgrav::io {
 struct MetricResult {
   std::string metric;
   double value = 0;
-  double max = 0;
-  bool pass = false;
+  double max = std::numeric_limits<double>::infinity();   ///< upper bound (infinite: none)
+  double min = -std::numeric_limits<double>::infinity();  ///< lower bound (infinite: none)
+  bool pass = false;  ///< value finite and in [min, max]
 };
 
 struct ScenarioRunResult {

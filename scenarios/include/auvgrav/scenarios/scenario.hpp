@@ -8,6 +8,7 @@
 /// Every error source has an `enabled` switch so an error budget can be measured one source at a time.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -159,10 +160,12 @@ struct Ties {
   bool errors_enabled = true; ///< add a random error of sigma_mgal to each tie value
 };
 
-/// Expected bounds the engine must meet on this scenario (checked by `auvgrav scenario run`).
+/// Expected bounds the engine must meet on this scenario (checked by `auvgrav scenario run`): the metric
+/// must lie in [min, max]; an infinite bound is no bound (a file gives max, min or both).
 struct Expectation {
-  std::string metric;   ///< e.g. "rms_error_mgal", "drift_mgal_per_day"
-  double max = 0.0;
+  std::string metric;   ///< e.g. "rms_error_mgal", "drift_mgal_per_day", "within_2sigma_fraction"
+  double max = std::numeric_limits<double>::infinity();
+  double min = -std::numeric_limits<double>::infinity();
 };
 
 struct Scenario {
