@@ -358,6 +358,14 @@ class PlanReader {
     return std::move(legs_);
   }
 
+  /// Where leg i of the expanded plan came from: the key to name in an error about it (a static leg's
+  /// duration_s, else the plan item) and its line.
+  struct Origin {
+    std::string path;
+    YAML::Mark mark;
+  };
+  const Origin& origin(std::size_t leg_index) const { return origins_.at(leg_index); }
+
  private:
   void depth(const MapView& m, double depth_m) const {
     m.check("depth_m", depth_m >= 0.0,
@@ -390,6 +398,7 @@ class PlanReader {
     depth(m, leg.depth_m);
     m.read("tie", leg.tie);
     legs_.push_back(leg);
+    origins_.push_back({m.path("duration_s"), m.mark("duration_s")});
   }
 
   void read_cruise(const MapView& m) {
@@ -415,6 +424,7 @@ class PlanReader {
     m.read("line_id", leg.line_id, -1, std::numeric_limits<int>::max());
     claim_line_id(m, "line_id", leg.line_id);
     legs_.push_back(leg);
+    origins_.push_back({m.path(), m.mark()});
   }
 
   void read_lawnmower(const MapView& m) {
@@ -452,6 +462,7 @@ class PlanReader {
     }
     for (const Leg& leg : legs) claim_line_id(m, "first_line_id", leg.line_id);
     legs_.insert(legs_.end(), legs.begin(), legs.end());
+    origins_.insert(origins_.end(), legs.size(), Origin{m.path(), m.mark()});
   }
 
   void read_return(const MapView& m) {
@@ -467,12 +478,14 @@ class PlanReader {
     } catch (const std::invalid_argument& e) {
       ctx_.fail(m.path(), m.mark(), e.what());
     }
+    origins_.push_back({m.path(), m.mark()});
   }
 
   const Ctx& ctx_;
   double seafloor_depth_m_;
   std::vector<Leg> legs_;
   std::map<int, std::string> line_ids_;  ///< survey line id → path of the item that uses it
+  std::vector<Origin> origins_;          ///< per leg of legs_
 };
 
 void read_expectations(const Ctx& ctx, const YAML::Node& n, std::vector<scenarios::Expectation>& out) {
@@ -605,6 +618,17 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
   PlanReader plan(ctx, s.anomaly.seafloor_depth_m);
   top.require("plan");
   s.trajectory.legs = plan.read(top.node("plan"));
+  // What only the timeline shows (tie legs the transitions use up), with the trajectory's rates.
+  try {
+    scenarios::check_timeline(s.trajectory);
+  } catch (const scenarios::LegError& e) {
+    const std::size_t i = e.leg_index();
+    const Leg& leg = s.trajectory.legs[i];
+    const PlanReader::Origin& o = plan.origin(i);
+    ctx.fail(o.path, o.mark,
+             (leg.kind == Leg::Kind::kStatic ? "static leg \"" : "leg \"") + leg.label + "\" (leg " +
+                 std::to_string(i) + " of the expanded plan): " + e.reason());
+  }
   read_expectations(ctx, top.node("expect"), s.expect);
   if (!with_process) return file;
 

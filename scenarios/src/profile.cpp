@@ -1,9 +1,11 @@
 #include "profile.hpp"
 
 #include "auvgrav/models/conventions.hpp"
+#include "auvgrav/scenarios/plan.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +13,13 @@ namespace auvgrav::scenarios {
 namespace {
 
 constexpr double kPeakOverMean = 1.875;  // max of S'(x) = 30x²(1−x)² at x = 1/2
+
+// A value for messages: 6 significant digits, no trailing zeros.
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 
 double wrap_pi(double a) {
   while (a > kPi) a -= 2 * kPi;
@@ -72,12 +81,38 @@ MissionProfile::MissionProfile(const Trajectory& traj) {
     if (!(duration > 0)) throw std::invalid_argument(where + ": needs duration_s or length_m > 0");
     lt.t1 = t + duration;
     lt.settled_t = t + std::max({lt.speed.T, lt.course.T, lt.depth.T});
+    if (lt.tie && lt.t1 - lt.settled_t < kMinTieSettledS) {
+      // The leg is stretched to its transitions when they outlast duration_s: then nothing is settled.
+      const double transitions_s = lt.settled_t - t;
+      std::string parts;
+      const auto part = [&](const std::string& what, double T) {
+        if (T > 0.0) parts += (parts.empty() ? "" : ", ") + what + " " + number(T) + " s";
+      };
+      part("depth " + number(depth) + " m -> " + number(leg.depth_m) + " m at max_vertical_speed_mps " +
+               number(traj.max_vertical_speed_mps) + ":",
+           lt.depth.T);
+      part("speed " + number(speed) + " m/s -> 0 at max_accel_mps2 " + number(traj.max_accel_mps2) + ":", lt.speed.T);
+      part("turn:", lt.course.T);
+      throw LegError(i, "static \"" + leg.label + "\"",
+                     "a tie leg needs at least " + number(kMinTieSettledS) +
+                         " s settled at the station after its transitions, but they take " + number(transitions_s) +
+                         " s (" + parts + ") of its duration_s " + number(leg.duration_s) + " s, leaving " +
+                         number(std::max(0.0, leg.duration_s - transitions_s)) +
+                         " s settled (a tie of that, or none). Give duration_s >= " +
+                         number(transitions_s + kMinTieSettledS) +
+                         " s, or give the transitions a leg of their own (a static leg without tie before it)");
+    }
     legs_.push_back(lt);
     t = lt.t1;
     speed = target_speed;
     course = wrap_pi(course + dpsi);
     depth = leg.depth_m;
   }
+}
+
+void check_timeline(const Trajectory& trajectory) {
+  const MissionProfile profile(trajectory);  // the constructor checks
+  (void)profile;
 }
 
 double MissionProfile::depth_third(double t) const {

@@ -505,6 +505,18 @@ const std::vector<Refusal>& refusals() {
        {}, "expect[1].metric", "given twice"},
       {"expectation bound not positive", with_plan("expect:\n  - {metric: rms_error_mgal, max: 0}  #<-\n", ""), {},
        "expect[0].max", "must be > 0"},
+      {"tie leg the ascent uses up",
+       with_plan("", "  - cruise: {heading_deg: 0, speed_mps: 1, depth_m: 100, length_m: 1000}\n"
+                     "  - static: {label: up, duration_s: 300, depth_m: 0, tie: true}  #<-\n"),
+       {}, "plan[2].static.duration_s",
+       "static leg \"up\" (leg 2 of the expanded plan): a tie leg needs at least 60 s settled at the station after "
+       "its transitions, but they take 375 s (depth 100 m -> 0 m at max_vertical_speed_mps 0.5: 375 s, speed 1 m/s "
+       "-> 0 at max_accel_mps2 0.05: 37.5 s) of its duration_s 300 s, leaving 0 s settled"},
+      {"tie leg too short after an override",
+       with_plan("", "  - cruise: {heading_deg: 0, speed_mps: 1, depth_m: 100, length_m: 1000}\n"
+                     "  - static: {label: up, duration_s: 600, depth_m: 0, tie: true}\n"),
+       {"plan.2.static.duration_s=100"},
+       "plan[2].static.duration_s", "Give duration_s >= 435 s"},
       {"expectation without a bound", with_plan("expect:\n  - {metric: rms_error_mgal}  #<-\n", ""), {},
        "expect[0]", "needs a bound: max, min or both"},
       {"expectation min not positive",

@@ -5,12 +5,14 @@
 #include "auvgrav/models/normal_gravity.hpp"
 #include "auvgrav/models/rotation.hpp"
 #include "auvgrav/models/tide.hpp"
+#include "auvgrav/scenarios/plan.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
 #include "../support/quiet_scenario.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 using namespace auvgrav;
@@ -221,6 +223,42 @@ TEST(Simulator, SameSeedSameOutputOtherSeedDifferent) {
     differs = differs || a.triax[i].az_mps2 != c.triax[i].az_mps2;
   }
   EXPECT_TRUE(differs);
+}
+
+// A tie leg whose transitions (here the ascent from 20 m: 1.875·20 m / 0.5 m/s = 75 s) leave less than
+// kMinTieSettledS = 60 s at the station is refused, naming the leg and the figures; 75 + 60 = 135 s is the
+// least duration, and then the tie spans the 60 s settled (to one 20 Hz step).
+TEST(Simulator, TieLegWithoutSettledTimeIsRefused) {
+  Scenario s = quiet();
+  Leg up = static_leg(0.0, 100.0, true);
+  up.label = "dock after";
+  s.trajectory.legs = {static_leg(0.0, 100.0, true), static_leg(20.0, 200.0), up};
+  try {
+    Simulator sim(s);
+    ADD_FAILURE() << "a tie leg with 25 s settled was accepted";
+  } catch (const LegError& e) {
+    EXPECT_EQ(e.leg_index(), 2u);
+    const std::string what = e.what();
+    for (const char* part : {"trajectory.legs[2] (static \"dock after\")", "at least 60 s settled",
+                             "they take 75 s (depth 20 m -> 0 m", "duration_s 100 s", "leaving 25 s",
+                             "duration_s >= 135 s"}) {
+      EXPECT_NE(what.find(part), std::string::npos) << part << " not in: " << what;
+    }
+  }
+  // Stretched legs: a duration shorter than the ascent itself leaves nothing.
+  s.trajectory.legs[2].duration_s = 30.0;
+  EXPECT_THROW(check_timeline(s.trajectory), LegError);
+  s.trajectory.legs[2].duration_s = 134.9;
+  EXPECT_THROW(check_timeline(s.trajectory), LegError);
+  s.trajectory.legs[2].duration_s = 135.0;
+  EXPECT_NO_THROW(check_timeline(s.trajectory));
+  const Collect c = run(s);
+  ASSERT_EQ(c.ties.size(), 2u);
+  EXPECT_NEAR(seconds_from_ns(c.ties[1].t_end_ns - c.ties[1].t_start_ns), 60.0, 0.05 + 1e-9);
+  // The same leg without tie: no settled time needed.
+  s.trajectory.legs[2].duration_s = 30.0;
+  s.trajectory.legs[2].tie = false;
+  EXPECT_NO_THROW(check_timeline(s.trajectory));
 }
 
 TEST(Simulator, NavigationRateOffsetAndTies) {

@@ -68,8 +68,10 @@
 /// |lat| > 90, |lon| > 180, headings outside [0, 360), prism west ≥ east / south ≥ north / thickness ≤ 0,
 /// f_min_hz > f_max_hz, water density outside [900, 1100] kg/m³ or |geoid height| > 200 m (the ranges of
 /// models::WaterColumn), temperatures outside [−5, 50] °C (a kelvin or Fahrenheit slip), a bad ISO 8601 start time, an empty plan, a tie on a cruise leg, a cruise leg
-/// with both or neither of length_m / duration_s, a survey line id used twice, an unknown expectation
-/// metric, and an override key that does not exist.
+/// with both or neither of length_m / duration_s, a survey line id used twice, a tie leg whose transitions
+/// (turn, stop, ascent to the dock: the simulator's timeline) leave less than kMinTieSettledS = 60 s settled
+/// at the station (scenarios/plan.hpp; named at its duration_s, with the transition time and the least
+/// duration), an unknown expectation metric, and an override key that does not exist.
 
 #include "auvgrav/io/process_config.hpp"
 #include "auvgrav/scenarios/scenario.hpp"

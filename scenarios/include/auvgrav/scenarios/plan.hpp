@@ -10,6 +10,9 @@
 
 #include "auvgrav/scenarios/scenario.hpp"
 
+#include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace auvgrav::scenarios {
@@ -60,6 +63,36 @@ Displacement dead_reckon(const std::vector<Leg>& legs);
 /// @throws std::invalid_argument if speed_mps ≤ 0, depth_m < 0, an input is non-finite, or the plan
 ///         already ends within 1 mm of the origin (nothing to return).
 Leg return_leg(const std::vector<Leg>& previous, double speed_mps, double depth_m);
+
+/// Least time a tie leg must spend *settled* at its station, s: after its own transitions (the turn, the
+/// speed change to 0 and the depth change, e.g. the ascent to the dock: scenarios/src/profile.hpp) are
+/// complete. The simulator's tie value is the mean of the true |g| over that settled time, and the engine's
+/// tie window is the same; a tie leg the transitions use up would record no tie at all (the engine then
+/// fits from the remaining ties without a word), and one of a few seconds would be a tie in name only.
+/// 60 s is the seed's one-minute average (one 60-s mean of a 1 Hz log), the least a station reading is.
+inline constexpr double kMinTieSettledS = 60.0;
+
+/// A leg of Trajectory::legs that cannot be flown as planned. what() is "trajectory.legs[i] (static
+/// \"label\"): reason"; reason() is the part after the colon, for callers that name the leg their own way.
+class LegError : public std::invalid_argument {
+ public:
+  LegError(std::size_t leg_index, const std::string& leg_name, const std::string& reason)
+      : std::invalid_argument("trajectory.legs[" + std::to_string(leg_index) + "] (" + leg_name + "): " + reason),
+        leg_index_(leg_index),
+        reason_(reason) {}
+  std::size_t leg_index() const { return leg_index_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::size_t leg_index_;
+  std::string reason_;
+};
+
+/// Lays the legs out in time as the simulator flies them (speed, turn and depth transitions) and checks
+/// what only the timeline shows: every tie leg keeps at least kMinTieSettledS after its transitions.
+/// @throws LegError naming the leg, the transition times against its duration and the duration it needs;
+///         std::invalid_argument for a trajectory the simulator refuses otherwise.
+void check_timeline(const Trajectory& trajectory);
 
 /// Wraps a heading into [0, 360) degrees.
 double wrap_heading_deg(double heading_deg);
