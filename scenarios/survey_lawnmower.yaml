@@ -134,6 +134,8 @@ navigation:
   # DVL-aided INS with a pressure depth sensor and periodic USBL fixes [issue3], [auv].
   rate_hz: 10.0                  # [issue3] nav.csv at its own rate, 10 Hz default
   time_offset_s: 0.0
+  time_jitter_s: 0.0             # stamp jitter, off here: each fix's stamp errs by uniform ±time_jitter_s
+                                 # (1σ = time_jitter_s/√3), its values are of the true time; < 0.25/rate_hz
   errors_enabled: true
   position_drift_fraction: 0.001 # [issue3] random walk ~0.1 % of distance travelled
   fix_interval_s: 600.0          # [hpp] USBL-like fix every 10 min resets the position error

@@ -285,6 +285,13 @@ void read_navigation(const MapView& m, scenarios::Navigation& n, double internal
                 " Hz by a whole number (navigation samples lie on the internal time grid)");
   }
   m.read("time_offset_s", n.time_offset_s);
+  m.read("time_jitter_s", n.time_jitter_s);
+  non_negative(m, "time_jitter_s", n.time_jitter_s);
+  // Uniform in ±J: two consecutive stamps move by less than 2J < interval/2, so they stay increasing.
+  m.check_pair("time_jitter_s", "rate_hz", n.time_jitter_s < 0.25 / n.rate_hz,
+               "time_jitter_s = " + number_text(n.time_jitter_s) + " s must be below a quarter of the nav interval, " +
+                   number_text(0.25 / n.rate_hz) + " s at rate_hz = " + number_text(n.rate_hz) +
+                   " Hz (so that jittered stamps stay strictly increasing)");
   m.read("errors_enabled", n.errors_enabled);
   m.read("position_drift_fraction", n.position_drift_fraction);
   non_negative(m, "position_drift_fraction", n.position_drift_fraction);
@@ -609,8 +616,8 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
                        "flicker_mps2_per_rthz_at_1mhz"}),
               s.sensor);
   read_navigation(MapView(ctx, top.node("navigation"), "navigation",
-                          {"rate_hz", "time_offset_s", "errors_enabled", "position_drift_fraction", "fix_interval_s",
-                           "fix_sigma_m", "velocity_noise_mps", "velocity_bias_mps", "heading_noise_deg",
+                          {"rate_hz", "time_offset_s", "time_jitter_s", "errors_enabled", "position_drift_fraction",
+                           "fix_interval_s", "fix_sigma_m", "velocity_noise_mps", "velocity_bias_mps", "heading_noise_deg",
                            "heading_bias_deg", "pitch_roll_noise_deg", "pitch_roll_bias_deg", "depth_noise_m",
                            "dropout_probability"}),
                   s.navigation, s.sensor.internal_rate_hz);
@@ -769,6 +776,7 @@ void write_resolved_scenario(const Scenario& s, std::ostream& out) {
   out << "navigation:\n";
   write_num(out, "  ", "rate_hz", n.rate_hz);
   write_num(out, "  ", "time_offset_s", n.time_offset_s);
+  write_num(out, "  ", "time_jitter_s", n.time_jitter_s);
   write_bool(out, "  ", "errors_enabled", n.errors_enabled);
   write_num(out, "  ", "position_drift_fraction", n.position_drift_fraction);
   write_num(out, "  ", "fix_interval_s", n.fix_interval_s);

@@ -31,7 +31,10 @@ using Eigen::Vector3d;
 
 // Independent random streams, one per error source, so that switching one source off leaves the
 // others' draws (and so their truth columns) unchanged.
-enum Stream : std::uint64_t { kMotion = 1, kWhite, kFlicker, kNavPos, kNavVel, kNavAtt, kNavDepth, kNavDrop, kTies, kShake };
+// New streams go at the end: the numbers seed the streams.
+enum Stream : std::uint64_t {
+  kMotion = 1, kWhite, kFlicker, kNavPos, kNavVel, kNavAtt, kNavDepth, kNavDrop, kTies, kShake, kNavJitter
+};
 std::mt19937_64 make_rng(std::uint64_t seed, Stream s) {
   // seed_seq takes 32-bit words.
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
@@ -238,6 +241,8 @@ struct Simulator::Impl {
     const double nav_ratio = sn.internal_rate_hz / sc.navigation.rate_hz;
     if (nav_ratio < 1.0 - 1e-12 || std::abs(nav_ratio - std::round(nav_ratio)) > 1e-9)
       throw std::invalid_argument("sensor.internal_rate_hz must be an integer multiple of navigation.rate_hz");
+    if (!(sc.navigation.time_jitter_s >= 0) || !(sc.navigation.time_jitter_s < 0.25 / sc.navigation.rate_hz))
+      throw std::invalid_argument("navigation.time_jitter_s must be in [0, 0.25/rate_hz) (stamps strictly increasing)");
     t0_ns = models::parse_iso8601_utc_ns(sc.trajectory.start_time_utc);
     {
       const double la = rad_from_deg(sc.trajectory.origin_lat_deg), lo = rad_from_deg(sc.trajectory.origin_lon_deg);
@@ -376,6 +381,9 @@ SimulationStats Simulator::run(SimulationSink& sink) {
   Gauss g_pos(sc.seed, kNavPos), g_vel(sc.seed, kNavVel), g_att(sc.seed, kNavAtt), g_dep(sc.seed, kNavDepth);
   std::mt19937_64 rng_drop = make_rng(sc.seed, kNavDrop);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  // Stamp jitter: its own engine and distribution, one draw per nav epoch (dropped or not), none at 0.
+  std::mt19937_64 rng_jitter = make_rng(sc.seed, kNavJitter);
+  std::uniform_real_distribution<double> jitter_s(-nv.time_jitter_s, nv.time_jitter_s);
   const bool nav_err = nv.errors_enabled;
   Vector3d vel_bias = Vector3d::Zero();
   double head_bias = 0, pitch_bias = 0, roll_bias = 0;
@@ -698,11 +706,13 @@ SimulationStats Simulator::run(SimulationSink& sink) {
           }
         }
         const bool dropped = nav_err && nv.dropout_probability > 0 && uniform(rng_drop) < nv.dropout_probability;
+        const std::int64_t jitter_ns =
+            nav_err && nv.time_jitter_s > 0 ? static_cast<std::int64_t>(std::llround(jitter_s(rng_jitter) * 1e9)) : 0;
         if (dropped) {
           ++st.nav_dropouts;
         } else {
           NavSample ns;
-          ns.t_ns = m.t0_ns + next_nav_ns + nav_offset_ns;
+          ns.t_ns = m.t0_ns + next_nav_ns + nav_offset_ns + jitter_ns;  // the stamp is wrong, not the values
           ns.lat_deg = lat_deg + (nav_err ? deg_from_rad(pos_err_n / rm(lat, h.v)) : 0.0);
           ns.lon_deg = lon_deg + (nav_err ? deg_from_rad(pos_err_e / (rn(lat, h.v) * std::cos(lat))) : 0.0);
           ns.depth_m = depth.v + (nav_err ? nv.depth_noise_m * g_dep() : 0.0);

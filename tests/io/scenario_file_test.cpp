@@ -167,6 +167,7 @@ void expect_same(const Sensor& a, const Sensor& b) {
 void expect_same(const Navigation& a, const Navigation& b) {
   EXPECT_EQ(a.rate_hz, b.rate_hz);
   EXPECT_EQ(a.time_offset_s, b.time_offset_s);
+  EXPECT_EQ(a.time_jitter_s, b.time_jitter_s);
   EXPECT_EQ(a.errors_enabled, b.errors_enabled);
   EXPECT_EQ(a.position_drift_fraction, b.position_drift_fraction);
   EXPECT_EQ(a.fix_interval_s, b.fix_interval_s);
@@ -302,7 +303,7 @@ anomaly:
     - {east_m: 1, north_m: 2, depth_below_seafloor_m: 3, mass_kg: -4e9}
 environment: {water_density_kgm3: 1025, tide_enabled: false}
 sensor: {log_rate_hz: 10, internal_rate_hz: 100, iir_corner_hz: 2, bias_mgal: [1, 2, 3], noise_enabled: false}
-navigation: {rate_hz: 5, time_offset_s: -0.25, dropout_probability: 0.01}
+navigation: {rate_hz: 5, time_offset_s: -0.25, time_jitter_s: 0.01, dropout_probability: 0.01}
 ties: {sigma_mgal: 0.05, errors_enabled: false}
 plan:
   - cruise: {label: a, heading_deg: 45, speed_mps: 2, depth_m: 50, duration_s: 100, line_id: 7}
@@ -336,6 +337,7 @@ expect:
   EXPECT_EQ(s.sensor.bias_mgal[2], 3.0);
   EXPECT_FALSE(s.sensor.noise_enabled);
   EXPECT_EQ(s.navigation.time_offset_s, -0.25);
+  EXPECT_EQ(s.navigation.time_jitter_s, 0.01);
   EXPECT_EQ(s.ties.sigma_mgal, 0.05);
   ASSERT_EQ(s.trajectory.legs.size(), 1u);
   const Leg& leg = s.trajectory.legs[0];
@@ -517,6 +519,13 @@ const std::vector<Refusal>& refusals() {
                      "  - static: {label: up, duration_s: 600, depth_m: 0, tie: true}\n"),
        {"plan.2.static.duration_s=100"},
        "plan[2].static.duration_s", "Give duration_s >= 435 s"},
+      {"nav stamp jitter of a quarter interval",
+       with_plan("navigation:\n  rate_hz: 10\n  time_jitter_s: 0.025  #<-\n", ""), {}, "navigation.time_jitter_s",
+       "time_jitter_s = 0.025 s must be below a quarter of the nav interval, 0.025 s at rate_hz = 10 Hz"},
+      {"nav rate raised under a jitter", with_plan("navigation:\n  time_jitter_s: 0.02\n", ""), {"navigation.rate_hz=20"},
+       "navigation.rate_hz", "must be below a quarter of the nav interval, 0.0125 s at rate_hz = 20 Hz"},
+      {"negative nav stamp jitter", with_plan("navigation:\n  time_jitter_s: -0.01  #<-\n", ""), {},
+       "navigation.time_jitter_s", ">= 0"},
       {"expectation without a bound", with_plan("expect:\n  - {metric: rms_error_mgal}  #<-\n", ""), {},
        "expect[0]", "needs a bound: max, min or both"},
       {"expectation min not positive",

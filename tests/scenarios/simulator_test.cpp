@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -259,6 +260,51 @@ TEST(Simulator, TieLegWithoutSettledTimeIsRefused) {
   s.trajectory.legs[2].duration_s = 30.0;
   s.trajectory.legs[2].tie = false;
   EXPECT_NO_THROW(check_timeline(s.trajectory));
+}
+
+// navigation.time_jitter_s = J: each nav stamp is off by an independent error uniform in ±J (std J/√3),
+// its values are those of the true time, and the stamps stay strictly increasing. Its own random stream:
+// the navigation values (and everything else) are bit for bit those of the run without jitter. With 6000
+// fixes the sample std has a relative standard error √((κ − 1)/(4n)) = √(0.8/24000) = 0.6 % (κ = 1.8 for a
+// uniform): ±3 % is 5σ; the mean is 0 within 5·(J/√3)/√n.
+TEST(Simulator, NavigationStampJitterIsUniformAndLeavesTheValues) {
+  Scenario s = quiet();
+  s.navigation.errors_enabled = true;  // jitter is a navigation error (and the other nav errors stay on)
+  s.navigation.rate_hz = 10.0;
+  s.trajectory.legs = {static_leg(0.0, 100.0), static_leg(50.0, 500.0)};
+  const Collect plain = run(s);
+  s.navigation.time_jitter_s = 0.024;  // just below 0.25 × 0.1 s
+  const Collect jit = run(s);
+  ASSERT_EQ(plain.nav.size(), jit.nav.size());
+  ASSERT_GE(jit.nav.size(), 6000u);
+  double sum = 0, sum2 = 0, max_abs = 0;
+  for (std::size_t k = 0; k < jit.nav.size(); ++k) {
+    const NavSample &a = plain.nav[k], &b = jit.nav[k];
+    EXPECT_EQ(a.lat_deg, b.lat_deg);
+    EXPECT_EQ(a.depth_m, b.depth_m);
+    EXPECT_EQ(a.v_up_mps, b.v_up_mps);
+    EXPECT_EQ(a.heading_deg, b.heading_deg);
+    const double d = seconds_from_ns(b.t_ns - a.t_ns);
+    sum += d;
+    sum2 += d * d;
+    max_abs = std::max(max_abs, std::abs(d));
+    if (k > 0) {
+      EXPECT_GT(b.t_ns, jit.nav[k - 1].t_ns) << k;
+    }
+  }
+  const double n = static_cast<double>(jit.nav.size());
+  const double sd = 0.024 / std::sqrt(3.0);
+  EXPECT_NEAR(std::sqrt(sum2 / n - (sum / n) * (sum / n)), sd, 0.03 * sd);
+  EXPECT_NEAR(sum / n, 0.0, 5.0 * sd / std::sqrt(n));
+  EXPECT_LE(max_abs, 0.024 + 1e-9);  // bounded: uniform
+  ASSERT_EQ(plain.triax.size(), jit.triax.size());
+  for (std::size_t k = 0; k < jit.triax.size(); k += 97) EXPECT_EQ(plain.triax[k].az_mps2, jit.triax[k].az_mps2);
+  // Off with the navigation errors; a quarter interval or more is refused.
+  s.navigation.errors_enabled = false;
+  const Collect off = run(s);
+  for (std::size_t k = 1; k < off.nav.size(); ++k) ASSERT_EQ(off.nav[k].t_ns - off.nav[k - 1].t_ns, 100'000'000);
+  s.navigation.time_jitter_s = 0.025;
+  EXPECT_THROW(Simulator{s}, std::invalid_argument);
 }
 
 TEST(Simulator, NavigationRateOffsetAndTies) {

@@ -143,6 +143,10 @@ struct Sensor {
 struct Navigation {
   double rate_hz = 10.0;
   double time_offset_s = 0.0;   ///< nav clock − triax clock
+  /// Time-stamp jitter, s: each fix's stamp gets an independent error uniform in ±time_jitter_s (1σ =
+  /// time_jitter_s/√3); its values stay those of the true time. < 0.25/rate_hz, so stamps stay strictly
+  /// increasing (two stamps move by less than half an interval). An error source: off with errors_enabled.
+  double time_jitter_s = 0.0;
   bool errors_enabled = true;
   double position_drift_fraction = 0.001;  ///< random walk ~0.1 % of distance travelled
   double fix_interval_s = 600.0;           ///< USBL-like fix resets position error (0 = none)
