@@ -58,7 +58,8 @@ const std::vector<std::string>& expectation_metrics() {
       "rms_error_mgal",          "max_abs_error_mgal",    "mean_error_mgal",
       "drift_mgal_per_day",      "rms_60s_error_mgal",    "heading_correlated_mgal",
       "speed_correlated_mgal",   "tilt_error_rad",        "gravity_vector_change_mgal",
-      "noise_floor_ratio"};
+      "noise_floor_ratio",       "drift_sigma_mgal_per_day", "within_1sigma_fraction",
+      "within_2sigma_fraction",  "sigma_ratio_rms"};
   return kMetrics;
 }
 
@@ -284,6 +285,13 @@ void read_navigation(const MapView& m, scenarios::Navigation& n, double internal
                 " Hz by a whole number (navigation samples lie on the internal time grid)");
   }
   m.read("time_offset_s", n.time_offset_s);
+  m.read("time_jitter_s", n.time_jitter_s);
+  non_negative(m, "time_jitter_s", n.time_jitter_s);
+  // Uniform in ±J: two consecutive stamps move by less than 2J < interval/2, so they stay increasing.
+  m.check_pair("time_jitter_s", "rate_hz", n.time_jitter_s < 0.25 / n.rate_hz,
+               "time_jitter_s = " + number_text(n.time_jitter_s) + " s must be below a quarter of the nav interval, " +
+                   number_text(0.25 / n.rate_hz) + " s at rate_hz = " + number_text(n.rate_hz) +
+                   " Hz (so that jittered stamps stay strictly increasing)");
   m.read("errors_enabled", n.errors_enabled);
   m.read("position_drift_fraction", n.position_drift_fraction);
   non_negative(m, "position_drift_fraction", n.position_drift_fraction);
@@ -357,6 +365,14 @@ class PlanReader {
     return std::move(legs_);
   }
 
+  /// Where leg i of the expanded plan came from: the key to name in an error about it (a static leg's
+  /// duration_s, else the plan item) and its line.
+  struct Origin {
+    std::string path;
+    YAML::Mark mark;
+  };
+  const Origin& origin(std::size_t leg_index) const { return origins_.at(leg_index); }
+
  private:
   void depth(const MapView& m, double depth_m) const {
     m.check("depth_m", depth_m >= 0.0,
@@ -389,6 +405,7 @@ class PlanReader {
     depth(m, leg.depth_m);
     m.read("tie", leg.tie);
     legs_.push_back(leg);
+    origins_.push_back({m.path("duration_s"), m.mark("duration_s")});
   }
 
   void read_cruise(const MapView& m) {
@@ -414,6 +431,7 @@ class PlanReader {
     m.read("line_id", leg.line_id, -1, std::numeric_limits<int>::max());
     claim_line_id(m, "line_id", leg.line_id);
     legs_.push_back(leg);
+    origins_.push_back({m.path(), m.mark()});
   }
 
   void read_lawnmower(const MapView& m) {
@@ -451,6 +469,7 @@ class PlanReader {
     }
     for (const Leg& leg : legs) claim_line_id(m, "first_line_id", leg.line_id);
     legs_.insert(legs_.end(), legs.begin(), legs.end());
+    origins_.insert(origins_.end(), legs.size(), Origin{m.path(), m.mark()});
   }
 
   void read_return(const MapView& m) {
@@ -466,12 +485,14 @@ class PlanReader {
     } catch (const std::invalid_argument& e) {
       ctx_.fail(m.path(), m.mark(), e.what());
     }
+    origins_.push_back({m.path(), m.mark()});
   }
 
   const Ctx& ctx_;
   double seafloor_depth_m_;
   std::vector<Leg> legs_;
   std::map<int, std::string> line_ids_;  ///< survey line id → path of the item that uses it
+  std::vector<Origin> origins_;          ///< per leg of legs_
 };
 
 void read_expectations(const Ctx& ctx, const YAML::Node& n, std::vector<scenarios::Expectation>& out) {
@@ -479,9 +500,11 @@ void read_expectations(const Ctx& ctx, const YAML::Node& n, std::vector<scenario
   out.clear();
   const std::vector<std::string>& metrics = expectation_metrics();
   for (std::size_t i = 0; i < items.size(); ++i) {
-    const MapView m(ctx, items[i], index_path("expect", i), {"metric", "max"});
+    const MapView m(ctx, items[i], index_path("expect", i), {"metric", "min", "max"});
     m.require("metric");
-    m.require("max");
+    if (!m.has("min") && !m.has("max")) {
+      ctx.fail(m.path(), m.mark(), "an expectation needs a bound: max, min or both");
+    }
     scenarios::Expectation e;
     m.read("metric", e.metric);
     if (std::find(metrics.begin(), metrics.end(), e.metric) == metrics.end()) {
@@ -490,8 +513,15 @@ void read_expectations(const Ctx& ctx, const YAML::Node& n, std::vector<scenario
     for (const scenarios::Expectation& prev : out) {
       m.check("metric", prev.metric != e.metric, "metric \"" + e.metric + "\" is given twice");
     }
-    m.read("max", e.max);
-    positive(m, "max", e.max);
+    if (m.read("max", e.max)) positive(m, "max", e.max);
+    if (m.read("min", e.min)) {
+      m.check("min", e.min > 0.0,
+              "must be > 0, got " + number_text(e.min) + " (every metric is >= 0: min 0 bounds nothing)");
+      if (m.has("max")) {
+        m.check_pair("min", "max", e.min < e.max,
+                     "min = " + number_text(e.min) + " is not below max = " + number_text(e.max));
+      }
+    }
     out.push_back(e);
   }
 }
@@ -586,8 +616,8 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
                        "flicker_mps2_per_rthz_at_1mhz"}),
               s.sensor);
   read_navigation(MapView(ctx, top.node("navigation"), "navigation",
-                          {"rate_hz", "time_offset_s", "errors_enabled", "position_drift_fraction", "fix_interval_s",
-                           "fix_sigma_m", "velocity_noise_mps", "velocity_bias_mps", "heading_noise_deg",
+                          {"rate_hz", "time_offset_s", "time_jitter_s", "errors_enabled", "position_drift_fraction",
+                           "fix_interval_s", "fix_sigma_m", "velocity_noise_mps", "velocity_bias_mps", "heading_noise_deg",
                            "heading_bias_deg", "pitch_roll_noise_deg", "pitch_roll_bias_deg", "depth_noise_m",
                            "dropout_probability"}),
                   s.navigation, s.sensor.internal_rate_hz);
@@ -595,6 +625,17 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
   PlanReader plan(ctx, s.anomaly.seafloor_depth_m);
   top.require("plan");
   s.trajectory.legs = plan.read(top.node("plan"));
+  // What only the timeline shows (tie legs the transitions use up), with the trajectory's rates.
+  try {
+    scenarios::check_timeline(s.trajectory);
+  } catch (const scenarios::LegError& e) {
+    const std::size_t i = e.leg_index();
+    const Leg& leg = s.trajectory.legs[i];
+    const PlanReader::Origin& o = plan.origin(i);
+    ctx.fail(o.path, o.mark,
+             (leg.kind == Leg::Kind::kStatic ? "static leg \"" : "leg \"") + leg.label + "\" (leg " +
+                 std::to_string(i) + " of the expanded plan): " + e.reason());
+  }
   read_expectations(ctx, top.node("expect"), s.expect);
   if (!with_process) return file;
 
@@ -735,6 +776,7 @@ void write_resolved_scenario(const Scenario& s, std::ostream& out) {
   out << "navigation:\n";
   write_num(out, "  ", "rate_hz", n.rate_hz);
   write_num(out, "  ", "time_offset_s", n.time_offset_s);
+  write_num(out, "  ", "time_jitter_s", n.time_jitter_s);
   write_bool(out, "  ", "errors_enabled", n.errors_enabled);
   write_num(out, "  ", "position_drift_fraction", n.position_drift_fraction);
   write_num(out, "  ", "fix_interval_s", n.fix_interval_s);
@@ -767,7 +809,10 @@ void write_resolved_scenario(const Scenario& s, std::ostream& out) {
   }
   out << "expect:" << (s.expect.empty() ? " []" : "") << "\n";
   for (const scenarios::Expectation& e : s.expect) {
-    out << "  - {metric: " << quoted(e.metric) << ", max: " << number_text(e.max) << "}\n";
+    out << "  - {metric: " << quoted(e.metric);
+    if (std::isfinite(e.min)) out << ", min: " << number_text(e.min);
+    if (std::isfinite(e.max)) out << ", max: " << number_text(e.max);
+    out << "}\n";
   }
 }
 

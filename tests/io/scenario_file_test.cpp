@@ -167,6 +167,7 @@ void expect_same(const Sensor& a, const Sensor& b) {
 void expect_same(const Navigation& a, const Navigation& b) {
   EXPECT_EQ(a.rate_hz, b.rate_hz);
   EXPECT_EQ(a.time_offset_s, b.time_offset_s);
+  EXPECT_EQ(a.time_jitter_s, b.time_jitter_s);
   EXPECT_EQ(a.errors_enabled, b.errors_enabled);
   EXPECT_EQ(a.position_drift_fraction, b.position_drift_fraction);
   EXPECT_EQ(a.fix_interval_s, b.fix_interval_s);
@@ -219,6 +220,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   for (std::size_t i = 0; i < a.expect.size(); ++i) {
     EXPECT_EQ(a.expect[i].metric, b.expect[i].metric);
     EXPECT_EQ(a.expect[i].max, b.expect[i].max);
+    EXPECT_EQ(a.expect[i].min, b.expect[i].min);
   }
 }
 
@@ -301,12 +303,14 @@ anomaly:
     - {east_m: 1, north_m: 2, depth_below_seafloor_m: 3, mass_kg: -4e9}
 environment: {water_density_kgm3: 1025, tide_enabled: false}
 sensor: {log_rate_hz: 10, internal_rate_hz: 100, iir_corner_hz: 2, bias_mgal: [1, 2, 3], noise_enabled: false}
-navigation: {rate_hz: 5, time_offset_s: -0.25, dropout_probability: 0.01}
+navigation: {rate_hz: 5, time_offset_s: -0.25, time_jitter_s: 0.01, dropout_probability: 0.01}
 ties: {sigma_mgal: 0.05, errors_enabled: false}
 plan:
   - cruise: {label: a, heading_deg: 45, speed_mps: 2, depth_m: 50, duration_s: 100, line_id: 7}
 expect:
   - {metric: max_abs_error_mgal, max: 3}
+  - {metric: within_2sigma_fraction, min: 0.9, max: 0.99}
+  - {metric: within_1sigma_fraction, min: 0.5}
 )";
   const Scenario s = parse_scenario(yaml, "values.yaml");
   EXPECT_EQ(s.description, "two\nlines");
@@ -333,6 +337,7 @@ expect:
   EXPECT_EQ(s.sensor.bias_mgal[2], 3.0);
   EXPECT_FALSE(s.sensor.noise_enabled);
   EXPECT_EQ(s.navigation.time_offset_s, -0.25);
+  EXPECT_EQ(s.navigation.time_jitter_s, 0.01);
   EXPECT_EQ(s.ties.sigma_mgal, 0.05);
   ASSERT_EQ(s.trajectory.legs.size(), 1u);
   const Leg& leg = s.trajectory.legs[0];
@@ -342,9 +347,15 @@ expect:
   EXPECT_EQ(leg.duration_s, 100.0);
   EXPECT_EQ(leg.length_m, 0.0);
   EXPECT_EQ(leg.line_id, 7);
-  ASSERT_EQ(s.expect.size(), 1u);
+  ASSERT_EQ(s.expect.size(), 3u);
   EXPECT_EQ(s.expect[0].metric, "max_abs_error_mgal");
   EXPECT_EQ(s.expect[0].max, 3.0);
+  EXPECT_TRUE(std::isinf(s.expect[0].min) && s.expect[0].min < 0);  // no lower bound
+  EXPECT_EQ(s.expect[1].metric, "within_2sigma_fraction");
+  EXPECT_EQ(s.expect[1].min, 0.9);
+  EXPECT_EQ(s.expect[1].max, 0.99);
+  EXPECT_EQ(s.expect[2].min, 0.5);
+  EXPECT_TRUE(std::isinf(s.expect[2].max) && s.expect[2].max > 0);  // no upper bound
   expect_round_trip(s, "values");
 }
 
@@ -496,6 +507,36 @@ const std::vector<Refusal>& refusals() {
        {}, "expect[1].metric", "given twice"},
       {"expectation bound not positive", with_plan("expect:\n  - {metric: rms_error_mgal, max: 0}  #<-\n", ""), {},
        "expect[0].max", "must be > 0"},
+      {"tie leg the ascent uses up",
+       with_plan("", "  - cruise: {heading_deg: 0, speed_mps: 1, depth_m: 100, length_m: 1000}\n"
+                     "  - static: {label: up, duration_s: 300, depth_m: 0, tie: true}  #<-\n"),
+       {}, "plan[2].static.duration_s",
+       "static leg \"up\" (leg 2 of the expanded plan): a tie leg needs at least 60 s settled at the station after "
+       "its transitions, but they take 375 s (depth 100 m -> 0 m at max_vertical_speed_mps 0.5: 375 s, speed 1 m/s "
+       "-> 0 at max_accel_mps2 0.05: 37.5 s) of its duration_s 300 s, leaving 0 s settled"},
+      {"tie leg too short after an override",
+       with_plan("", "  - cruise: {heading_deg: 0, speed_mps: 1, depth_m: 100, length_m: 1000}\n"
+                     "  - static: {label: up, duration_s: 600, depth_m: 0, tie: true}\n"),
+       {"plan.2.static.duration_s=100"},
+       "plan[2].static.duration_s", "Give duration_s >= 435 s"},
+      {"nav stamp jitter of a quarter interval",
+       with_plan("navigation:\n  rate_hz: 10\n  time_jitter_s: 0.025  #<-\n", ""), {}, "navigation.time_jitter_s",
+       "time_jitter_s = 0.025 s must be below a quarter of the nav interval, 0.025 s at rate_hz = 10 Hz"},
+      {"nav rate raised under a jitter", with_plan("navigation:\n  time_jitter_s: 0.02\n", ""), {"navigation.rate_hz=20"},
+       "navigation.rate_hz", "must be below a quarter of the nav interval, 0.0125 s at rate_hz = 20 Hz"},
+      {"negative nav stamp jitter", with_plan("navigation:\n  time_jitter_s: -0.01  #<-\n", ""), {},
+       "navigation.time_jitter_s", ">= 0"},
+      {"expectation without a bound", with_plan("expect:\n  - {metric: rms_error_mgal}  #<-\n", ""), {},
+       "expect[0]", "needs a bound: max, min or both"},
+      {"expectation min not positive",
+       with_plan("expect:\n  - {metric: within_2sigma_fraction, min: 0, max: 1}  #<-\n", ""), {}, "expect[0].min",
+       "must be > 0, got 0"},
+      {"expectation min above max",
+       with_plan("expect:\n  - {metric: within_2sigma_fraction, min: 0.99, max: 0.9}  #<-\n", ""), {},
+       "expect[0].min", "min = 0.99 is not below max = 0.9"},
+      {"unknown expectation metric near a new one",
+       with_plan("expect:\n  - {metric: within_2_sigma_fraction, min: 0.9}  #<-\n", ""), {}, "expect[0].metric",
+       "(did you mean within_2sigma_fraction?)"},
       {"duplicate key", with_plan("sensor:\n  log_rate_hz: 1\n  log_rate_hz: 2  #<-\n", ""), {},
        "sensor.log_rate_hz", "duplicate key (first given on line 3)"},
       {"band inverted", with_plan("motion:\n  roll: {f_min_hz: 0.5, f_max_hz: 0.1}  #<-\n", ""), {},

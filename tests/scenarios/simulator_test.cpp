@@ -5,12 +5,15 @@
 #include "auvgrav/models/normal_gravity.hpp"
 #include "auvgrav/models/rotation.hpp"
 #include "auvgrav/models/tide.hpp"
+#include "auvgrav/scenarios/plan.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
 #include "../support/quiet_scenario.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 using namespace auvgrav;
@@ -221,6 +224,87 @@ TEST(Simulator, SameSeedSameOutputOtherSeedDifferent) {
     differs = differs || a.triax[i].az_mps2 != c.triax[i].az_mps2;
   }
   EXPECT_TRUE(differs);
+}
+
+// A tie leg whose transitions (here the ascent from 20 m: 1.875·20 m / 0.5 m/s = 75 s) leave less than
+// kMinTieSettledS = 60 s at the station is refused, naming the leg and the figures; 75 + 60 = 135 s is the
+// least duration, and then the tie spans the 60 s settled (to one 20 Hz step).
+TEST(Simulator, TieLegWithoutSettledTimeIsRefused) {
+  Scenario s = quiet();
+  Leg up = static_leg(0.0, 100.0, true);
+  up.label = "dock after";
+  s.trajectory.legs = {static_leg(0.0, 100.0, true), static_leg(20.0, 200.0), up};
+  try {
+    Simulator sim(s);
+    ADD_FAILURE() << "a tie leg with 25 s settled was accepted";
+  } catch (const LegError& e) {
+    EXPECT_EQ(e.leg_index(), 2u);
+    const std::string what = e.what();
+    for (const char* part : {"trajectory.legs[2] (static \"dock after\")", "at least 60 s settled",
+                             "they take 75 s (depth 20 m -> 0 m", "duration_s 100 s", "leaving 25 s",
+                             "duration_s >= 135 s"}) {
+      EXPECT_NE(what.find(part), std::string::npos) << part << " not in: " << what;
+    }
+  }
+  // Stretched legs: a duration shorter than the ascent itself leaves nothing.
+  s.trajectory.legs[2].duration_s = 30.0;
+  EXPECT_THROW(check_timeline(s.trajectory), LegError);
+  s.trajectory.legs[2].duration_s = 134.9;
+  EXPECT_THROW(check_timeline(s.trajectory), LegError);
+  s.trajectory.legs[2].duration_s = 135.0;
+  EXPECT_NO_THROW(check_timeline(s.trajectory));
+  const Collect c = run(s);
+  ASSERT_EQ(c.ties.size(), 2u);
+  EXPECT_NEAR(seconds_from_ns(c.ties[1].t_end_ns - c.ties[1].t_start_ns), 60.0, 0.05 + 1e-9);
+  // The same leg without tie: no settled time needed.
+  s.trajectory.legs[2].duration_s = 30.0;
+  s.trajectory.legs[2].tie = false;
+  EXPECT_NO_THROW(check_timeline(s.trajectory));
+}
+
+// navigation.time_jitter_s = J: each nav stamp is off by an independent error uniform in ±J (std J/√3),
+// its values are those of the true time, and the stamps stay strictly increasing. Its own random stream:
+// the navigation values (and everything else) are bit for bit those of the run without jitter. With 6000
+// fixes the sample std has a relative standard error √((κ − 1)/(4n)) = √(0.8/24000) = 0.6 % (κ = 1.8 for a
+// uniform): ±3 % is 5σ; the mean is 0 within 5·(J/√3)/√n.
+TEST(Simulator, NavigationStampJitterIsUniformAndLeavesTheValues) {
+  Scenario s = quiet();
+  s.navigation.errors_enabled = true;  // jitter is a navigation error (and the other nav errors stay on)
+  s.navigation.rate_hz = 10.0;
+  s.trajectory.legs = {static_leg(0.0, 100.0), static_leg(50.0, 500.0)};
+  const Collect plain = run(s);
+  s.navigation.time_jitter_s = 0.024;  // just below 0.25 × 0.1 s
+  const Collect jit = run(s);
+  ASSERT_EQ(plain.nav.size(), jit.nav.size());
+  ASSERT_GE(jit.nav.size(), 6000u);
+  double sum = 0, sum2 = 0, max_abs = 0;
+  for (std::size_t k = 0; k < jit.nav.size(); ++k) {
+    const NavSample &a = plain.nav[k], &b = jit.nav[k];
+    EXPECT_EQ(a.lat_deg, b.lat_deg);
+    EXPECT_EQ(a.depth_m, b.depth_m);
+    EXPECT_EQ(a.v_up_mps, b.v_up_mps);
+    EXPECT_EQ(a.heading_deg, b.heading_deg);
+    const double d = seconds_from_ns(b.t_ns - a.t_ns);
+    sum += d;
+    sum2 += d * d;
+    max_abs = std::max(max_abs, std::abs(d));
+    if (k > 0) {
+      EXPECT_GT(b.t_ns, jit.nav[k - 1].t_ns) << k;
+    }
+  }
+  const double n = static_cast<double>(jit.nav.size());
+  const double sd = 0.024 / std::sqrt(3.0);
+  EXPECT_NEAR(std::sqrt(sum2 / n - (sum / n) * (sum / n)), sd, 0.03 * sd);
+  EXPECT_NEAR(sum / n, 0.0, 5.0 * sd / std::sqrt(n));
+  EXPECT_LE(max_abs, 0.024 + 1e-9);  // bounded: uniform
+  ASSERT_EQ(plain.triax.size(), jit.triax.size());
+  for (std::size_t k = 0; k < jit.triax.size(); k += 97) EXPECT_EQ(plain.triax[k].az_mps2, jit.triax[k].az_mps2);
+  // Off with the navigation errors; a quarter interval or more is refused.
+  s.navigation.errors_enabled = false;
+  const Collect off = run(s);
+  for (std::size_t k = 1; k < off.nav.size(); ++k) ASSERT_EQ(off.nav[k].t_ns - off.nav[k - 1].t_ns, 100'000'000);
+  s.navigation.time_jitter_s = 0.025;
+  EXPECT_THROW(Simulator{s}, std::invalid_argument);
 }
 
 TEST(Simulator, NavigationRateOffsetAndTies) {

@@ -31,8 +31,9 @@
 ///                   turn: left|right (all required), first_line_id (default 0)}  → scenarios/plan.hpp
 ///     - return:    {speed_mps, depth_m (both required)}: straight leg from the dead-reckoned end of
 ///                   the legs before it back to the origin  → scenarios/plan.hpp
-///   expect: [{metric, max}] (both required; max > 0; a metric at most once). Metrics (all magnitudes,
-///           evaluated by `auvgrav scenario run` against the truth):
+///   expect: [{metric, min, max}] (metric required, and max, min or both; max > 0, min > 0, min < max; a
+///           metric at most once; it passes when min ≤ value ≤ max). Metrics (all ≥ 0, evaluated by
+///           `auvgrav scenario run` against the truth; drift and coverage over the unflagged outputs):
 ///       rms_error_mgal              RMS of (estimated − true) anomaly over the mission
 ///       max_abs_error_mgal          largest |estimated − true| anomaly
 ///       mean_error_mgal             |mean of (estimated − true)|
@@ -44,6 +45,10 @@
 ///       speed_correlated_mgal       error component correlated with speed
 ///       tilt_error_rad              |estimated − true| tilt (seafloor sensors)
 ///       gravity_vector_change_mgal  |ΔV| of the aligned gravity vector, before vs after shaking
+///       drift_sigma_mgal_per_day    σ of that drift rate, allowing for correlated residuals (AR(1))
+///       within_1sigma_fraction      fraction of outputs with |error| ≤ the track's sigma_mgal (0.683 if
+///                                   Gaussian and sigma right), within_2sigma_fraction the same for 2σ (0.954)
+///       sigma_ratio_rms             RMS(error / sigma_mgal): 1 when sigma_mgal is right
 ///   process: how `auvgrav scenario run` processes the simulated mission: the keys of a processing
 ///           configuration (process_config.hpp), all optional. Read by load_scenario_file (ScenarioFile::
 ///           process); load_scenario accepts the section and ignores it. Relative paths in it
@@ -63,8 +68,10 @@
 /// |lat| > 90, |lon| > 180, headings outside [0, 360), prism west ≥ east / south ≥ north / thickness ≤ 0,
 /// f_min_hz > f_max_hz, water density outside [900, 1100] kg/m³ or |geoid height| > 200 m (the ranges of
 /// models::WaterColumn), temperatures outside [−5, 50] °C (a kelvin or Fahrenheit slip), a bad ISO 8601 start time, an empty plan, a tie on a cruise leg, a cruise leg
-/// with both or neither of length_m / duration_s, a survey line id used twice, an unknown expectation
-/// metric, and an override key that does not exist.
+/// with both or neither of length_m / duration_s, a survey line id used twice, a tie leg whose transitions
+/// (turn, stop, ascent to the dock: the simulator's timeline) leave less than kMinTieSettledS = 60 s settled
+/// at the station (scenarios/plan.hpp; named at its duration_s, with the transition time and the least
+/// duration), an unknown expectation metric, and an override key that does not exist.
 
 #include "auvgrav/io/process_config.hpp"
 #include "auvgrav/scenarios/scenario.hpp"

@@ -8,6 +8,7 @@
 /// Every error source has an `enabled` switch so an error budget can be measured one source at a time.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,10 @@ struct Sensor {
 struct Navigation {
   double rate_hz = 10.0;
   double time_offset_s = 0.0;   ///< nav clock − triax clock
+  /// Time-stamp jitter, s: each fix's stamp gets an independent error uniform in ±time_jitter_s (1σ =
+  /// time_jitter_s/√3); its values stay those of the true time. < 0.25/rate_hz, so stamps stay strictly
+  /// increasing (two stamps move by less than half an interval). An error source: off with errors_enabled.
+  double time_jitter_s = 0.0;
   bool errors_enabled = true;
   double position_drift_fraction = 0.001;  ///< random walk ~0.1 % of distance travelled
   double fix_interval_s = 600.0;           ///< USBL-like fix resets position error (0 = none)
@@ -159,10 +164,12 @@ struct Ties {
   bool errors_enabled = true; ///< add a random error of sigma_mgal to each tie value
 };
 
-/// Expected bounds the engine must meet on this scenario (checked by `auvgrav scenario run`).
+/// Expected bounds the engine must meet on this scenario (checked by `auvgrav scenario run`): the metric
+/// must lie in [min, max]; an infinite bound is no bound (a file gives max, min or both).
 struct Expectation {
-  std::string metric;   ///< e.g. "rms_error_mgal", "drift_mgal_per_day"
-  double max = 0.0;
+  std::string metric;   ///< e.g. "rms_error_mgal", "drift_mgal_per_day", "within_2sigma_fraction"
+  double max = std::numeric_limits<double>::infinity();
+  double min = -std::numeric_limits<double>::infinity();
 };
 
 struct Scenario {
