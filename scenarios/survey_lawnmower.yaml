@@ -157,6 +157,11 @@ ties:
 # published for strap-down triads on AUVs [physics] §7.
 expect:
   - {metric: rms_error_mgal, max: 1.0}
+  # The track's own sigma must cover its error on the unflagged outputs (issue 9: "an honest sigma";
+  # a Gaussian gives 0.683 and 0.954). It is on the conservative side here (about 0.7-0.85 within 1
+  # sigma): two ties cannot split the drift between b1 and the settling, so sigma carries their priors.
+  - {metric: within_1sigma_fraction, min: 0.6, max: 0.9}
+  - {metric: within_2sigma_fraction, min: 0.9, max: 1.0}
 
 # How `auvgrav scenario run` processes the simulated mission (keys: io/process_config.hpp; a key not given
 # takes the default of engine/config.hpp or CalibrationPlan). The installation keys (mount_*_deg,

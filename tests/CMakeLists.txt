@@ -68,3 +68,26 @@ foreach(s bench_calibration survey_lawnmower transit_eotvos seafloor_tilt strong
     set_tests_properties(scenario_${s}_seed${seed} PROPERTIES LABELS scenario TIMEOUT 1200)
   endforeach()
 endforeach()
+
+# Stress suite (label `scenario`, issue 9 "never silently wrong"): the survey off its tuned path, on seeds
+# used nowhere else, each against the survey's own bounds (RMS and the sigma coverage in
+# survey_lawnmower.yaml). Each entry: name, seed, then the --set overrides.
+function(auvgrav_stress name seed)
+  set(sets)
+  foreach(kv ${ARGN})
+    list(APPEND sets --set ${kv})
+  endforeach()
+  add_test(NAME scenario_stress_${name}_seed${seed}
+           COMMAND auvgrav scenario run ${PROJECT_SOURCE_DIR}/scenarios/survey_lawnmower.yaml --seed ${seed} ${sets}
+                   --out ${CMAKE_BINARY_DIR}/scenario-out/stress-${name}-${seed})
+  set_tests_properties(scenario_stress_${name}_seed${seed} PROPERTIES LABELS scenario TIMEOUT 1200)
+endfunction()
+auvgrav_stress(nav_dropout_1pct 518 navigation.dropout_probability=0.01)
+auvgrav_stress(nav_dropout_30pct 8 navigation.dropout_probability=0.3)
+auvgrav_stress(nav_jitter_20ms 9 navigation.time_jitter_s=0.02)
+auvgrav_stress(nav_dropout_jitter 10 navigation.dropout_probability=0.05 navigation.time_jitter_s=0.02)
+auvgrav_stress(end_tie_lost 517 plan.4.static.tie=false)
+auvgrav_stress(end_tie_lost_no_drift_rate 516 plan.4.static.tie=false process.calibration.drift_rate=false)
+auvgrav_stress(clock_offset_500ms 11 navigation.time_offset_s=0.5)
+auvgrav_stress(unseen_seed 44)
+auvgrav_stress(multi_day_4_7d 12345 plan.2.lawnmower.lines=100)

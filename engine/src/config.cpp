@@ -24,6 +24,8 @@ void EngineConfig::validate() const {
   finite(nav_time_offset_s, "nav_time_offset_s");
   require(std::isfinite(max_time_offset_s) && max_time_offset_s > 0, "max_time_offset_s", "must be > 0", max_time_offset_s);
   require(std::isfinite(max_nav_gap_s) && max_nav_gap_s > 0, "max_nav_gap_s", "must be > 0", max_nav_gap_s);
+  require(std::isfinite(velocity_smoothing_s) && velocity_smoothing_s >= 0 && velocity_smoothing_s <= 600,
+          "velocity_smoothing_s", "must be in [0, 600]", velocity_smoothing_s);
   require(std::isfinite(max_triax_gap_s) && max_triax_gap_s > 0, "max_triax_gap_s", "must be > 0", max_triax_gap_s);
   require(std::isfinite(water_density_kgm3) && water_density_kgm3 >= 900 && water_density_kgm3 <= 1100,
           "water_density_kgm3", "must be in [900, 1100]", water_density_kgm3);

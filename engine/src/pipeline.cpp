@@ -163,10 +163,16 @@ struct Pipeline::Impl {
   // Navigation.
   double lon0 = 0;
   bool have_lon0 = false;
-  std::array<NavSample, 3> win{};
-  std::array<Matrix3d, 3> win_C;  // body_to_enu of win[i], computed once per fix
-  std::array<Vector3d, 3> win_L;  // win_C[i] · lever
-  int win_n = 0;
+  // The grid samples of the current segment around the node being formed (see to_window).
+  struct GridSample {
+    NavSample s;
+    Matrix3d C;  // body_to_enu, computed once per sample
+    Vector3d L;  // C · lever
+  };
+  std::vector<GridSample> ring;  // sample j of the segment at ring[j % ring.size()]
+  std::int64_t seg_count = 0;    // grid samples pushed in this segment
+  std::int64_t next_centre = 1;  // the next node to form (index in the segment)
+  int vel_half = 1;              // K: half-width of the velocity slope window, grid steps
   models::SurfaceGammaGrid gamma_cache;
   std::int64_t last_nav_t = INT64_MIN;
   std::int64_t segment = 0;
@@ -376,7 +382,7 @@ struct Pipeline::Impl {
   void resample(const NavSample& s, bool gap) {
     if (gap || !grid_have) {
       if (gap) {
-        win_n = 0;
+        flush_nodes();
         restart_chain = true;
       }
       grid_have = true;
@@ -422,38 +428,69 @@ struct Pipeline::Impl {
     grid_last = s;
   }
 
+  // Grid samples → nodes. A node is formed at every grid sample but the segment's first and last: the
+  // depth, attitude and lever arm from the three-point stencils around it, the horizontal accelerations
+  // from the least-squares slope of the DVL velocities over ±w samples (w = vel_half, i.e.
+  // velocity_smoothing_s / 2, less at the segment's ends; w = 1 is the three-point difference). The
+  // centred window is unbiased for a quadratic velocity and delays the node by vel_half samples.
   void to_window(const NavSample& s) {
-    if (win_n == 3) {
-      win[0] = win[1];
-      win[1] = win[2];
-      win_C[0] = win_C[1];
-      win_C[1] = win_C[2];
-      win_L[0] = win_L[1];
-      win_L[1] = win_L[2];
-      win_n = 2;
+    if (ring.empty()) {
+      const double h = seconds_from_ns(grid_step_ns);
+      // (SISG only: RISG takes the horizontal accelerations into V at full weight, a_h·δa_h/g, and a
+      // speed ramp's onset smoothed over the window cost it 0.17 mGal on the round trip's legs.)
+      vel_half = cfg.mode == MotionMode::kSisg && cfg.velocity_smoothing_s > 0 && h > 0
+                     ? std::max(1, static_cast<int>(std::llround(0.5 * cfg.velocity_smoothing_s / h)))
+                     : 1;
+      ring.resize(static_cast<std::size_t>(2 * vel_half + 2));
     }
-    win[win_n] = s;
-    win_C[win_n] = body_to_enu(s);
-    win_L[win_n] = win_C[win_n] * lever;
-    ++win_n;
-    if (win_n == 3) make_node();
+    GridSample& g = ring[static_cast<std::size_t>(seg_count % static_cast<std::int64_t>(ring.size()))];
+    g.s = s;
+    g.C = body_to_enu(s);
+    g.L = g.C * lever;
+    ++seg_count;
+    while (next_centre <= seg_count - 2 && seg_count - 1 - next_centre >= std::min<std::int64_t>(vel_half, next_centre)) {
+      make_node(next_centre, static_cast<int>(std::min<std::int64_t>(vel_half, next_centre)));
+      ++next_centre;
+    }
     drain_triax(false);
   }
+  // The segment's last nodes, with the window shrinking to what remains (at a gap and at the end).
+  void flush_nodes() {
+    while (next_centre <= seg_count - 2) {
+      const auto w = std::min<std::int64_t>({vel_half, next_centre, seg_count - 1 - next_centre});
+      make_node(next_centre, static_cast<int>(w));
+      ++next_centre;
+    }
+    seg_count = 0;
+    next_centre = 1;
+  }
+  const GridSample& at(std::int64_t j) const { return ring[static_cast<std::size_t>(j % static_cast<std::int64_t>(ring.size()))]; }
 
-  void make_node() {
-    const NavSample &p = win[0], &c = win[1], &n = win[2];
+  void make_node(std::int64_t ic, int w) {
+    const NavSample &p = at(ic - 1).s, &c = at(ic).s, &n = at(ic + 1).s;
     const double h1 = seconds_from_ns(c.t_ns - p.t_ns), h2 = seconds_from_ns(n.t_ns - c.t_ns);
-    const Matrix3d& Cc = win_C[1];
+    const Matrix3d& Cc = at(ic).C;
     // Lever arm: position of the sensor relative to the nav reference in ENU, L = C_b^n l.
-    const Vector3d &Lp = win_L[0], &Lc = win_L[1], &Ln = win_L[2];
+    const Vector3d &Lp = at(ic - 1).L, &Lc = at(ic).L, &Ln = at(ic + 1).L;
     Vector3d lever_acc;
     for (int i = 0; i < 3; ++i) lever_acc[i] = d2_3pt(Lp[i], Lc[i], Ln[i], h1, h2);
     // Kinematic acceleration: DVL velocity differentiated; vertical from the pressure depth
     // (v_U = −ḋ, v̇_U = −d̈; physics.md §2).
     const double vU = -d1_3pt(p.depth_m, c.depth_m, n.depth_m, h1, h2);
-    const Vector3d vdot(d1_3pt(p.v_east_mps, c.v_east_mps, n.v_east_mps, h1, h2),
-                        d1_3pt(p.v_north_mps, c.v_north_mps, n.v_north_mps, h1, h2),
-                        -d2_3pt(p.depth_m, c.depth_m, n.depth_m, h1, h2));
+    Vector3d vdot(d1_3pt(p.v_east_mps, c.v_east_mps, n.v_east_mps, h1, h2),
+                  d1_3pt(p.v_north_mps, c.v_north_mps, n.v_north_mps, h1, h2),
+                  -d2_3pt(p.depth_m, c.depth_m, n.depth_m, h1, h2));
+    if (w > 1) {  // the slope over ±w grid samples: Σ k·v_{c+k} / (h·Σ k²)
+      double se = 0, sn = 0;
+      for (int k = 1; k <= w; ++k) {
+        const NavSample &a = at(ic + k).s, &b = at(ic - k).s;
+        se += k * (a.v_east_mps - b.v_east_mps);
+        sn += k * (a.v_north_mps - b.v_north_mps);
+      }
+      const double sk2 = w * (w + 1.0) * (2.0 * w + 1.0) / 3.0;
+      vdot.x() = se / (sk2 * h1);
+      vdot.y() = sn / (sk2 * h1);
+    }
     const Vector3d a_kin = vdot + lever_acc;
     const Vector3d v(c.v_east_mps, c.v_north_mps, vU);
     const double h_ell = cfg.geoid_height_m - c.depth_m;
@@ -728,6 +765,7 @@ struct Pipeline::Impl {
 
   void finish() {
     flush_startup();
+    flush_nodes();
     // Remaining triax samples: those navigation covers are processed; the rest are counted no-nav.
     drain_triax(false);
     while (!queue.empty()) drain_triax(true);

@@ -501,6 +501,12 @@ class CachingNavSource final : public NavSource {
 
 }  // namespace
 
+namespace {
+std::string inflate_for_correlation(std::vector<drift::CalibrationObservation>& obs, std::size_t first, std::size_t last,
+                                    const drift::CalibrationModel& fitted, std::int64_t step_ns, bool remove_group_means,
+                                    const char* what, bool& changed);
+}  // namespace
+
 FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs,
                         const std::optional<drift::CalibrationModel>& prior, const PassProgress& progress,
                         NavCache* nav_cache) {
@@ -562,6 +568,15 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
   if (prior && !prior->is_none()) used << "; thermal prior from an earlier calibration";
   opts.data_used = used.str();
   drift::CalibrationModel fitted = drift::fit_calibration(rep.observations, opts);
+  {
+    bool changed = false;
+    const std::string note = inflate_for_correlation(rep.observations, 0, rep.observations.size(), fitted,
+                                                     ns_from_s(1.5 * config.calibration.average_s), false, "tie", changed);
+    if (changed) {
+      opts.data_used += note;
+      fitted = drift::fit_calibration(rep.observations, opts);
+    }
+  }
   // The tie values' own uncertainty (common to the bins of a tie) enters b0 (see the header).
   drift::CalibrationModel::Contents c = fitted.contents();
   double tie_var = 0;
@@ -618,6 +633,60 @@ std::vector<std::string> parameter_sources(const drift::CalibrationModel& m, con
     out.push_back(src);
   }
   return out;
+}
+
+}  // namespace
+
+namespace {
+
+// From a first fit's residuals over observations [first, last) (each group's mean removed when
+// remove_group_means): the marginal σ_m and the lag-1 correlation ρ of successive bins (at most step_ns
+// apart, same group); every bin's σ becomes max(σ, σ_m·√((1+ρ)/(1−ρ))), the AR(1) effective number of
+// bins. Bins of a tie or a rest share slow errors (the sensor's 1/f noise, the motion removal's slow
+// residual) that the scatter of successive bins does not show: without this, one 1-h tie "measured" the
+// settling's slope to ±0.6 mGal and the track missed by 3σ. Returns a note for data_used.
+std::string inflate_for_correlation(std::vector<drift::CalibrationObservation>& obs, std::size_t first, std::size_t last,
+                                    const drift::CalibrationModel& fitted, std::int64_t step_ns, bool remove_group_means,
+                                    const char* what, bool& changed) {
+  changed = false;
+  std::map<std::int64_t, std::pair<double, int>> group_mean;
+  std::vector<double> r(obs.size(), 0.0);
+  for (std::size_t i = first; i < last; ++i) {
+    const auto& o = obs[i];
+    r[i] = o.error_mps2 - fitted.error_mps2(o.t_ns, o.temp_degC, o.dtemp_dt_Kps);
+    auto& gm = group_mean[remove_group_means ? o.group : -1];
+    gm.first += r[i];
+    ++gm.second;
+  }
+  double ss = 0, s01 = 0, s00 = 0;
+  int n = 0;
+  for (std::size_t i = first; i < last; ++i) {
+    if (remove_group_means) {
+      const auto& gm = group_mean[obs[i].group];
+      r[i] -= gm.first / gm.second;
+    }
+    ss += r[i] * r[i];
+    ++n;
+    if (i > first && obs[i].group == obs[i - 1].group && obs[i].t_ns - obs[i - 1].t_ns <= step_ns) {
+      s01 += r[i] * r[i - 1];
+      s00 += r[i - 1] * r[i - 1];
+    }
+  }
+  const int dof = n - (remove_group_means ? static_cast<int>(group_mean.size()) : 0);
+  if (dof < 10 || !(s00 > 0)) return "";
+  const double sigma_m = std::sqrt(ss / dof);
+  const double rho = std::clamp(s01 / s00, 0.0, 0.99);
+  const double sigma_eff = sigma_m * std::sqrt((1 + rho) / (1 - rho));
+  for (std::size_t i = first; i < last; ++i) {
+    if (sigma_eff > obs[i].sigma_mps2) {
+      obs[i].sigma_mps2 = sigma_eff;
+      changed = true;
+    }
+  }
+  char note[200];
+  std::snprintf(note, sizeof note, "; %s bins: residual %.3g mGal, lag-1 correlation %.2f, sigma %.3g mGal per bin (AR(1))",
+                what, mgal_from_mps2(sigma_m), rho, mgal_from_mps2(sigma_eff));
+  return note;
 }
 
 }  // namespace
@@ -694,54 +763,13 @@ FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inpu
   drift::CalibrationModel fitted = drift::fit_calibration(rep.observations, opts);
   // Correlated bins: the static bins are averages of low-passed epochs and carry slow residuals (the
   // motion removal of a hovering vehicle, the filter's own memory), so the successive differences that
-  // set their σ understate the error of the period as a whole. From the first fit's residuals (each
-  // group's mean removed): the marginal σ_m and the lag-1 correlation ρ of successive bins of a period;
-  // every static bin's σ becomes max(σ, σ_m·√((1+ρ)/(1−ρ))) (the AR(1) effective number of bins), and the
-  // fit is repeated.
+  // set their σ understate the error of the period as a whole (inflate_for_correlation).
   {
-    std::map<std::int64_t, std::pair<double, int>> group_mean;
-    std::vector<double> r(rep.observations.size(), 0.0);
-    for (std::size_t i = n_tie_bins; i < rep.observations.size(); ++i) {
-      const auto& o = rep.observations[i];
-      r[i] = o.error_mps2 - fitted.error_mps2(o.t_ns, o.temp_degC, o.dtemp_dt_Kps);
-      auto& gm = group_mean[o.group];
-      gm.first += r[i];
-      ++gm.second;
-    }
-    double ss = 0, s01 = 0, s00 = 0;
-    int n = 0;
-    const std::int64_t step = ns_from_s(1.5 * config.calibration.average_s);
-    for (std::size_t i = n_tie_bins; i < rep.observations.size(); ++i) {
-      const auto& gm = group_mean[rep.observations[i].group];
-      r[i] -= gm.first / gm.second;
-      ss += r[i] * r[i];
-      ++n;
-      if (i > n_tie_bins && rep.observations[i].group == rep.observations[i - 1].group &&
-          rep.observations[i].t_ns - rep.observations[i - 1].t_ns <= step) {
-        s01 += r[i] * r[i - 1];
-        s00 += r[i - 1] * r[i - 1];
-      }
-    }
-    const int dof = n - static_cast<int>(group_mean.size());
-    if (dof >= 10 && s00 > 0) {
-      const double sigma_m = std::sqrt(ss / dof);
-      const double rho = std::clamp(s01 / s00, 0.0, 0.99);
-      const double sigma_eff = sigma_m * std::sqrt((1 + rho) / (1 - rho));
-      bool changed = false;
-      for (std::size_t i = n_tie_bins; i < rep.observations.size(); ++i) {
-        auto& o = rep.observations[i];
-        if (sigma_eff > o.sigma_mps2) {
-          o.sigma_mps2 = sigma_eff;
-          changed = true;
-        }
-      }
-      char note[200];
-      std::snprintf(note, sizeof note,
-                    "; static bins: residual %.3g mGal, lag-1 correlation %.2f, sigma %.3g mGal per bin (AR(1))",
-                    mgal_from_mps2(sigma_m), rho, mgal_from_mps2(sigma_eff));
-      opts.data_used = used.str() + note;
-      if (changed) fitted = drift::fit_calibration(rep.observations, opts);
-    }
+    bool changed = false;
+    const std::string note = inflate_for_correlation(rep.observations, n_tie_bins, rep.observations.size(), fitted,
+                                                     ns_from_s(1.5 * config.calibration.average_s), true, "static", changed);
+    opts.data_used = used.str() + note;
+    if (changed) fitted = drift::fit_calibration(rep.observations, opts);
   }
   drift::CalibrationModel::Contents c = fitted.contents();
   const int ib0 = static_cast<int>(drift::Parameter::kB0);

@@ -35,7 +35,7 @@ using namespace yaml_strict;
 const std::vector<std::string> kTopKeys = {
     "mode",           "mount_pitch_deg",      "mount_roll_deg",    "mount_yaw_deg",   "lever_arm_m",
     "iir_corner_hz",  "full_scale_g",         "nav_time_offset_s", "estimate_time_offset",
-    "max_time_offset_s", "max_nav_gap_s",     "max_triax_gap_s",   "water_density_kgm3", "geoid_height_m",
+    "max_time_offset_s", "max_nav_gap_s",     "velocity_smoothing_s", "max_triax_gap_s",   "water_density_kgm3", "geoid_height_m",
     "tide",           "filter",               "noise",             "calibration"};
 const std::vector<std::string> kFilterKeys = {"kind", "length_s", "mode", "output_interval_s", "emit_edges"};
 const std::vector<std::string> kNoiseKeys = {"sensor_white_mps2_per_rthz", "velocity_noise_mps", "depth_noise_m", "horizontal_bias_mps2",
@@ -250,6 +250,7 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
   r.get(top, "estimate_time_offset", e.estimate_time_offset);
   r.get(top, "max_time_offset_s", e.max_time_offset_s);
   r.get(top, "max_nav_gap_s", e.max_nav_gap_s);
+  r.get(top, "velocity_smoothing_s", e.velocity_smoothing_s);
   r.get(top, "max_triax_gap_s", e.max_triax_gap_s);
   r.get(top, "water_density_kgm3", e.water_density_kgm3);
   r.get(top, "geoid_height_m", e.geoid_height_m);
@@ -366,6 +367,7 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
         {"nav_time_offset_s", &top, "nav_time_offset_s", &EngineConfig::nav_time_offset_s},
         {"max_time_offset_s", &top, "max_time_offset_s", &EngineConfig::max_time_offset_s},
         {"max_nav_gap_s", &top, "max_nav_gap_s", &EngineConfig::max_nav_gap_s},
+        {"velocity_smoothing_s", &top, "velocity_smoothing_s", &EngineConfig::velocity_smoothing_s},
         {"max_triax_gap_s", &top, "max_triax_gap_s", &EngineConfig::max_triax_gap_s},
         {"water_density_kgm3", &top, "water_density_kgm3", &EngineConfig::water_density_kgm3},
         {"geoid_height_m", &top, "geoid_height_m", &EngineConfig::geoid_height_m},
@@ -410,6 +412,7 @@ void write_process_keys(const ProcessConfig& c, std::ostream& out, int indent,
   write_bool(out, pad, "estimate_time_offset", e.estimate_time_offset);
   write_num(out, pad, "max_time_offset_s", e.max_time_offset_s);
   write_num(out, pad, "max_nav_gap_s", e.max_nav_gap_s);
+  write_num(out, pad, "velocity_smoothing_s", e.velocity_smoothing_s);
   write_num(out, pad, "max_triax_gap_s", e.max_triax_gap_s);
   write_num(out, pad, "water_density_kgm3", e.water_density_kgm3);
   write_num(out, pad, "geoid_height_m", e.geoid_height_m);

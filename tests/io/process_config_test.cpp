@@ -142,6 +142,7 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"estimate_time_offset", "true"},
       {"max_time_offset_s", "3"},
       {"max_nav_gap_s", "1.5"},
+      {"velocity_smoothing_s", "20"},
       {"max_triax_gap_s", "7"},
       {"water_density_kgm3", "1025.5"},
       {"geoid_height_m", "-12.5"},
@@ -305,6 +306,7 @@ nav_time_offset_s: -0.35
 estimate_time_offset: true
 max_time_offset_s: 3
 max_nav_gap_s: 1.5
+velocity_smoothing_s: 20
 max_triax_gap_s: 7
 water_density_kgm3: 1025.5
 geoid_height_m: -12.5

@@ -35,6 +35,14 @@ struct EngineConfig {
   bool estimate_time_offset = false;        ///< estimate by cross-correlation of vertical accelerations
   double max_time_offset_s = 5.0;           ///< search range of the estimate
   double max_nav_gap_s = 2.0;               ///< longer nav gaps: output flagged, filter restarted
+  /// Horizontal accelerations are the slope of a least-squares line through the DVL velocities over
+  /// velocity_smoothing_s (on the nav grid) instead of a three-point difference: the DVL's white noise
+  /// differentiated at 10 Hz reaches gravity through the attitude's variation within the sensor IIR's
+  /// memory (0.45 mGal RMS on the survey at 0.05 m/s noise). Smoothing the horizontal part
+  /// matters little there: a horizontal-acceleration error cancels for a constant tilt. The window is
+  /// centred (unbiased for a quadratic velocity), so nodes form velocity_smoothing_s / 2 later (live
+  /// latency). SISG only; RISG and 0 keep the three-point difference.
+  double velocity_smoothing_s = 10.0;
   double max_triax_gap_s = 5.0;             ///< longer triax gaps: filter restarted
 
   // Reference field and reductions.
