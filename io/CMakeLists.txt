@@ -13,6 +13,7 @@ auvgrav_add_module(io
     src/recording_sources.cpp
     src/csv_reader.cpp
     src/binary.cpp
+    src/staged_file.cpp
     src/track_writers.cpp
     src/mission_processing.cpp
     src/evaluation.cpp

@@ -6,6 +6,7 @@
 
 #include "auvgrav/io/binary.hpp"
 #include "auvgrav/io/csv_reader.hpp"
+#include "auvgrav/io/staged_file.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 
@@ -50,36 +51,32 @@ void add_convert(CLI::App& app, Context& ctx) {
     io::ReaderStats stats;
     std::uint64_t n = 0;
     {
-      // Write to a temporary name, renamed at the end: a failed run leaves no half file under --out.
-      const std::string tmp = o->out + ".partial";
-      try {
-        if (is_triax) {
-          io::TriaxReader r(in, map);
-          io::BinaryWriter w(tmp, io::BinaryRecordType::kTriax);
-          TriaxSample s;
-          while (r.next(s)) {
-            w.write(s);
-            ++n;
-          }
-          w.close();
-          stats = r.stats();
-        } else {
-          io::NavReader r(in, map);
-          io::BinaryWriter w(tmp, io::BinaryRecordType::kNav);
-          NavSample s;
-          while (r.next(s)) {
-            w.write(s);
-            ++n;
-          }
-          w.close();
-          stats = r.stats();
+      // Written under a temporary name, renamed at the end: a failed or killed run leaves no half file
+      // under --out (staged_file.hpp).
+      io::StagedFile staged(o->out);
+      const std::string& tmp = staged.path();
+      if (is_triax) {
+        io::TriaxReader r(in, map);
+        io::BinaryWriter w(tmp, io::BinaryRecordType::kTriax);
+        TriaxSample s;
+        while (r.next(s)) {
+          w.write(s);
+          ++n;
         }
-      } catch (...) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw;
+        w.close();
+        stats = r.stats();
+      } else {
+        io::NavReader r(in, map);
+        io::BinaryWriter w(tmp, io::BinaryRecordType::kNav);
+        NavSample s;
+        while (r.next(s)) {
+          w.write(s);
+          ++n;
+        }
+        w.close();
+        stats = r.stats();
       }
-      fs::rename(tmp, o->out);
+      staged.commit();
     }
     Report& r = ctx.report;
     r.add("out", o->out);

@@ -6,6 +6,7 @@
 #include "auvgrav/io/dds.hpp"
 #include "auvgrav/io/mission_files.hpp"
 #include "auvgrav/io/scenario_file.hpp"
+#include "auvgrav/io/staged_file.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -189,13 +190,17 @@ void add_simulate(CLI::App& app, Context& ctx) {
     const scenarios::Scenario& sc = file.scenario;
     scenarios::Simulator sim(sc);
     Progress progress("simulate " + sc.name);
+    // Every file is written under a ".partial" name and renamed when the run is complete (staged_file.hpp).
+    std::optional<io::StagedFile> resolved;
     std::optional<io::MissionCsvWriter> writer;
     if (!o->out.empty()) {
       std::filesystem::create_directories(o->out);
-      const std::string resolved = (std::filesystem::path(o->out) / "scenario.resolved.yaml").string();
-      std::ofstream f(resolved);
-      if (!f) throw std::runtime_error("cannot write '" + resolved + "'");
+      resolved.emplace((std::filesystem::path(o->out) / "scenario.resolved.yaml").string());
+      std::ofstream f(resolved->path());
+      if (!f) throw std::runtime_error("cannot write '" + resolved->path() + "'");
       io::write_resolved_scenario(file, f);
+      f.close();
+      if (!f) throw std::runtime_error("write error on '" + resolved->path() + "'");
       writer.emplace(o->out, [&](double fr) { progress.update(fr); });
     }
     scenarios::SimulationStats st;
@@ -228,6 +233,7 @@ void add_simulate(CLI::App& app, Context& ctx) {
       st = sim.run(*writer);
     }
     if (writer) writer->close();
+    if (resolved) resolved->commit();
     progress.finish();
     const double elapsed = progress.elapsed_s();
     ctx.report.add("scenario", sc.name);

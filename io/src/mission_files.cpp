@@ -16,10 +16,14 @@ std::string prepare(const std::string& dir, const char* name) {
 }  // namespace
 
 MissionCsvWriter::MissionCsvWriter(const std::string& dir, std::function<void(double)> progress)
-    : triax_(prepare(dir, "triax.csv"), kTriaxHeader),
-      nav_(prepare(dir, "nav.csv"), kNavHeader),
-      ties_(prepare(dir, "ties.csv"), kTiesHeader),
-      truth_(prepare(dir, "truth.csv"), kTruthHeader),
+    : triax_file_(prepare(dir, "triax.csv")),
+      nav_file_(prepare(dir, "nav.csv")),
+      ties_file_(prepare(dir, "ties.csv")),
+      truth_file_(prepare(dir, "truth.csv")),
+      triax_(triax_file_.path(), kTriaxHeader),
+      nav_(nav_file_.path(), kNavHeader),
+      ties_(ties_file_.path(), kTiesHeader),
+      truth_(truth_file_.path(), kTruthHeader),
       progress_(std::move(progress)) {}
 
 void MissionCsvWriter::on_triax(const TriaxSample& s, const scenarios::TruthSample& t) {
@@ -57,6 +61,8 @@ void MissionCsvWriter::close() {
   nav_.close();
   ties_.close();
   truth_.close();
+  // The truth last: a folder with truth.csv holds a whole simulated mission.
+  for (StagedFile* f : {&triax_file_, &nav_file_, &ties_file_, &truth_file_}) f->commit();
 }
 
 }  // namespace auvgrav::io

@@ -675,10 +675,34 @@ TrackAppend append_mode(const TrackWriterOptions& o, TrackFilePosition TrackSetP
 }
 }  // namespace
 
+namespace {
+constexpr const char* kTrackNames[3] = {"anomaly.csv", "anomaly.geojson", "anomaly.m77t"};
+
+std::vector<StagedFile> staged_files(const std::string& out_dir, const TrackWriterOptions& o) {
+  if (o.staged && o.append) throw std::invalid_argument("TrackWriterOptions: staged and append exclude each other");
+  std::vector<StagedFile> v;
+  if (o.staged) {
+    v.reserve(3);
+    for (const char* name : kTrackNames) v.emplace_back(prepare_dir(out_dir, name));
+  }
+  return v;
+}
+
+std::string track_path(const std::vector<StagedFile>& staged, const std::string& out_dir, int i) {
+  return staged.empty() ? prepare_dir(out_dir, kTrackNames[i]) : staged[static_cast<std::size_t>(i)].path();
+}
+}  // namespace
+
 TrackWriterSet::TrackWriterSet(const std::string& out_dir, const TrackWriterOptions& options)
-    : csv_(prepare_dir(out_dir, "anomaly.csv"), append_mode(options, &TrackSetPosition::csv)),
-      geojson_(prepare_dir(out_dir, "anomaly.geojson"), append_mode(options, &TrackSetPosition::geojson)),
-      m77t_(prepare_dir(out_dir, "anomaly.m77t"), options.mgd77t, append_mode(options, &TrackSetPosition::m77t)) {}
+    : staged_(staged_files(out_dir, options)),
+      csv_(track_path(staged_, out_dir, 0), append_mode(options, &TrackSetPosition::csv)),
+      geojson_(track_path(staged_, out_dir, 1), append_mode(options, &TrackSetPosition::geojson)),
+      m77t_(track_path(staged_, out_dir, 2), options.mgd77t, append_mode(options, &TrackSetPosition::m77t)) {}
+
+void TrackWriterSet::commit() {
+  close();
+  for (auto& f : staged_) f.commit();
+}
 
 TrackSetPosition TrackWriterSet::flush(bool sync) { return {csv_.flush(sync), geojson_.flush(sync), m77t_.flush(sync)}; }
 

@@ -3,6 +3,7 @@
 /// Writes a simulated mission as the CSV files of csv.hpp (triax, nav, ties, truth) into a folder.
 
 #include "auvgrav/io/csv.hpp"
+#include "auvgrav/io/staged_file.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
 
 #include <functional>
@@ -10,6 +11,8 @@
 
 namespace auvgrav::io {
 
+/// The four files are written under ".partial" names (staged_file.hpp) and renamed by close(): a
+/// simulation that fails or is killed leaves no cut CSV under the final names.
 class MissionCsvWriter final : public scenarios::SimulationSink {
  public:
   /// Creates dir (and parents) if needed. @throws std::runtime_error naming the path on failure.
@@ -18,9 +21,11 @@ class MissionCsvWriter final : public scenarios::SimulationSink {
   void on_nav(const NavSample& s) override;
   void on_tie(const GravityTie& tie) override;
   void on_progress(double fraction) override;
+  /// Completes the four files and renames them to their final names. @throws std::runtime_error.
   void close();
 
  private:
+  StagedFile triax_file_, nav_file_, ties_file_, truth_file_;  // before the writers (destroyed after them)
   CsvWriter triax_, nav_, ties_, truth_;
   std::function<void(double)> progress_;
 };

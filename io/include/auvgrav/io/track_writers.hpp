@@ -53,6 +53,7 @@
 
 #include "auvgrav/engine/track.hpp"
 #include "auvgrav/io/csv.hpp"
+#include "auvgrav/io/staged_file.hpp"
 
 #include <cstdint>
 #include <cstdio>
@@ -60,6 +61,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace auvgrav::io {
 
@@ -195,10 +197,13 @@ struct TrackWriterOptions {
   Mgd77tOptions mgd77t;
   bool append = false;                     ///< continue the existing files (see the file comment)
   std::optional<TrackSetPosition> cut_to;  ///< append only: cut each file back to this position first
+  /// Write each file as "<name>.partial" (StagedFile) and rename the three only in commit(): a run that
+  /// fails or is killed leaves no track under the final names. Not with append.
+  bool staged = false;
 };
 
 /// anomaly.csv, anomaly.geojson and anomaly.m77t in one folder (created if needed, files replaced unless
-/// options.append).
+/// options.append; with options.staged, written under ".partial" names until commit()).
 class TrackWriterSet {
  public:
   /// @throws std::runtime_error naming the folder or file that cannot be created or continued.
@@ -209,6 +214,9 @@ class TrackWriterSet {
   TrackSetPosition flush(bool sync = false);
   /// Closes all three (all are attempted); rethrows the first error.
   void close();
+  /// options.staged: close(), then rename the three files to their final names (CSV, GeoJSON, MGD77T).
+  /// Without staging: close(). @throws std::runtime_error on a write or rename error.
+  void commit();
   /// Points handed to write() (including the ones skipped).
   std::uint64_t points() const { return points_; }
   /// The repair of each file when appending.
@@ -220,6 +228,7 @@ class TrackWriterSet {
   const std::string& mgd77t_path() const { return m77t_.path(); }
 
  private:
+  std::vector<StagedFile> staged_;  // before the writers: made first, removed (if not committed) after them
   AnomalyCsvWriter csv_;
   GeoJsonTrackWriter geojson_;
   Mgd77tWriter m77t_;
