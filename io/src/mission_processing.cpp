@@ -3,6 +3,7 @@
 #include "auvgrav/engine/lowpass.hpp"
 #include "auvgrav/io/binary.hpp"
 #include "auvgrav/io/calibration_file.hpp"
+#include "auvgrav/io/staged_file.hpp"
 #include "auvgrav/io/track_writers.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
@@ -746,24 +747,32 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   sum.inputs = inputs;
   sum.out_dir = out_dir;
   std::filesystem::create_directories(out_dir);
+  // Every output is written under a ".partial" name and renamed only when the run is complete (at the
+  // end, after the checks): a failed or killed run leaves nothing under a final name (staged_file.hpp).
+  // The pass-1 cache of versions before this one had a name; a stale one from a killed run is removed.
+  {
+    std::error_code ec;
+    std::filesystem::remove(std::filesystem::path(out_dir) / ".nav_pass1.auvgrav1", ec);
+  }
   if (config.engine.estimate_time_offset) sum.time_offset = estimate_offset(config, inputs);
 
   // Pass 1 keeps the navigation it parsed for pass 2 when it comes from CSV (parsing is most of the
   // cost of a nav line; the binary copy reads back ~15x faster, bit for bit). AUVGRAV_NO_NAV_CACHE=1: not.
+  // The cache is a ScratchFile: unlinked from the folder at once, so that no exit, kill -9 included,
+  // leaves it behind, and no later run can read a stale one.
   struct CacheFile {
     NavCache cache;
-    ~CacheFile() {
-      std::error_code ec;
-      if (!cache.path.empty()) std::filesystem::remove(cache.path, ec);
-    }
+    std::optional<ScratchFile> file;
   } nav_cache;
   if (inputs.record.empty() && !inputs.nav.empty() && !is_binary_file(inputs.nav.front()) &&
       !std::getenv("AUVGRAV_NO_NAV_CACHE")) {
-    nav_cache.cache.path = (std::filesystem::path(out_dir) / ".nav_pass1.auvgrav1").string();
+    nav_cache.file.emplace(out_dir, ".nav_pass1");
+    nav_cache.cache.path = nav_cache.file->path();
   }
 
   // Calibration: fitted (pass 1) to the ties and/or static periods, or the prior as it is, or none.
   const auto fit = config.calibration.fit;
+  bool fitted = false;  // calibration.json is written with the track, at the end
   const bool static_fit = fit == CalibrationPlan::Fit::kStatic || fit == CalibrationPlan::Fit::kTiesStatic;
   if ((fit == CalibrationPlan::Fit::kTies && !inputs.ties.empty()) || static_fit) {
     // The fit pass uses the offset estimated above (not estimated a second time).
@@ -791,7 +800,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     }
     sum.calibration_source = "fitted to " + src +
                              (prior && !prior->is_none() ? ", thermal prior from the given calibration" : "");
-    write_calibration(sum.calibration, (std::filesystem::path(out_dir) / "calibration.json").string());
+    fitted = true;
   } else if (fit == CalibrationPlan::Fit::kTies && inputs.ties.empty() && !(prior && !prior->is_none())) {
     throw std::runtime_error("calibration.fit = ties but no ties file was given (--ties), and no calibration "
                              "(--calibration) either; give one, or set calibration.fit: none");
@@ -804,7 +813,9 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
 
   // Pass 2: the track.
   const engine::EngineConfig ec = engine_config(config, sum.time_offset);
-  TrackWriterSet writers(out_dir);
+  TrackWriterOptions track_options;
+  track_options.staged = true;
+  TrackWriterSet writers(out_dir, track_options);
   std::vector<double> speeds;
   engine::Pipeline pipeline(ec, sum.calibration, [&](const engine::TrackPoint& p) {
     writers.write(p);
@@ -840,9 +851,27 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   sum.half_wavelength_m = sum.median_speed_mps * pipeline.filter_length_s() / 2.0;
   sum.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sum.samples_per_s = sum.elapsed_s > 0 ? static_cast<double>(sum.counters.triax_in) / sum.elapsed_s : 0.0;
-  write_summary_json(sum, (std::filesystem::path(out_dir) / "summary.json").string());
-  std::ofstream txt((std::filesystem::path(out_dir) / "summary.txt").string());
-  write_summary_text(sum, txt);
+  // Complete: write the calibration and the summaries, then rename everything to its final name — the
+  // track first, then its calibration, summary.txt and, last, summary.json (a summary.json beside a track
+  // means the whole set is complete, from one run).
+  const std::filesystem::path dir(out_dir);
+  std::optional<StagedFile> cal_file;
+  if (fitted) {
+    cal_file.emplace((dir / "calibration.json").string());
+    write_calibration(sum.calibration, cal_file->path());
+  }
+  StagedFile json_file((dir / "summary.json").string()), txt_file((dir / "summary.txt").string());
+  write_summary_json(sum, json_file.path());
+  {
+    std::ofstream txt(txt_file.path());
+    write_summary_text(sum, txt);
+    txt.close();
+    if (!txt) throw std::runtime_error("cannot write '" + txt_file.path() + "'");
+  }
+  writers.commit();
+  if (cal_file) cal_file->commit();
+  txt_file.commit();
+  json_file.commit();
   return sum;
 }
 
