@@ -14,6 +14,7 @@ auvgrav_add_module(io
     src/csv_reader.cpp
     src/binary.cpp
     src/staged_file.cpp
+    src/input_checks.cpp
     src/track_writers.cpp
     src/mission_processing.cpp
     src/evaluation.cpp

@@ -3,6 +3,7 @@
 #include "auvgrav/engine/lowpass.hpp"
 #include "auvgrav/io/binary.hpp"
 #include "auvgrav/io/calibration_file.hpp"
+#include "auvgrav/io/input_checks.hpp"
 #include "auvgrav/io/staged_file.hpp"
 #include "auvgrav/io/track_writers.hpp"
 #include "auvgrav/models/conventions.hpp"
@@ -754,6 +755,13 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     std::error_code ec;
     std::filesystem::remove(std::filesystem::path(out_dir) / ".nav_pass1.auvgrav1", ec);
   }
+  {
+    // Up front, cheaply: a stream without a single sample (the span scan explains it).
+    TriaxSample t0;
+    NavSample n0;
+    if (!open_mission_triax(inputs)->next(t0) || !open_mission_nav(inputs)->next(n0))
+      throw std::runtime_error(explain_inputs(inputs, config.engine.nav_time_offset_s));
+  }
   if (config.engine.estimate_time_offset) sum.time_offset = estimate_offset(config, inputs);
 
   // Pass 1 keeps the navigation it parsed for pass 2 when it comes from CSV (parsing is most of the
@@ -781,8 +789,16 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
       fit_config.engine = engine_config(config, sum.time_offset);
       fit_config.engine.estimate_time_offset = false;
     }
-    FitReport rep = fit_mission_calibration(fit_config, inputs, prior, progress,
-                                            nav_cache.cache.path.empty() ? nullptr : &nav_cache.cache);
+    FitReport rep;
+    try {
+      rep = fit_mission_calibration(fit_config, inputs, prior, progress,
+                                    nav_cache.cache.path.empty() ? nullptr : &nav_cache.cache);
+    } catch (const std::runtime_error& e) {
+      // The fit found no data: blame the inputs when their time stamps show why (input_checks.hpp).
+      const std::string why = explain_inputs(inputs, engine_config(fit_config, sum.time_offset).nav_time_offset_s);
+      if (why.empty()) throw;
+      throw std::runtime_error(why + " (the calibration fit then failed: " + e.what() + ")");
+    }
     sum.calibration = rep.model;
     sum.static_periods = rep.static_periods;
     sum.parameter_sources = rep.parameter_sources;
@@ -829,12 +845,16 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   } else {
     nav = open_mission_nav(inputs);
   }
-  feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
+  SpanTriaxSource triax_span(*triax);
+  SpanNavSource nav_span(*nav);
+  feed_pipeline(pipeline, triax_span, nav_span, ec.nav_time_offset_s, progress);
   writers.close();
   sum.counters = pipeline.counters();
   sum.triax_reader = triax->stats();
   sum.nav_reader = cached ? nav_cache.cache.stats : nav->stats();
   sum.outputs = writers.points();
+  check_run_result(sum.counters, sum.outputs, triax_span.span(), sum.triax_reader, nav_span.span(), sum.nav_reader,
+                   ec.nav_time_offset_s, triax_inputs_name(inputs), nav_inputs_name(inputs));
   sum.filter_taps = pipeline.filter_taps();
   sum.filter_delay_s = pipeline.filter_delay_s();
   if (sum.filter_taps > 0) {
