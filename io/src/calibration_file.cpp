@@ -9,10 +9,13 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <iterator>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 namespace auvgrav::io {
 
@@ -33,15 +36,68 @@ struct ParameterKey {
   const char* key;
   const char* unit;
   double file_per_si;  // value in the file = SI value × file_per_si
+  double max_abs;      // physical bound on |value| in the file's unit (calibration_file.hpp)
 };
 constexpr std::array<ParameterKey, kNumParameters> kKeys = {{
-    {"b0_mgal", "mGal", kMgalPerMps2},
-    {"b1_mgal_per_day", "mGal/day", kMgalPerMps2},
-    {"c_mgal_per_K", "mGal/K", kMgalPerMps2},
-    {"d_mgal_per_Kps", "mGal/(K/s)", kMgalPerMps2},
-    {"a_mgal", "mGal", kMgalPerMps2},
-    {"tau_day", "day", 1.0},
+    {"b0_mgal", "mGal", kMgalPerMps2, 1000.0},
+    {"b1_mgal_per_day", "mGal/day", kMgalPerMps2, 100.0},
+    {"c_mgal_per_K", "mGal/K", kMgalPerMps2, 100.0},
+    {"d_mgal_per_Kps", "mGal/(K/s)", kMgalPerMps2, 1e6},
+    {"a_mgal", "mGal", kMgalPerMps2, 1000.0},
+    {"tau_day", "day", 1.0, 1000.0},
 }};
+
+/// Where a JSON text stops parsing: the key path of the value being read (SAX), for the message.
+class ErrorLocator : public nlohmann::json_sax<json> {
+ public:
+  std::string path;
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override {
+    frames_.push_back({false, "", 0});
+    return true;
+  }
+  bool key(string_t& k) override {
+    frames_.back().key = k;
+    return true;
+  }
+  bool end_object() override {
+    frames_.pop_back();
+    return value();
+  }
+  bool start_array(std::size_t) override {
+    frames_.push_back({true, "", 0});
+    return true;
+  }
+  bool end_array() override {
+    frames_.pop_back();
+    return value();
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    for (const auto& f : frames_) {
+      if (f.array) path += "[" + std::to_string(f.index) + "]";
+      else if (!f.key.empty()) path += (path.empty() ? "" : ".") + f.key;
+    }
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::string key;
+    std::size_t index;
+  };
+  bool value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  std::vector<Frame> frames_;
+};
 
 json units() {
   json u = json::object();
@@ -195,10 +251,14 @@ void write_calibration(const CalibrationModel& model, const std::string& path) {
 CalibrationModel read_calibration(std::istream& in, const std::string& name) {
   const Reader r(name);
   json root;
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   try {
-    root = json::parse(in);
-  } catch (const json::parse_error& e) {
-    r.fail("", std::string("not valid JSON: ") + e.what());
+    root = json::parse(text);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range 406 (a number beyond double)
+    // Name the key being read (a number such as 1e999 that is no double fails inside the parser).
+    ErrorLocator where;
+    json::sax_parse(text, &where);
+    r.fail(where.path, std::string("not valid JSON: ") + e.what());
   }
   if (!root.is_object()) r.fail("", "a calibration file is a JSON object, got " + describe(root));
   r.only_keys(root, top_keys(), "");
@@ -229,6 +289,8 @@ CalibrationModel read_calibration(std::istream& in, const std::string& name) {
     r.fail("t0", e.what());
   }
   c.t_ref_degC = r.number(root, "t_ref_degC", "t_ref_degC");
+  if (c.t_ref_degC < -10 || c.t_ref_degC > 60)
+    r.fail("t_ref_degC", "must be in [-10, 60] degC (the engine's triax temperature range)");
 
   const json& params = r.object(root, "parameters", "parameters");
   std::set<std::string> param_keys;
@@ -247,6 +309,12 @@ CalibrationModel read_calibration(std::istream& in, const std::string& name) {
     if (sigma < 0) r.fail(path + ".sigma", "must be >= 0");
     if (!estimated && sigma != 0) r.fail(path + ".sigma", "must be 0 for a parameter that is not estimated");
     if (p == Parameter::kTau && !(value > 0)) r.fail(path + ".value", "must be > 0 day");
+    if (std::abs(value) > kKeys[k].max_abs) {
+      char bound[128];
+      std::snprintf(bound, sizeof bound, "|value| must be <= %g %s (physical bound, calibration_file.hpp), got %g",
+                    kKeys[k].max_abs, kKeys[k].unit, value);
+      r.fail(path + ".value", bound);
+    }
     c.parameters[k].value = value / kKeys[k].file_per_si;
     c.parameters[k].estimated = estimated;
     sigma_file[k] = sigma;

@@ -30,6 +30,7 @@ const char* to_string(BadLine reason) {
     case BadLine::kBadTime: return "bad_time";
     case BadLine::kLineTooLong: return "line_too_long";
     case BadLine::kTruncatedRecord: return "truncated_record";
+    case BadLine::kOutOfRange: return "out_of_range";
   }
   return "unknown";
 }
@@ -534,6 +535,21 @@ class CsvStream {
     }
     return false;
   }
+  /// v (already read from col) within [lo, hi]; else the line is bad (kOutOfRange; strict: throws).
+  bool in_range(std::size_t col, double v, double lo, double hi, const char* unit) {
+    if (v >= lo && v <= hi) return true;
+    if (wants_message()) {
+      char range[96];
+      std::snprintf(range, sizeof range, " (allowed [%g, %g] %s)", lo, hi, unit);
+      bad(BadLine::kOutOfRange, "out of range in column " + column_label(col) + ": " + quoted(field(col)) + range);
+    } else {
+      bad(BadLine::kOutOfRange, {});
+    }
+    return false;
+  }
+  /// Strict streams: throws "file:line: detail".
+  [[noreturn]] void refuse(const std::string& detail) { throw std::runtime_error(where() + ": " + detail); }
+  std::uint64_t line_no() const { return file_ ? file_->line_no() : 0; }
   bool u32(std::size_t col, std::uint32_t& v) {
     const Num r = parse_u32(field(col), v);
     if (r == Num::kOk) return true;
@@ -859,6 +875,11 @@ bool NavReader::next(NavSample& out) {
     if (s.has(6) && !s.number(6, x.v_up_mps)) continue;
     if (!s.number(7, x.heading_deg) || !s.number(8, x.pitch_deg) || !s.number(9, x.roll_deg)) continue;
     if (s.has(10) && !s.u32(10, x.quality)) continue;
+    // Geographic domain (csv_reader.hpp, BadLine::kOutOfRange); depth, speed, pitch and roll ranges are the
+    // engine's (engine::Reject::kNavOutOfRange).
+    if (!s.in_range(1, x.lat_deg, -90, 90, "deg") || !s.in_range(2, x.lon_deg, -360, 360, "deg") ||
+        !s.in_range(7, x.heading_deg, -360, 360, "deg"))
+      continue;
     s.accept(x.t_ns);
     out = x;
     return true;
@@ -879,6 +900,7 @@ const std::vector<std::string>& NavReader::columns() {
 std::vector<GravityTie> read_ties(const std::string& path, const ColumnMap& map) {
   CsvStream s("ties", {path}, ties_spec(), map, true);
   std::vector<GravityTie> ties;
+  std::vector<std::uint64_t> lines;  // of each tie, for the overlap message
   while (s.next_line()) {
     GravityTie t;
     double g_mgal = 0, sigma_mgal = 0;
@@ -890,10 +912,28 @@ std::vector<GravityTie> read_ties(const std::string& path, const ColumnMap& map)
     s.number(4, t.depth_m);
     s.number(5, g_mgal);
     s.number(6, sigma_mgal);
+    // Domain (csv_reader.hpp): a strict stream throws "file:line: out of range in column …".
+    if (t.t_end_ns <= t.t_start_ns) s.refuse("t_end must be after t_start");
+    s.in_range(2, t.lat_deg, -90, 90, "deg");
+    s.in_range(3, t.lon_deg, -360, 360, "deg");
+    s.in_range(4, t.depth_m, -50, 12000, "m");
+    s.in_range(5, g_mgal, 970000, 990000, "mGal (absolute gravity at the sensor)");
+    if (!(sigma_mgal > 0))
+      s.refuse("sigma_mgal must be > 0 (every tie has an uncertainty), got '" + std::string(s.field(6)) + "'");
+    s.in_range(6, sigma_mgal, 0, 1000, "mGal");
+    for (std::size_t i = 0; i < ties.size(); ++i) {
+      if (t.t_start_ns < ties[i].t_end_ns && ties[i].t_start_ns < t.t_end_ns)
+        s.refuse(std::string(t.t_start_ns == ties[i].t_start_ns && t.t_end_ns == ties[i].t_end_ns
+                                 ? "the same tie window as line "
+                                 : "the tie window overlaps that of line ") +
+                 std::to_string(lines[i]) + " ([" + models::format_iso8601_utc_ns(ties[i].t_start_ns) + ", " +
+                 models::format_iso8601_utc_ns(ties[i].t_end_ns) + "])");
+    }
     t.g_mps2 = mps2_from_mgal(g_mgal);
     t.sigma_mps2 = mps2_from_mgal(sigma_mgal);
     s.accept(t.t_start_ns);
     ties.push_back(t);
+    lines.push_back(s.line_no());
   }
   return ties;
 }

@@ -136,7 +136,8 @@ TEST(CalibrationFile, RefusesMalformedFiles) {
     f(j);
     return j.dump(2);
   };
-  expect_refused("{ \"format\": ", "", "not valid JSON");
+  // A text that stops parsing: the key whose value was being read is named.
+  expect_refused("{ \"format\": ", "format", "not valid JSON");
   expect_refused("[1, 2]", "", "JSON object");
   expect_refused(edit([](json& j) { j.erase("t_ref_degC"); }), "t_ref_degC", "missing");
   expect_refused(edit([](json& j) { j["t_ref_degC"] = "20.5"; }), "t_ref_degC", "must be a number");
@@ -172,6 +173,40 @@ TEST(CalibrationFile, RefusesMalformedFiles) {
   expect_refused(edit([](json& j) { j["n_downweighted"] = 100000; }), "n_downweighted");
   expect_refused(edit([](json& j) { j["warnings"] = json::array({1}); }), "warnings[0]", "string");
   expect_refused(edit([](json& j) { j["residual_rms_mgal"] = -1; }), "residual_rms_mgal");
+
+  // Physical bounds (calibration_file.hpp), and a number JSON cannot hold as a double: the key is named.
+  expect_refused(edit([](json& j) { j["parameters"]["b0_mgal"]["value"] = 1e308; }), "parameters.b0_mgal.value",
+                 "must be <= 1000 mGal");
+  expect_refused(edit([](json& j) { j["parameters"]["b0_mgal"]["value"] = -1000.5; }), "parameters.b0_mgal.value");
+  expect_refused(edit([](json& j) { j["parameters"]["b1_mgal_per_day"]["value"] = 150.0; }),
+                 "parameters.b1_mgal_per_day.value", "100 mGal/day");
+  expect_refused(edit([](json& j) { j["parameters"]["c_mgal_per_K"]["value"] = -101.0; }), "parameters.c_mgal_per_K.value",
+                 "100 mGal/K");
+  expect_refused(edit([](json& j) { j["parameters"]["d_mgal_per_Kps"]["value"] = 2e6; }),
+                 "parameters.d_mgal_per_Kps.value");
+  expect_refused(edit([](json& j) { j["parameters"]["a_mgal"]["value"] = 1e4; }), "parameters.a_mgal.value");
+  expect_refused(edit([](json& j) { j["parameters"]["tau_day"]["value"] = 1e5; }), "parameters.tau_day.value");
+  expect_refused(edit([](json& j) { j["t_ref_degC"] = 300.0; }), "t_ref_degC", "[-10, 60]");
+  {
+    std::string text = good.dump(2);
+    const std::string key = "\"b1_mgal_per_day\": {\n      \"value\": ";
+    const auto at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << text;
+    const auto end = text.find(',', at + key.size());
+    text.replace(at + key.size(), end - at - key.size(), "1e999");
+    expect_refused(text, "parameters.b1_mgal_per_day.value", "number overflow");
+    text = good.dump(2);
+    const auto cov = text.find("\"covariance_mgal2\"");
+    const auto second_row = text.find('[', text.find('[', cov) + 1);  // [[row 0 ...
+    const auto row1 = text.find('[', text.find(']', second_row) + 1);
+    text.insert(row1 + 1, "1e999, ");
+    expect_refused(text, "covariance_mgal2[1][0]", "number overflow");
+  }
+  // Values at the bounds are accepted.
+  EXPECT_NO_THROW(from_json(edit([](json& j) {
+    j["parameters"]["d_mgal_per_Kps"]["value"] = -1e6;
+    j["t_ref_degC"] = 60.0;
+  })));
 
   // From a path: the message names the path.
   const std::string path = ::testing::TempDir() + "auvgrav_calibration_bad.json";

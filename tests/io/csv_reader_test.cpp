@@ -443,6 +443,70 @@ TEST_F(CsvReaderTest, TiesConvertMgalAndRefuseBadLines) {
   }
 }
 
+// Data domain (csv_reader.hpp): ties outside it are refused naming file, line and column; nav lines outside
+// it are skipped and counted as out_of_range.
+TEST_F(CsvReaderTest, TiesOutsideTheirDomainAreRefusedNamingFileLineAndColumn) {
+  const std::string good = "2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,45.5,-63.5,0,980612.345,0.01";
+  const std::string later = "2026-01-01T02:00:00Z,2026-01-01T03:00:00Z,45.5,-63.5,0,980612.345,0.01";
+  struct Case {
+    std::string rows;  // data rows
+    int line;          // the line blamed
+    const char* expect;
+  };
+  const std::vector<Case> cases = {
+      {"2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,45.5,-63.5,0,980612.345,0", 2, "sigma_mgal must be > 0"},
+      {"2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,45.5,-63.5,0,980612.345,-1", 2, "sigma_mgal must be > 0 (every tie has an uncertainty), got '-1'"},
+      {"2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,45.5,-63.5,0,980612.345,5000", 2, "column 'sigma_mgal'"},
+      {"2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,200,-63.5,0,980612.345,0.01", 2,
+       "out of range in column 'lat_deg': '200' (allowed [-90, 90] deg)"},
+      {"2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,45.5,500,0,980612.345,0.01", 2, "column 'lon_deg'"},
+      {"2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,45.5,-63.5,-800,980612.345,0.01", 2, "column 'depth_m'"},
+      {"2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,45.5,-63.5,0,1e308,0.01", 2, "column 'g_mgal': '1e308'"},
+      {"2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,45.5,-63.5,0,12.5,0.01", 2, "column 'g_mgal'"},
+      {"2026-01-01T01:00:00Z,2026-01-01T00:00:00Z,45.5,-63.5,0,980612.345,0.01", 2, "t_end must be after t_start"},
+      {later + "\n" + good + "\n" + good, 4, "the same tie window as line 3"},
+      {good + "\n2026-01-01T00:30:00Z,2026-01-01T01:30:00Z,45.5,-63.5,0,980612.345,0.01", 3,
+       "overlaps that of line 2"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string p = write("t" + std::to_string(i) + ".csv", std::string(kTiesHeader) + "\n" + cases[i].rows + "\n");
+    try {
+      read_ties(p);
+      ADD_FAILURE() << "accepted: " << cases[i].rows;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(p + ":" + std::to_string(cases[i].line) + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(cases[i].expect), std::string::npos) << what;
+    }
+  }
+  // Both bounds are inclusive where stated; two ties that only touch are fine.
+  const std::string edge = write("edge.csv", std::string(kTiesHeader) + "\n" +
+                                                 "2026-01-01T00:00:00Z,2026-01-01T01:00:00Z,-90,360,12000,970000,1000\n" +
+                                                 "2026-01-01T01:00:00Z,2026-01-01T02:00:00Z,90,-360,-50,990000,1e-9\n");
+  EXPECT_EQ(read_ties(edge).size(), 2u);
+}
+
+TEST_F(CsvReaderTest, NavOutsideTheGeographicDomainIsSkippedAndCounted) {
+  const std::string row = ",45.5,-63.5,10,1,0,0,90,0,0\n";
+  const std::string p = write("nav.csv", std::string(kNavHeader) + "\n" + "2026-01-01T00:00:00Z" + row +
+                                             "2026-01-01T00:00:01Z,45.5,500,10,1,0,0,90,0,0\n" +
+                                             "2026-01-01T00:00:02Z,-91,-63.5,10,1,0,0,90,0,0\n" +
+                                             "2026-01-01T00:00:03Z,45.5,-63.5,10,1,0,0,725,0,0\n" +
+                                             "2026-01-01T00:00:04Z,45.5,359.5,10,1,0,0,-359,0,0\n");
+  NavReader r({p});
+  std::vector<NavSample> got;
+  NavSample s;
+  while (r.next(s)) got.push_back(s);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[1].lon_deg, 359.5);
+  EXPECT_EQ(r.stats().bad[static_cast<std::size_t>(BadLine::kOutOfRange)], 3u);
+  ASSERT_EQ(r.stats().messages.size(), 3u);
+  EXPECT_EQ(r.stats().messages[0], p + ":3: out of range in column 'lon_deg': '500' (allowed [-360, 360] deg)");
+  EXPECT_NE(r.stats().messages[1].find(":4: out of range in column 'lat_deg'"), std::string::npos);
+  EXPECT_NE(r.stats().messages[2].find(":5: out of range in column 'heading_deg'"), std::string::npos);
+  EXPECT_STREQ(to_string(BadLine::kOutOfRange), "out_of_range");
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Light read (TriaxReader::restrict_to_windows): the tie pass's time-only parse of lines outside its windows.
 

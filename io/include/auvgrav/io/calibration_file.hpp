@@ -24,6 +24,12 @@
 /// are written with round-trip precision. Reading is strict: every key above is required, no other key
 /// is accepted, `units` must state exactly these units, `covariance_parameters` must list the estimated
 /// parameters in this order, the covariance must be symmetric with √diagonal = sigma (relative 1e-6).
+///
+/// Physical bounds on the values (a value beyond is a unit slip or a corrupted file, not a sensor; the
+/// simulated triax has biases of tens of mGal and drifts below 1 mGal/day): |b0| <= 1000 mGal,
+/// |b1| <= 100 mGal/day, |c| <= 100 mGal/K, |d| <= 1e6 mGal/(K/s) (1000 mGal at 1 mK/s), |a| <= 1000 mGal,
+/// 0 < tau <= 1000 day, t_ref_degC in [-10, 60] (the engine's triax temperature range). A number that
+/// JSON cannot hold as a double (1e999) is refused naming the key being read.
 
 #include "auvgrav/drift/calibration.hpp"
 

@@ -49,8 +49,9 @@ enum class BadLine : int {
   kBadTime,          ///< time neither ISO 8601 UTC nor Unix seconds
   kLineTooLong,      ///< a line longer than the read buffer (1 MiB): not a text file of ours
   kTruncatedRecord,  ///< binary input: file ends inside a record
+  kOutOfRange,       ///< a number outside its physical domain (nav: |lat_deg| > 90, |lon_deg| > 360, |heading_deg| > 360)
 };
-inline constexpr int kBadLineReasons = 7;
+inline constexpr int kBadLineReasons = 8;
 /// Stable snake_case name of a reason ("field_count", "not_a_number", …), for summaries.
 const char* to_string(BadLine reason);
 
@@ -147,6 +148,11 @@ class NavReader final : public NavSource {
 /// Reads ties.csv (t_start, t_end, lat_deg, lon_deg, depth_m, g_mgal, sigma_mgal; mGal converted to m/s²).
 /// Ties are few and each one steers the drift fit, so a bad line is not skipped: it throws
 /// std::runtime_error "file:line: reason". An empty or header-only file gives no ties.
+/// Domain (a value outside is a unit slip or a wrong column, refused with the column named):
+/// t_end > t_start; |lat_deg| <= 90; |lon_deg| <= 360; depth_m in [-50, 12000] (the engine's navigation
+/// range); g_mgal in [970000, 990000] (absolute gravity at the sensor: 978 000–983 300 mGal at sea level,
+/// about +2 600 mGal at 12 km depth); sigma_mgal in (0, 1000]. Two ties whose windows overlap (the same tie
+/// twice, say) are refused, naming both lines.
 std::vector<GravityTie> read_ties(const std::string& path, const ColumnMap& map = {});
 
 /// Parses one time field as the readers do (ISO 8601 UTC or Unix seconds).
