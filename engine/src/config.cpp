@@ -21,17 +21,26 @@ void EngineConfig::validate() const {
           iir_corner_hz);
   require(std::isfinite(full_scale_g) && full_scale_g > 0.5 && full_scale_g <= 10, "full_scale_g", "must be in (0.5, 10]",
           full_scale_g);
+  // Times are int64 ns (±9.2e9 s): the upper bounds keep every seconds → ns conversion, and its sum with a
+  // time stamp of this era, inside that range (config.hpp).
   finite(nav_time_offset_s, "nav_time_offset_s");
+  require(std::abs(nav_time_offset_s) <= kMaxClockOffset_s, "nav_time_offset_s",
+          "must be in [-1e9, 1e9] s (a clock offset; 1e9 s is 32 years)", nav_time_offset_s);
   require(std::isfinite(max_time_offset_s) && max_time_offset_s > 0, "max_time_offset_s", "must be > 0", max_time_offset_s);
+  require(max_time_offset_s <= kMaxOffsetSearch_s, "max_time_offset_s", "must be in (0, 86400] s", max_time_offset_s);
   require(std::isfinite(max_nav_gap_s) && max_nav_gap_s > 0, "max_nav_gap_s", "must be > 0", max_nav_gap_s);
+  require(max_nav_gap_s <= kMaxDuration_s, "max_nav_gap_s", "must be in (0, 1e8] s", max_nav_gap_s);
   require(std::isfinite(max_triax_gap_s) && max_triax_gap_s > 0, "max_triax_gap_s", "must be > 0", max_triax_gap_s);
+  require(max_triax_gap_s <= kMaxDuration_s, "max_triax_gap_s", "must be in (0, 1e8] s", max_triax_gap_s);
   require(std::isfinite(water_density_kgm3) && water_density_kgm3 >= 900 && water_density_kgm3 <= 1100,
           "water_density_kgm3", "must be in [900, 1100]", water_density_kgm3);
   require(std::isfinite(geoid_height_m) && std::abs(geoid_height_m) <= 200, "geoid_height_m", "must be in [-200, 200]",
           geoid_height_m);
   require(std::isfinite(filter_length_s) && filter_length_s > 0, "filter_length_s", "must be > 0", filter_length_s);
+  require(filter_length_s <= kMaxFilterLength_s, "filter_length_s", "must be in (0, 1e6] s", filter_length_s);
   require(std::isfinite(output_interval_s) && output_interval_s > 0, "output_interval_s", "must be > 0",
           output_interval_s);
+  require(output_interval_s <= kMaxFilterLength_s, "output_interval_s", "must be in (0, 1e6] s", output_interval_s);
   require(std::isfinite(sensor_white_mps2_per_rthz) && sensor_white_mps2_per_rthz >= 0, "sensor_white_mps2_per_rthz",
           "must be >= 0", sensor_white_mps2_per_rthz);
   require(std::isfinite(velocity_noise_mps) && velocity_noise_mps >= 0, "velocity_noise_mps", "must be >= 0",

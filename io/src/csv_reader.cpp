@@ -119,11 +119,12 @@ bool fast_iso(std::string_view s, DateCache& cache, std::int64_t& t_ns) {
     ++pos;
     const std::size_t start = pos;
     while (pos < s.size() && static_cast<unsigned>(p[pos] - '0') <= 9) {
-      frac = frac * 10 + (p[pos] - '0');
+      // At most 9 digits are accumulated (a 19th would overflow int64); more are refused below.
+      if (pos - start < 9) frac = frac * 10 + (p[pos] - '0');
       ++pos;
     }
     const std::size_t n = pos - start;
-    if (n == 0 || n > 9) return false;
+    if (n == 0 || n > 9) return false;  // models::parse_iso8601_utc_ns explains (more than 9 digits)
     static constexpr std::int64_t kScale[] = {1, 100'000'000, 10'000'000, 1'000'000, 100'000, 10'000,
                                               1'000, 100, 10, 1};
     frac *= kScale[n];

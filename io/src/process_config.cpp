@@ -152,6 +152,12 @@ class Reader {
   ProcessConfig& config_;
 };
 
+/// A duration the calibration passes turn into int64 ns: at most EngineConfig::kMaxDuration_s (1e8 s).
+void at_most_duration(const MapView& m, const std::string& key, double v) {
+  m.check(key, v <= EngineConfig::kMaxDuration_s,
+          "must be <= 1e8 s (3.2 years; times are int64 ns), got " + number_text(v));
+}
+
 /// Resolves a path given in the configuration and checks that it names an existing file.
 std::string resolve_existing(const MapView& m, const std::string& key, const std::string& value,
                              const PathContext& paths) {
@@ -277,8 +283,10 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
   r.get(cal, "settling", p.settling);
   r.get(cal, "average_s", p.average_s);
   positive(cal, "average_s", p.average_s);
+  at_most_duration(cal, "average_s", p.average_s);
   r.get(cal, "tie_margin_s", p.tie_margin_s);
   non_negative(cal, "tie_margin_s", p.tie_margin_s);
+  at_most_duration(cal, "tie_margin_s", p.tie_margin_s);
 
   auto& st = p.static_periods;
   const MapView stat(ctx, cal.node("static"), cal.path("static"), kStaticKeys);
@@ -296,9 +304,12 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
     r.get(stat, key, *value);
     positive(stat, key, *value);
   }
+  at_most_duration(stat, "block_s", d.block_s);
+  at_most_duration(stat, "min_duration_s", d.min_duration_s);
   stat.check_pair("min_duration_s", "block_s", d.min_duration_s >= d.block_s, "min_duration_s must be >= block_s");
   r.get(stat, "margin_s", st.margin_s);
   non_negative(stat, "margin_s", st.margin_s);
+  at_most_duration(stat, "margin_s", st.margin_s);
   r.choice(stat, "offsets", st.per_site, kOffsets);
   if (stat.has("windows")) {
     st.windows.clear();

@@ -507,6 +507,30 @@ TEST_F(CsvReaderTest, NavOutsideTheGeographicDomainIsSkippedAndCounted) {
   EXPECT_STREQ(to_string(BadLine::kOutOfRange), "out_of_range");
 }
 
+// A fraction of 19 or more digits overflowed int64 in the fast ISO path (undefined behaviour, UBSan);
+// more than 9 fraction digits are refused (as models::parse_iso8601_utc_ns does), whatever their number.
+TEST_F(CsvReaderTest, LongFractionsAreRefusedCleanly) {
+  for (int digits : {10, 18, 19, 20, 40}) {
+    const std::string t = "2026-01-01T00:00:00." + std::string(static_cast<std::size_t>(digits), '9') + "Z";
+    try {
+      parse_time_field(t);
+      ADD_FAILURE() << "accepted " << t;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("more than 9 fractional digits"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parse_time_field("2026-01-01T00:00:00.999999999Z"), kT0 + 999'999'999);
+  // In a triax file: the line is a bad time, the next one is read.
+  const std::string p = write("tri.csv", std::string(kTriaxHeader) + "\n" +
+                                             "2026-01-01T00:00:00.12345678901234567890Z,0,0,9.8,9.8,20,0,0\n" +
+                                             "2026-01-01T00:00:01Z,0,0,9.8,9.8,20,1,0\n");
+  TriaxReader r({p});
+  TriaxSample s;
+  ASSERT_TRUE(r.next(s));
+  EXPECT_EQ(s.t_ns, kT0 + 1'000'000'000);
+  EXPECT_EQ(r.stats().bad[static_cast<std::size_t>(BadLine::kBadTime)], 1u);
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Light read (TriaxReader::restrict_to_windows): the tie pass's time-only parse of lines outside its windows.
 

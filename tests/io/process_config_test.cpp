@@ -505,6 +505,21 @@ std::vector<Refusal> refusals() {
        "must be >= 0, got -0.1"},
       {"sensor noise negative", "noise: {sensor_white_mps2_per_rthz: -1e-7}  #<-\n",
        "noise.sensor_white_mps2_per_rthz", "must be >= 0"},
+      // Upper bounds: times are int64 ns; 1e18 s of offset or 1e12 s of filter overflowed the s → ns
+      // conversions (undefined behaviour) before these were refused.
+      {"clock offset absurd", "nav_time_offset_s: 1e18  #<-\n", "nav_time_offset_s", "must be in [-1e9, 1e9] s"},
+      {"clock offset absurd negative", "nav_time_offset_s: -2e9  #<-\n", "nav_time_offset_s", "[-1e9, 1e9]"},
+      {"filter length absurd", "filter:\n  length_s: 1e12  #<-\n", "filter.length_s", "must be in (0, 1e6] s"},
+      {"output interval absurd", "filter: {output_interval_s: 2e6}  #<-\n", "filter.output_interval_s", "(0, 1e6]"},
+      {"offset search absurd", "max_time_offset_s: 1e7  #<-\n", "max_time_offset_s", "must be in (0, 86400] s"},
+      {"nav gap absurd", "max_nav_gap_s: 1e10  #<-\n", "max_nav_gap_s", "must be in (0, 1e8] s"},
+      {"triax gap absurd", "max_triax_gap_s: 1e10  #<-\n", "max_triax_gap_s", "(0, 1e8]"},
+      {"average absurd", "calibration:\n  average_s: 1e12  #<-\n", "calibration.average_s", "must be <= 1e8 s"},
+      {"tie margin absurd", "calibration:\n  tie_margin_s: 1e12  #<-\n", "calibration.tie_margin_s", "<= 1e8 s"},
+      {"static margin absurd", "calibration:\n  static:\n    margin_s: 1e12  #<-\n", "calibration.static.margin_s",
+       "<= 1e8 s"},
+      {"static block absurd", "calibration:\n  static:\n    block_s: 1e12  #<-\n    min_duration_s: 1e13\n",
+       "calibration.static.block_s", "<= 1e8 s"},
       // Calibration plan.
       {"average zero", "calibration:\n  average_s: 0  #<-\n", "calibration.average_s", "must be > 0, got 0"},
       {"tie margin negative", "calibration:\n  tie_margin_s: -5  #<-\n", "calibration.tie_margin_s",
@@ -543,6 +558,15 @@ TEST(ProcessConfig, RefusalsNameTheFileLineAndKey) {
       EXPECT_EQ(std::string(e.what()), prefix + e.message());
     }
   }
+}
+
+TEST(ProcessConfig, DurationsAtTheirBoundsAreAccepted) {
+  const ProcessConfig c = load_process_config(write_temp(
+      "bounds.yaml", "nav_time_offset_s: -1e9\nmax_time_offset_s: 86400\nmax_nav_gap_s: 1e8\nfilter: {length_s: 1e6}\n"
+                     "calibration: {average_s: 1e8, static: {block_s: 1e8, min_duration_s: 1e8}}\n"));
+  EXPECT_EQ(c.engine.nav_time_offset_s, -1e9);
+  EXPECT_EQ(c.engine.filter_length_s, 1e6);
+  EXPECT_EQ(c.calibration.static_periods.detector.min_duration_s, 1e8);
 }
 
 TEST(ProcessConfig, ErrorMessageFormat) {

@@ -60,6 +60,13 @@ struct EngineConfig {
   /// Outputs whose σ_leak exceeds this are flagged kFlagTiltLeak (e.g. pitched descents).
   double tilt_leak_flag_mps2 = 1.0e-5;
 
+  /// Upper bounds of validate() on the durations (s). Times are int64 ns (±9.2e9 s): these keep every
+  /// seconds → ns conversion, and its sum with a time stamp of this era, inside that range.
+  static constexpr double kMaxClockOffset_s = 1e9;   ///< |nav_time_offset_s|: 32 years (a GPS week rollover is 619 315 200 s)
+  static constexpr double kMaxOffsetSearch_s = 86400.0;  ///< max_time_offset_s: one day
+  static constexpr double kMaxDuration_s = 1e8;      ///< max_nav_gap_s, max_triax_gap_s: 3.2 years
+  static constexpr double kMaxFilterLength_s = 1e6;  ///< filter_length_s, output_interval_s: 11.6 days
+
   /// @throws std::invalid_argument naming the field (e.g. "filter_length_s must be > 0").
   void validate() const;
 };
