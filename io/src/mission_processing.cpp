@@ -747,7 +747,6 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   sum.config = config;
   sum.inputs = inputs;
   sum.out_dir = out_dir;
-  std::filesystem::create_directories(out_dir);
   // Every output is written under a ".partial" name and renamed only when the run is complete (at the
   // end, after the checks): a failed or killed run leaves nothing under a final name (staged_file.hpp).
   // The pass-1 cache of versions before this one had a name; a stale one from a killed run is removed.
@@ -762,6 +761,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     if (!open_mission_triax(inputs)->next(t0) || !open_mission_nav(inputs)->next(n0))
       throw std::runtime_error(explain_inputs(inputs, config.engine.nav_time_offset_s));
   }
+  std::filesystem::create_directories(out_dir);
   if (config.engine.estimate_time_offset) sum.time_offset = estimate_offset(config, inputs);
 
   // Pass 1 keeps the navigation it parsed for pass 2 when it comes from CSV (parsing is most of the
