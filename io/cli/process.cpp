@@ -4,6 +4,7 @@
 #include "auvgrav/io/evaluation.hpp"
 #include "auvgrav/io/mission_processing.hpp"
 #include "auvgrav/io/process_config.hpp"
+#include "auvgrav/io/staged_file.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 #include "cli/args.hpp"
@@ -188,7 +189,11 @@ void add_fit(CLI::App& app, Context& ctx) {
     const io::FitReport rep =
         io::fit_mission_calibration(cfg, make_inputs(*o), prior_from(f->prior, cfg), progress_for(progress));
     progress.finish();
-    io::write_calibration(rep.model, f->out);
+    {
+      io::StagedFile staged(f->out);  // written whole, then renamed: never a cut calibration under --out
+      io::write_calibration(rep.model, staged.path());
+      staged.commit();
+    }
     ctx.report.add("out", f->out);
     ctx.report.add("fit", io::to_string(cfg.calibration.fit));
     ctx.report.add("ties", static_cast<double>(rep.ties.size()));
