@@ -122,6 +122,7 @@ struct Pipeline::Impl {
   bool have_calibration;
   TrackSink sink;
   EpochTap tap;
+  std::uint32_t calib_flags = 0;  // OR-ed into every epoch's flags (set_calibration)
   RunCounters counters;
 
   const models::NormalGravity& field = models::NormalGravity::WGS84();
@@ -546,7 +547,7 @@ struct Pipeline::Impl {
     } else {
       pending_flags |= kFlagNoCalibration;
     }
-    e.flags = pending_flags;
+    e.flags = pending_flags | calib_flags;
     pending_flags = 0;
     ++counters.triax_used;
     if (tap) tap(e);
@@ -664,5 +665,10 @@ const RunCounters& Pipeline::counters() const { return impl_->counters; }
 double Pipeline::filter_delay_s() const { return impl_->lp ? impl_->lp->delay_s() : 0.0; }
 double Pipeline::filter_length_s() const { return impl_->lp ? impl_->lp->design().length_s() : impl_->cfg.filter_length_s; }
 int Pipeline::filter_taps() const { return impl_->lp ? static_cast<int>(impl_->lp->design().num_taps()) : 0; }
+void Pipeline::set_calibration(const drift::CalibrationModel& calibration, std::uint32_t epoch_flags) {
+  impl_->calib = calibration;
+  impl_->have_calibration = !calibration.is_none();
+  impl_->calib_flags = epoch_flags;
+}
 
 }  // namespace auvgrav::engine

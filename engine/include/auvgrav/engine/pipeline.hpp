@@ -107,6 +107,10 @@ class Pipeline {
   void finish();
 
   const RunCounters& counters() const;
+  /// Replaces the calibration applied to the epochs processed from now on (those already in the output
+  /// filter keep theirs); `epoch_flags` are OR-ed into every epoch's flags until the next call (e.g.
+  /// kFlagCalibrationProvisional). May be called from the EpochTap: it then applies from the next epoch.
+  void set_calibration(const drift::CalibrationModel& calibration, std::uint32_t epoch_flags = 0);
   /// Output filter: taps, delay (s; 0 in zero-phase mode), and half-wavelength at 1 m/s.
   double filter_delay_s() const;
   double filter_length_s() const;

@@ -20,6 +20,9 @@ enum TrackFlag : std::uint32_t {
   kFlagRejectedInput = 1u << 5, ///< some input samples in the window were rejected
   kFlagNoCalibration = 1u << 6, ///< no drift/thermal calibration applied
   kFlagTiltLeak = 1u << 7,      ///< tilted sensor: the horizontal-bias leak σ exceeds tilt_leak_flag_mps2
+  /// Calibration provisional: an epoch in the window was corrected with a calibration still to be confirmed
+  /// (onboard, the bench calibration extrapolated to the mission before the first tie; io/live_tie.hpp).
+  kFlagCalibrationProvisional = 1u << 8,
 };
 
 struct TrackPoint {
