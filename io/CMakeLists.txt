@@ -15,6 +15,7 @@ auvgrav_add_module(io
     src/binary.cpp
     src/track_writers.cpp
     src/mission_processing.cpp
+    src/live_tie.cpp
     src/evaluation.cpp
     src/scenario_run.cpp
   PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift

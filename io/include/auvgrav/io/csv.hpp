@@ -27,7 +27,8 @@
 ///             − drift − thermal (g_obs already has kinematic removed; kinematic reports it). sigma = 1σ of the
 ///             anomaly; half_wavelength_m = resolution; line_id −1 = none; flags = engine::TrackFlag bits
 ///             (1 nav gap, 2 clipped, 4 filter edge, 8 turn, 16 static, 32 rejected input, 64 no calibration,
-///             128 tilt leak: the horizontal-bias σ at this tilt exceeds noise.tilt_leak_flag_mps2).
+///             128 tilt leak: the horizontal-bias σ at this tilt exceeds noise.tilt_leak_flag_mps2,
+///             256 calibration provisional: live/replay --ties, an epoch corrected before the first tie, io/live_tie.hpp).
 ///             Written by io/track_writers.hpp (kAnomalyHeader), with anomaly.geojson and anomaly.m77t.
 
 #include "auvgrav/models/samples.hpp"
