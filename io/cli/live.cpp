@@ -20,6 +20,7 @@
 #include "auvgrav/engine/pipeline.hpp"
 #include "auvgrav/io/calibration_file.hpp"
 #include "auvgrav/io/dds.hpp"
+#include "auvgrav/io/live_tie.hpp"
 #include "auvgrav/io/mission_processing.hpp"
 #include "auvgrav/io/process_config.hpp"
 #include "auvgrav/io/recording.hpp"
@@ -95,8 +96,8 @@ class LatencyHistogram {
   double max_ = 0;
 };
 
-// Adds the live-only figures to the summary.json that write_summary_json wrote (an object "live").
-void add_live_summary_fields(const std::string& out, const nlohmann::json& live) {
+// Adds one key to the summary.json that write_summary_json wrote (e.g. the object "live").
+void add_summary_field(const std::string& out, const std::string& key, const nlohmann::json& value) {
   const std::string path = (std::filesystem::path(out) / "summary.json").string();
   nlohmann::json j;
   {
@@ -104,7 +105,7 @@ void add_live_summary_fields(const std::string& out, const nlohmann::json& live)
     if (!in) throw std::runtime_error("cannot read '" + path + "'");
     in >> j;
   }
-  j["live"] = live;
+  j[key] = value;
   std::ofstream f(path);
   f << j.dump(2) << "\n";
   if (!f) throw std::runtime_error("cannot write '" + path + "'");
@@ -118,6 +119,8 @@ constexpr const char* kLatencyNote =
 
 struct LiveOpts {
   std::string config, calibration, out, record;
+  std::string ties;  // --ties: the mission's tie file; b0 re-estimated at each tie (io/live_tie.hpp)
+  double tie_b1_change_mgal_per_day = io::kDefaultB1ChangeMgalPerDay;
   int domain_id = 0;
   std::string transport = "default";
   double idle_exit_s = 0;
@@ -136,7 +139,8 @@ constexpr int kCheckpointVersion = 1;
 
 // FNV-1a 64 of the effective configuration and calibration as written by their writers (so comments
 // and key order in the YAML do not matter, every value does).
-std::string config_fingerprint(const io::ProcessConfig& cfg, const drift::CalibrationModel& cal) {
+std::string config_fingerprint(const io::ProcessConfig& cfg, const drift::CalibrationModel& cal,
+                               const std::string& extra) {
   std::ostringstream text;
   text << "auvgrav live causal\n";
   io::write_process_config(cfg, text);
@@ -146,6 +150,7 @@ std::string config_fingerprint(const io::ProcessConfig& cfg, const drift::Calibr
   } else {
     io::write_calibration(cal, text);
   }
+  text << extra;
   std::uint64_t h = 1469598103934665603ull;
   for (const unsigned char c : text.str()) {
     h ^= c;
@@ -282,6 +287,19 @@ io::DdsConfig dds_config(const LiveOpts& o, const std::string& name) {
   return c;
 }
 
+void add_tie_options(CLI::App& sub, LiveOpts& o) {
+  sub.add_option("--ties", o.ties,
+                 "The mission's ties (ties.csv: t_start, t_end, position, g_mgal, sigma_mgal): at the end of each tie "
+                 "window b0 of the calibration is re-estimated there; outputs before are flagged calibration "
+                 "provisional (256)")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--tie-b1-change-mgal-per-day", o.tie_b1_change_mgal_per_day,
+                 "With --ties: 1-sigma change of the drift rate b1 between the bench and the mission (added to the "
+                 "b1 variance)")
+      ->check(CLI::Range(0.0, 1.0e3))
+      ->capture_default_str();
+}
+
 void add_dds_options(CLI::App& sub, LiveOpts& o) {
   sub.add_option("--domain-id", o.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   sub.add_option("--transport", o.transport, "DDS transport: default (shared memory + UDP), shm, udp-loopback, udp")
@@ -300,6 +318,120 @@ io::ProcessConfig live_config(const LiveOpts& o) {
 drift::CalibrationModel live_calibration(const LiveOpts& o, const io::ProcessConfig& c) {
   const std::string f = !o.calibration.empty() ? o.calibration : c.calibration.prior_file;
   return f.empty() ? drift::CalibrationModel::none() : io::read_calibration(f);
+}
+
+// --ties: the tie re-estimation of b0 (nullptr without --ties).
+std::unique_ptr<io::LiveTieCalibration> live_ties(const LiveOpts& o, const io::ProcessConfig& c,
+                                                  const drift::CalibrationModel& cal) {
+  if (o.ties.empty()) return nullptr;
+  std::vector<GravityTie> ties = io::read_ties(o.ties);
+  if (ties.empty()) std::fprintf(stderr, "live: WARNING: '%s' holds no ties: the bench calibration stays provisional\n",
+                                 o.ties.c_str());
+  return std::make_unique<io::LiveTieCalibration>(cal, std::move(ties), c,
+                                                  mps2_from_mgal(o.tie_b1_change_mgal_per_day));
+}
+
+// What the fingerprint adds for --ties (nothing without it, so a run without --ties keeps its fingerprint).
+std::string ties_fingerprint_text(const LiveOpts& o) {
+  if (o.ties.empty()) return "";
+  std::ifstream in(o.ties, std::ios::binary);
+  std::ostringstream t;
+  t << "ties:\n" << in.rdbuf() << "\ntie_b1_change_mgal_per_day: " << o.tie_b1_change_mgal_per_day << "\n";
+  return t.str();
+}
+
+// Called from the EpochTap: a tie that closed updates the running pipeline (from the next epoch).
+void on_tie_epoch(io::LiveTieCalibration& tie, engine::Pipeline& pipeline, const engine::EpochTerms& e,
+                  const char* who) {
+  const auto before = tie.ties().size();
+  std::vector<bool> closed(before);
+  for (std::size_t i = 0; i < before; ++i) closed[i] = tie.ties()[i].closed;
+  const std::optional<std::size_t> changed = tie.on_epoch(e);
+  if (changed) pipeline.set_calibration(tie.current(), 0);
+  for (std::size_t i = 0; i < before; ++i) {
+    const auto& u = tie.ties()[i];
+    if (closed[i] || !u.closed) continue;
+    std::fprintf(stderr, "%s: %stie %zu (%s .. %s, g %.3f +- %.3f mGal): %s\n", who, u.used ? "" : "WARNING: ", i + 1,
+                 models::format_iso8601_utc_ns(u.tie.t_start_ns).c_str(),
+                 models::format_iso8601_utc_ns(u.tie.t_end_ns).c_str(), mgal_from_mps2(u.tie.g_mps2),
+                 mgal_from_mps2(u.tie.sigma_mps2), u.note.c_str());
+  }
+}
+
+// At the end of the data: the ties whose window had not ended.
+void finish_ties(io::LiveTieCalibration& tie, const char* who) {
+  tie.finish();
+  for (std::size_t i = 0; i < tie.ties().size(); ++i) {
+    const auto& u = tie.ties()[i];
+    if (u.closed) continue;
+    std::fprintf(stderr, "%s: WARNING: tie %zu (%s .. %s): %s\n", who, i + 1,
+                 models::format_iso8601_utc_ns(u.tie.t_start_ns).c_str(),
+                 models::format_iso8601_utc_ns(u.tie.t_end_ns).c_str(), u.note.c_str());
+  }
+  if (!tie.updated())
+    std::fprintf(stderr, "%s: WARNING: no tie gave a b0: every output used the bench calibration extrapolated "
+                 "(flagged calibration provisional)\n", who);
+}
+
+// summary.json "tie_calibration" and the --json report keys.
+nlohmann::json tie_summary(const LiveOpts& o, const io::LiveTieCalibration& tie, Report& report) {
+  const auto& p = tie.provisional();
+  const auto b0 = p.parameter(drift::Parameter::kB0), b1 = p.parameter(drift::Parameter::kB1);
+  nlohmann::json ties = nlohmann::json::array();
+  int used = 0;
+  for (std::size_t i = 0; i < tie.ties().size(); ++i) {
+    const auto& u = tie.ties()[i];
+    used += u.used ? 1 : 0;
+    nlohmann::json j = {{"index", i + 1},
+                        {"t_start", models::format_iso8601_utc_ns(u.tie.t_start_ns)},
+                        {"t_end", models::format_iso8601_utc_ns(u.tie.t_end_ns)},
+                        {"g_mgal", mgal_from_mps2(u.tie.g_mps2)},
+                        {"sigma_mgal", mgal_from_mps2(u.tie.sigma_mps2)},
+                        {"closed", u.closed},
+                        {"used", u.used},
+                        {"epochs", u.epochs},
+                        {"bins", u.bins},
+                        {"note", u.note}};
+    if (u.used) {
+      j["t_mean"] = models::format_iso8601_utc_ns(u.t_ns);
+      j["applied_from"] = models::format_iso8601_utc_ns(u.applied_from_t_ns);
+      j["b0_before_mgal"] = mgal_from_mps2(u.b0_before_mps2);
+      j["b0_before_sigma_mgal"] = mgal_from_mps2(u.b0_before_sigma_mps2);
+      j["b0_after_mgal"] = mgal_from_mps2(u.b0_after_mps2);
+      j["b0_after_sigma_mgal"] = mgal_from_mps2(u.b0_after_sigma_mps2);
+      report.add("tie" + std::to_string(i + 1) + "_b0_before_mgal", mgal_from_mps2(u.b0_before_mps2), "mGal");
+      report.add("tie" + std::to_string(i + 1) + "_b0_before_sigma_mgal", mgal_from_mps2(u.b0_before_sigma_mps2), "mGal");
+      report.add("tie" + std::to_string(i + 1) + "_b0_after_mgal", mgal_from_mps2(u.b0_after_mps2), "mGal");
+      report.add("tie" + std::to_string(i + 1) + "_b0_after_sigma_mgal", mgal_from_mps2(u.b0_after_sigma_mps2), "mGal");
+      report.add("tie" + std::to_string(i + 1) + "_epochs", static_cast<double>(u.epochs));
+    }
+    ties.push_back(j);
+  }
+  report.add("ties_used", static_cast<double>(used));
+  report.add("calibration_provisional_to_end", tie.updated() ? 0.0 : 1.0);
+  return {{"ties_file", o.ties},
+          {"b1_change_mgal_per_day", o.tie_b1_change_mgal_per_day},
+          {"assumption",
+           "until a tie closes, the bench calibration is applied with var(b1) += b1_change^2 (a drift-rate change "
+           "between bench and mission), so the extrapolated b0 carries sigma ~ b1_change x days since the bench t0; "
+           "outputs using it are flagged calibration provisional (256). At each tie's end b0 is re-estimated at the "
+           "tie (t0 moved there); b1, c, d and their covariance stay the bench's"},
+          {"provisional_flag", static_cast<unsigned>(engine::kFlagCalibrationProvisional)},
+          {"bench_t0", models::format_iso8601_utc_ns(p.t0_ns())},
+          {"bench_b0_mgal", mgal_from_mps2(b0.value)},
+          {"bench_b0_sigma_mgal", mgal_from_mps2(b0.sigma)},
+          {"provisional_b1_mgal_per_day", mgal_from_mps2(b1.value)},
+          {"provisional_b1_sigma_mgal_per_day", mgal_from_mps2(b1.sigma)},
+          {"updated", tie.updated()},
+          {"ties_used", used},
+          {"ties", ties}};
+}
+
+std::string calibration_source(const drift::CalibrationModel& cal, const io::LiveTieCalibration* tie) {
+  if (cal.is_none()) return "none";
+  if (!tie) return "given calibration file";
+  return tie->updated() ? "given calibration file, b0 re-estimated onboard at the mission's tie(s)"
+                        : "given calibration file, extrapolated (provisional: no tie used)";
 }
 
 void write_live_summary(const io::ProcessConfig& cfg, const drift::CalibrationModel& cal, const engine::Pipeline& p,
@@ -328,6 +460,7 @@ void add_live(CLI::App& app, Context& ctx) {
   sub->add_option("--calibration", o->calibration, "Calibration (JSON from `auvgrav fit`) applied to the stream")
       ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Folder for the track files (anomaly.csv/.geojson/.m77t) and summary.json")->required();
+  add_tie_options(*sub, *o);
   sub->add_option("--record", o->record, "Recording folder (rosbag2 SQLite3); default OUT/recording");
   add_dds_options(*sub, *o);
   sub->add_option("--idle-exit-s", o->idle_exit_s,
@@ -355,7 +488,8 @@ void add_live(CLI::App& app, Context& ctx) {
   sub->callback([o, &ctx] {
     const io::ProcessConfig cfg = live_config(*o);
     const drift::CalibrationModel cal = live_calibration(*o, cfg);
-    const std::string fingerprint = config_fingerprint(cfg, cal);
+    const std::unique_ptr<io::LiveTieCalibration> tie = live_ties(*o, cfg, cal);
+    const std::string fingerprint = config_fingerprint(cfg, cal, ties_fingerprint_text(*o));
     const std::filesystem::path ckpt_path = std::filesystem::path(o->out) / "checkpoint.json";
     std::string rec_dir = !o->record.empty() ? o->record : (std::filesystem::path(o->out) / "recording").string();
     std::optional<Checkpoint> ck;
@@ -409,7 +543,9 @@ void add_live(CLI::App& app, Context& ctx) {
     LatencyHistogram epoch_latency, output_latency;
     std::int64_t newest_processed_source_ns = 0;
     bool output_pending = false;
+    engine::Pipeline* pipeline_ptr = nullptr;
     const auto on_epoch = [&](const engine::EpochTerms& e) {
+      if (tie) on_tie_epoch(*tie, *pipeline_ptr, e, "live");
       while (!pending.empty() && pending.front().first != e.t_sensor_ns) pending.pop_front();  // rejected ones
       if (pending.empty()) return;
       const std::int64_t now = wall_ns();
@@ -433,6 +569,8 @@ void add_live(CLI::App& app, Context& ctx) {
           ++outputs;
         },
         on_epoch);
+    pipeline_ptr = &pipeline;
+    if (tie) pipeline.set_calibration(tie->provisional(), engine::kFlagCalibrationProvisional);
 
     // --resume: rebuild the engine state from the recording (outputs already written are skipped by the
     // writers, already published ones are not published again).
@@ -582,10 +720,11 @@ void add_live(CLI::App& app, Context& ctx) {
         st.set_counters(pipeline.counters());
         st.lag_s = last_output_t ? seconds_from_ns(st.t_ns - last_output_t) : 0.0;
         st.health = health;
-        st.drift_b0_mps2 = cal.parameter(drift::Parameter::kB0).value;
-        st.drift_b1_mps2_per_day = cal.parameter(drift::Parameter::kB1).value;
-        st.thermal_c_mps2_per_K = cal.parameter(drift::Parameter::kC).value;
-        st.thermal_d_mps2_per_Kps = cal.parameter(drift::Parameter::kD).value;
+        const drift::CalibrationModel& now_cal = tie ? tie->current() : cal;
+        st.drift_b0_mps2 = now_cal.parameter(drift::Parameter::kB0).value;
+        st.drift_b1_mps2_per_day = now_cal.parameter(drift::Parameter::kB1).value;
+        st.thermal_c_mps2_per_K = now_cal.parameter(drift::Parameter::kC).value;
+        st.thermal_d_mps2_per_Kps = now_cal.parameter(drift::Parameter::kD).value;
         st.triax_publishers = static_cast<std::uint32_t>(inputs.triax_publishers());
         st.nav_publishers = static_cast<std::uint32_t>(inputs.nav_publishers());
         status.publish(st);
@@ -619,12 +758,15 @@ void add_live(CLI::App& app, Context& ctx) {
     last_tracks = checkpoint();
     const std::uint64_t seq_outputs = outputs;
     pipeline.finish();
+    if (tie) finish_ties(*tie, "live");
     gravity.wait_for_acknowledgments(std::chrono::milliseconds(2000));
     recorder.close();
     writers.close();
     write_checkpoint(true, last_tracks, seq_outputs);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_live_summary(cfg, cal, pipeline, outputs, elapsed, o->out, cal.is_none() ? "none" : "given calibration file");
+    write_live_summary(cfg, tie ? tie->current() : cal, pipeline, outputs, elapsed, o->out,
+                       calibration_source(cal, tie.get()));
+    if (tie) add_summary_field(o->out, "tie_calibration", tie_summary(*o, *tie, ctx.report));
     const auto& c = pipeline.counters();
     ctx.report.add("out", o->out);
     ctx.report.add("recording", rec_dir);
@@ -683,8 +825,8 @@ void add_live(CLI::App& app, Context& ctx) {
                      static_cast<unsigned long long>(nav_unrecovered_estimate));
       }
     }
-    add_live_summary_fields(
-        o->out, {{"triax_received", inputs.triax_stats().received},
+    add_summary_field(
+        o->out, "live", {{"triax_received", inputs.triax_stats().received},
                  {"nav_received", inputs.nav_stats().received},
                  {"triax_lost", inputs.triax_stats().lost},
                  {"nav_lost", inputs.nav_stats().lost},
@@ -717,17 +859,27 @@ void add_replay(CLI::App& app, Context& ctx) {
   sub->add_option("--config", o->config, "The processing configuration live used")->check(CLI::ExistingFile);
   sub->add_option("--calibration", o->calibration, "The calibration live used")->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Output folder")->required();
+  add_tie_options(*sub, *o);
   add_json_flag(*sub, ctx.json);
   sub->callback([o, rec, &ctx] {
     const io::ProcessConfig cfg = live_config(*o);
     const drift::CalibrationModel cal = live_calibration(*o, cfg);
+    const std::unique_ptr<io::LiveTieCalibration> tie = live_ties(*o, cfg, cal);
     std::filesystem::create_directories(o->out);
     io::TrackWriterSet writers(o->out);
     std::uint64_t outputs = 0;
-    engine::Pipeline pipeline(cfg.engine, cal, [&](const engine::TrackPoint& p) {
-      writers.write(p);
-      ++outputs;
-    });
+    engine::Pipeline* pipeline_ptr = nullptr;
+    engine::Pipeline pipeline(
+        cfg.engine, cal,
+        [&](const engine::TrackPoint& p) {
+          writers.write(p);
+          ++outputs;
+        },
+        [&](const engine::EpochTerms& e) {
+          if (tie) on_tie_epoch(*tie, *pipeline_ptr, e, "replay");
+        });
+    pipeline_ptr = &pipeline;
+    if (tie) pipeline.set_calibration(tie->provisional(), engine::kFlagCalibrationProvisional);
     const auto start = std::chrono::steady_clock::now();
     io::RecordingReader reader(*rec, io::RecordingReader::Order::kRecorded);
     io::RecordedMessage m;
@@ -742,9 +894,12 @@ void add_replay(CLI::App& app, Context& ctx) {
       }
     }
     pipeline.finish();
+    if (tie) finish_ties(*tie, "replay");
     writers.close();
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_live_summary(cfg, cal, pipeline, outputs, elapsed, o->out, cal.is_none() ? "none" : "given calibration file");
+    write_live_summary(cfg, tie ? tie->current() : cal, pipeline, outputs, elapsed, o->out,
+                       calibration_source(cal, tie.get()));
+    if (tie) add_summary_field(o->out, "tie_calibration", tie_summary(*o, *tie, ctx.report));
     ctx.report.add("out", o->out);
     ctx.report.add("inputs", static_cast<double>(n_in));
     ctx.report.add("outputs", static_cast<double>(outputs));
