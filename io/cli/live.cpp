@@ -343,14 +343,13 @@ std::string ties_fingerprint_text(const LiveOpts& o) {
 // Called from the EpochTap: a tie that closed updates the running pipeline (from the next epoch).
 void on_tie_epoch(io::LiveTieCalibration& tie, engine::Pipeline& pipeline, const engine::EpochTerms& e,
                   const char* who) {
-  const auto before = tie.ties().size();
-  std::vector<bool> closed(before);
-  for (std::size_t i = 0; i < before; ++i) closed[i] = tie.ties()[i].closed;
+  const std::size_t closed_before = tie.closed_count();
   const std::optional<std::size_t> changed = tie.on_epoch(e);
   if (changed) pipeline.set_calibration(tie.current(), 0);
-  for (std::size_t i = 0; i < before; ++i) {
+  if (tie.closed_count() == closed_before) return;
+  for (std::size_t i = 0; i < tie.ties().size(); ++i) {
     const auto& u = tie.ties()[i];
-    if (closed[i] || !u.closed) continue;
+    if (!u.closed || u.applied_from_t_ns != e.t_ns) continue;  // closed by this epoch
     std::fprintf(stderr, "%s: %stie %zu (%s .. %s, g %.3f +- %.3f mGal): %s\n", who, u.used ? "" : "WARNING: ", i + 1,
                  models::format_iso8601_utc_ns(u.tie.t_start_ns).c_str(),
                  models::format_iso8601_utc_ns(u.tie.t_end_ns).c_str(), mgal_from_mps2(u.tie.g_mps2),

@@ -89,6 +89,7 @@ void LiveTieCalibration::finish() {
 void LiveTieCalibration::close(std::size_t i) {
   LiveTieUse& u = uses_[i];
   u.closed = true;
+  ++n_closed_;
   const std::vector<drift::CalibrationObservation> obs = collectors_[i]->finish();
   u.epochs = collectors_[i]->epochs_per_tie().front();
   u.bins = static_cast<int>(obs.size());

@@ -81,12 +81,15 @@ class LiveTieCalibration {
   void finish();
 
   const std::vector<LiveTieUse>& ties() const { return uses_; }
+  /// Ties closed so far (a tie closed by epoch e has applied_from_t_ns == e.t_ns).
+  std::size_t closed_count() const { return n_closed_; }
   double b1_change_mps2_per_day() const { return b1_change_; }
 
  private:
   void close(std::size_t i);
   drift::CalibrationModel provisional_, current_;
   bool updated_ = false;
+  std::size_t n_closed_ = 0;
   double b1_change_;
   ProcessConfig config_;
   std::vector<LiveTieUse> uses_;
