@@ -2,8 +2,9 @@
 # `auvgrav live`. It is survey_lawnmower.yaml made short: the same site, bodies, vehicle and sensor
 # (scenario.hpp defaults), four 3-km lines 500 m apart at 200 m depth, a dock tie before and after.
 # Differences, and why: the sensor does not settle (settling_mgal 0), because the onboard engine applies a
-# bench calibration taken just before the dive (same start time), which cannot know a settling that begins
-# at deployment; everything else is the realistic default.
+# bench calibration from days before the dive whose level b0 it re-estimates at the first dock tie
+# (`live --ties`): a level, not a settling curve that begins at deployment; everything else is the
+# realistic default.
 name: demo_live
 description: >-
   3.5 h survey at 1.5 m/s and 200 m depth over a basement high and a basin, processed onboard over DDS.

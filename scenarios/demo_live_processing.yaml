@@ -13,4 +13,5 @@ filter:
   output_interval_s: 10
   mode: causal          # onboard: outputs as soon as their window is complete, 150 s behind
 calibration:
-  fit: none             # the bench calibration is applied as it is (live cannot wait for the end tie)
+  fit: none             # live fits nothing; the bench calibration is applied (with `live --ties`, its b0
+                        # is re-estimated at the end of each tie window; live cannot wait for the end tie)
