@@ -50,7 +50,7 @@ using NavVec = std::array<double, kNavChannels>;
 
 // Output-filter channels.
 enum Out : int {
-  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kLeakSigma, kOutN
+  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kOutN
 };
 
 struct NavNode {
@@ -653,7 +653,8 @@ struct Pipeline::Impl {
       e.kinematic_mps2 = u.dot(mk) / uu;
       e.g_obs_mps2 = u.dot(f) / uu - e.kinematic_mps2;
       e.eotvos_mps2 = -u.dot(mc) / uu;
-      e.tilt_leak_sigma_mps2 = cfg.horizontal_bias_mps2 * std::hypot(u.x(), u.y()) / uu;
+      e.up_x = u.x() / uu;
+      e.up_y = u.y() / uu;
     } else {
       const double aE = ch[9] + ch[12], aN = ch[10] + ch[13];
       const double r2 = s.v_mps2 * s.v_mps2 - aE * aE - aN * aN;
@@ -663,10 +664,12 @@ struct Pipeline::Impl {
       }
       const double root = std::sqrt(r2);
       e.g_obs_mps2 = root - ch[11];
-      e.tilt_leak_sigma_mps2 = cfg.horizontal_bias_mps2 * std::hypot(s.ax_mps2, s.ay_mps2) / s.v_mps2;
+      e.up_x = s.ax_mps2 / s.v_mps2;
+      e.up_y = s.ay_mps2 / s.v_mps2;
       e.kinematic_mps2 = (s.v_mps2 - root) + ch[11];
       e.eotvos_mps2 = -ch[14];
     }
+    e.tilt_leak_sigma_mps2 = leak(e.up_x, e.up_y);
     e.gamma_surface_mps2 = ch[kGammaCh];
     e.free_water_mps2 = ch[kFwCh];
     e.tide_mps2 = tide_correction(t_epoch, lat, lon, depth);
@@ -704,12 +707,19 @@ struct Pipeline::Impl {
 
   double early_sigma = 0;
 
+  // The horizontal biases' leak σ_h·|up − u_ref| (EngineConfig::tilt_reference_up).
+  double leak(double ux, double uy) const {
+    const double rx = cfg.tilt_reference_set ? cfg.tilt_reference_up[0] : 0.0;
+    const double ry = cfg.tilt_reference_set ? cfg.tilt_reference_up[1] : 0.0;
+    return cfg.horizontal_bias_mps2 * std::hypot(ux - rx, uy - ry);
+  }
+
   void to_lowpass(const EpochTerms& e, double cal_sigma) {
     const double hr = rad_from_deg(e.heading_deg);
     const std::int64_t t_lp = e.t_sensor_ns - delay_round_ns;
     const double v[kOutN] = {e.g_obs_mps2, e.kinematic_mps2, e.eotvos_mps2, e.gamma_surface_mps2, e.free_water_mps2,
                              e.tide_mps2, e.drift_mps2, e.thermal_mps2, e.lat_deg, e.lon_deg, e.depth_m,
-                             std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.tilt_leak_sigma_mps2};
+                             std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.up_x, e.up_y};
     lp->push(t_lp, v, e.flags);
     drain_lowpass();
   }
@@ -751,8 +761,9 @@ struct Pipeline::Impl {
     const double depth_sigma = depth_noise_m() * depth_gain / o.weight;
     // The calibration error is slow: its σ averaged over the window stands for the window's σ.
     const double cal_sigma = v[kCalSigma];
-    // The horizontal biases are constant: their leak through the window is the window's mean leak.
-    const double leak_sigma = v[kLeakSigma];
+    // The horizontal biases are constant: their leak through the window is b·(window's mean up − the
+    // tie's), so the oscillating attitude averages out (it did not when |u_h| itself was averaged).
+    const double leak_sigma = leak(v[kUpX], v[kUpY]);
     p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + depth_sigma * depth_sigma +
                              cal_sigma * cal_sigma + leak_sigma * leak_sigma);
     p.half_wavelength_m = p.speed_mps * cfg.filter_length_s / 2.0;

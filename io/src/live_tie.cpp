@@ -44,6 +44,11 @@ LiveTieCalibration::LiveTieCalibration(const drift::CalibrationModel& bench, std
     c.warnings.push_back("b1 variance inflated by (" + fmt("%.3g", mgal_from_mps2(b1_change_), 0) +
                          " mGal/day)^2 for a change of the drift rate between the bench and the mission (assumed)");
   }
+  // So may the level (a power cycle, transport): kDefaultB0ChangeMgal.
+  c.parameters[kB0].estimated = true;
+  c.covariance(kB0, kB0) += std::pow(kMps2PerMgal * kDefaultB0ChangeMgal, 2);
+  c.warnings.push_back("b0 variance inflated by (" + fmt("%.3g", kDefaultB0ChangeMgal, 0) +
+                       " mGal)^2 for a change of the level between the bench and the mission (assumed)");
   c.data_used += "; applied onboard extrapolated from the bench (provisional until a mission tie)";
   provisional_ = drift::CalibrationModel(c);
   current_ = provisional_;

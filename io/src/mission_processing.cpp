@@ -82,6 +82,14 @@ void TieObservationCollector::on_epoch(const engine::EpochTerms& e) {
   bool near = false;
   for (const auto& t : ties_) near = near || (e.t_ns >= t.t_start_ns - reach && e.t_ns <= t.t_end_ns + reach);
   if (!near) return;
+  const std::int64_t margin = static_cast<std::int64_t>(plan_.tie_margin_s * 1e9);
+  for (const auto& t : ties_)
+    if (e.t_ns >= t.t_start_ns + margin && e.t_ns <= t.t_end_ns - margin) {
+      sum_up_[0] += e.up_x;
+      sum_up_[1] += e.up_y;
+      ++n_up_;
+      break;
+    }
   lp_.push(e.t_ns, e.gravity_at_sensor_mps2(), e.temp_degC, e.dtemp_dt_Kps,
            [this](std::int64_t t, double g, double temp, double dtemp) { on_filtered(t, g, temp, dtemp); });
 }
@@ -559,6 +567,7 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
   }
   rep.counters = pipeline.counters();
   rep.observations = collector.finish();
+  rep.tie_up_set = collector.mean_up(rep.tie_up[0], rep.tie_up[1]);
   if (rep.observations.empty()) {
     throw std::runtime_error("no processed epochs fall inside the tie windows of '" + inputs.ties +
                              "' (check the tie times against the data, and calibration.tie_margin_s)");
@@ -748,6 +757,7 @@ FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inpu
   }
   if (tie) {
     rep.observations = tie->finish();
+    rep.tie_up_set = tie->mean_up(rep.tie_up[0], rep.tie_up[1]);
     if (rep.observations.empty())
       throw std::runtime_error("no processed epochs fall inside the tie windows of '" + inputs.ties + "'");
   }
@@ -873,6 +883,9 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     nav_cache.cache.path = nav_cache.file->path();
   }
 
+  // The tilt at which the fit's ties fixed b0 (FitReport::tie_up): pass 2's leak σ is relative to it.
+  bool tilt_reference_set = false;
+  double tilt_reference[2] = {0, 0};
   // Calibration: fitted (pass 1) to the ties and/or static periods, or the prior as it is, or none.
   const auto fit = config.calibration.fit;
   bool fitted = false;  // calibration.json is written with the track, at the end
@@ -897,6 +910,11 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     sum.calibration = rep.model;
     sum.static_periods = rep.static_periods;
     sum.parameter_sources = rep.parameter_sources;
+    if (rep.tie_up_set && sum.calibration.parameter(drift::Parameter::kB0).estimated) {
+      tilt_reference_set = true;
+      tilt_reference[0] = rep.tie_up[0];
+      tilt_reference[1] = rep.tie_up[1];
+    }
     const std::size_t n_static = static_cast<std::size_t>(std::count_if(
         rep.observations.begin(), rep.observations.end(),
         [](const drift::CalibrationObservation& o) { return o.source == drift::CalibrationObservation::Source::kStatic; }));
@@ -923,7 +941,12 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   }
 
   // Pass 2: the track.
-  const engine::EngineConfig ec = engine_config(config, sum.time_offset);
+  engine::EngineConfig ec = engine_config(config, sum.time_offset);
+  if (tilt_reference_set) {
+    ec.tilt_reference_set = true;
+    ec.tilt_reference_up[0] = tilt_reference[0];
+    ec.tilt_reference_up[1] = tilt_reference[1];
+  }
   TrackWriterOptions track_options;
   track_options.staged = true;
   TrackWriterSet writers(out_dir, track_options);

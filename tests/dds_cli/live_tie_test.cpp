@@ -89,6 +89,10 @@ std::pair<double, int> mean_error_mgal(const std::string& truth, const std::stri
   return {n > 0 ? sum / n : NAN, n};
 }
 
+void write_linear_bench_config(const std::string& path) {
+  std::ofstream(path) << "calibration:\n  prior: {settling_sigma_mgal: 0, b1_sigma_mgal_per_day: 1.0e-6}\n";
+}
+
 }  // namespace
 
 TEST(LiveTie, DockTieTakesBackABenchLevelOffByThreeMgalAndReplayIsIdentical) {
@@ -96,8 +100,11 @@ TEST(LiveTie, DockTieTakesBackABenchLevelOffByThreeMgalAndReplayIsIdentical) {
   // The mission plan's tie file (and the data for the reference fit): same scenario and seed as the stream.
   ASSERT_EQ(run_cli({"simulate", kScenario, "--out", dir / "plan"}).exit_code, 0);
   const std::string ties = dir / "plan/ties.csv";
+  // A bench of the linear model: b1 held at 0 (a prior of 1e-6 mGal/day), no settling term.
+  write_linear_bench_config(dir / "linear.yaml");
   const auto fit = run_cli({"fit", "--triax", dir / "plan/triax.csv", "--nav", dir / "plan/nav.csv", "--ties", ties,
-                            "--no-drift-rate", "--no-thermal", "--out", dir / "fit.json", "--json"});
+                            "--config", dir / "linear.yaml", "--no-drift-rate", "--no-thermal", "--out",
+                            dir / "fit.json", "--json"});
   ASSERT_EQ(fit.exit_code, 0) << fit.err;
   auto cal = nlohmann::json::parse(slurp(dir / "fit.json"));
   const double b0_fit_mgal = cal["parameters"]["b0_mgal"]["value"].get<double>();
@@ -132,9 +139,10 @@ TEST(LiveTie, DockTieTakesBackABenchLevelOffByThreeMgalAndReplayIsIdentical) {
   const double b0_before = tie["b0_before_mgal"].get<double>(), b0_after = tie["b0_after_mgal"].get<double>();
   EXPECT_NEAR(b0_before, b0_fit_mgal + kB0OffsetMgal, 1e-6);  // b1 = 0: the bench level, extrapolated
   EXPECT_NEAR(b0_after, b0_fit_mgal, 0.1);                     // the post-processing fit to the same tie
-  // σ before: the extrapolation over 6 days at 0.3 mGal/day (1.8 mGal) and the fit's own; after: the tie's.
-  EXPECT_GT(tie["b0_before_sigma_mgal"].get<double>(), 1.7);
-  EXPECT_LT(tie["b0_before_sigma_mgal"].get<double>(), 2.0);
+  // σ before: the level's change between calibrations (io::kDefaultB0ChangeMgal, 5 mGal), the extrapolation
+  // over 6 days at 0.3 mGal/day (1.8 mGal) and the fit's own: √(5² + 1.8²) = 5.31 mGal; after: the tie's.
+  EXPECT_GT(tie["b0_before_sigma_mgal"].get<double>(), 5.2);
+  EXPECT_LT(tie["b0_before_sigma_mgal"].get<double>(), 5.5);
   EXPECT_GT(tie["b0_after_sigma_mgal"].get<double>(), 0.0);
   EXPECT_LT(tie["b0_after_sigma_mgal"].get<double>(), 0.2);
   EXPECT_EQ(live.json()["ties_used"].get<double>(), 1.0);
@@ -223,8 +231,10 @@ TEST(LiveTie, ATieOutsideTheDataKeepsTheBenchCalibrationProvisional) {
   t.join();
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   ASSERT_EQ(live.exit_code, 0) << live.err;
+  write_linear_bench_config(dir / "linear.yaml");
   const auto fit = run_cli({"fit", "--triax", dir / "plan/triax.csv", "--nav", dir / "plan/nav.csv", "--ties",
-                            dir / "plan/ties.csv", "--no-drift-rate", "--no-thermal", "--out", dir / "bench.json"});
+                            dir / "plan/ties.csv", "--config", dir / "linear.yaml", "--no-drift-rate", "--no-thermal",
+                            "--out", dir / "bench.json"});
   ASSERT_EQ(fit.exit_code, 0) << fit.err;
   {
     std::ofstream f(dir / "late_ties.csv");

@@ -69,6 +69,11 @@ struct EngineConfig {
   /// in RISG: σ_leak = σ_h·|u_h|, ≈ σ_h·sin(tilt). Enters sigma_mps2; 20 mGal is the magnitude of a
   /// triax's horizontal biases without a multi-position (tumble) calibration.
   double horizontal_bias_mps2 = 2.0e-4;
+  /// The tilt at which the level b0 was tied (the ties' mean up_x, up_y; EpochTerms): the ties' b0
+  /// absorbs the biases' leak b·u_ref, so what remains is b·(ū − u_ref), ū the output window's mean up
+  /// direction: σ_leak = σ_h·|ū − u_ref|. Without a reference (no ties), u_ref = 0.
+  bool tilt_reference_set = false;
+  double tilt_reference_up[2] = {0.0, 0.0};
   /// Outputs whose σ_leak exceeds this are flagged kFlagTiltLeak (e.g. pitched descents).
   double tilt_leak_flag_mps2 = 1.0e-5;
 

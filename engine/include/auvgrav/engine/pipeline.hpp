@@ -73,8 +73,12 @@ struct EpochTerms {
   double g_obs_mps2 = 0, kinematic_mps2 = 0, eotvos_mps2 = 0, gamma_surface_mps2 = 0, free_water_mps2 = 0,
          tide_mps2 = 0, drift_mps2 = 0, thermal_mps2 = 0;
   double temp_degC = 0, dtemp_dt_Kps = 0;
-  /// 1σ of the horizontal-axis biases' projection into g_obs at this tilt (EngineConfig::horizontal_bias_mps2).
+  /// 1σ of the horizontal-axis biases' projection into g_obs at this tilt (EngineConfig::horizontal_bias_mps2),
+  /// relative to the tilt reference when there is one (EngineConfig::tilt_reference_set).
   double tilt_leak_sigma_mps2 = 0;
+  /// The horizontal components of the measured up direction in the sensor frame (as the leak uses them:
+  /// u_x/|u|², u_y/|u|² in SISG, f_x/V, f_y/V in RISG). A horizontal bias b leaks in as b·(up_x, up_y).
+  double up_x = 0, up_y = 0;
   std::uint32_t flags = 0;
   /// Gravity at the sensor after motion, Eötvös and tide, before the sensor-error model:
   /// the quantity a tie compares with its station value.

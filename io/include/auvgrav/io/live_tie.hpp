@@ -41,6 +41,11 @@ namespace auvgrav::io {
 
 /// Default between-calibration change of the drift rate, 1σ (see the file comment).
 inline constexpr double kDefaultB1ChangeMgalPerDay = 0.3;
+/// Default change of the level b0 between the bench and the mission, 1σ: a quartz triax that is powered
+/// down, shipped and restarted comes back with an offset of a few mGal (assumption; the simulator's
+/// mission restarts the drift, which the bench extrapolated over 6 days misses by 4.9 mGal). Until a
+/// mission tie, the outputs carry it in sigma and are flagged calibration provisional.
+inline constexpr double kDefaultB0ChangeMgal = 5.0;
 
 /// One tie as live used it.
 struct LiveTieUse {
@@ -66,7 +71,7 @@ class LiveTieCalibration {
                      double b1_change_mps2_per_day);
   ~LiveTieCalibration();
 
-  /// The calibration to start with: the bench one with var(b1) += σ_Δb1².
+  /// The calibration to start with: the bench one with var(b1) += σ_Δb1² and var(b0) += (kDefaultB0ChangeMgal)².
   const drift::CalibrationModel& provisional() const { return provisional_; }
   /// The calibration in force (provisional until a tie was used).
   const drift::CalibrationModel& current() const { return current_; }

@@ -113,6 +113,14 @@ class TieObservationCollector {
   const std::vector<GravityTie>& ties() const { return ties_; }
   /// Epochs that fell in a tie window, per tie.
   const std::vector<std::int64_t>& epochs_per_tie() const { return n_per_tie_; }
+  /// The mean up direction's horizontal components (EpochTerms::up_x, up_y) over the epochs inside the
+  /// tie windows' margins: the tilt at which b0 is tied (EngineConfig::tilt_reference_up). False: none.
+  bool mean_up(double& ux, double& uy) const {
+    if (n_up_ == 0) return false;
+    ux = sum_up_[0] / static_cast<double>(n_up_);
+    uy = sum_up_[1] / static_cast<double>(n_up_);
+    return true;
+  }
 
  private:
   void close_bin();
@@ -123,6 +131,8 @@ class TieObservationCollector {
   EpochLowPass lp_;
   double noise_floor_mps2_ = 0;
   std::vector<std::int64_t> n_per_tie_;
+  double sum_up_[2] = {0, 0};
+  std::int64_t n_up_ = 0;
   struct Bin {
     int tie = -1;
     std::int64_t start_ns = 0;
@@ -209,6 +219,9 @@ struct FitReport {
   std::vector<GravityTie> ties;
   engine::RunCounters counters;
   std::vector<StaticPeriodUse> static_periods;  ///< detected and declared (fit: static, ties+static)
+  /// The tilt at which the ties fixed b0 (TieObservationCollector::mean_up), for pass 2's leak σ.
+  bool tie_up_set = false;
+  double tie_up[2] = {0, 0};
   int static_groups = 0;                        ///< unknown-reference groups (sites or periods) used
   /// Per parameter (drift::Parameter order): where its value comes from, e.g. "ties + static periods",
   /// "fixed: not observable (…)", "not estimated".
