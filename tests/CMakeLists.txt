@@ -96,3 +96,4 @@ auvgrav_stress(end_tie_lost_b1_changed 515 plan.4.static.tie=false "sensor.drift
 auvgrav_stress(clock_offset_500ms 11 navigation.time_offset_s=0.5)
 auvgrav_stress(unseen_seed 44)
 auvgrav_stress(multi_day_4_7d 12345 plan.2.lawnmower.lines=100)
+auvgrav_stress(dvl_noise_5x 519 navigation.velocity_noise_mps=0.05)

@@ -464,6 +464,36 @@ struct Pipeline::Impl {
     }
     seg_count = 0;
     next_centre = 1;
+    slope_c = -1;
+  }
+  // S = Σ_{k=−w..w} k·v_{c+k} and A = Σ v over the window, per horizontal axis. From node c to c + 1
+  // at the same w: S' = S + w·v_{c−w} + (w + 1)·v_{c+w+1} − A', A' = A − v_{c−w} + v_{c+w+1}, so the
+  // steady state costs O(1) per node; exact sums at a change of w, after a restart, and every 4096 nodes.
+  double slope_S[2] = {0, 0}, slope_A[2] = {0, 0};
+  std::int64_t slope_c = -1;
+  int slope_w = 0, slope_steps = 0;
+  void slope_sums(std::int64_t c, int w) {
+    const auto v = [&](std::int64_t j, int axis) { return axis == 0 ? at(j).s.v_east_mps : at(j).s.v_north_mps; };
+    if (c == slope_c + 1 && w == slope_w && ++slope_steps < 4096) {
+      for (int a = 0; a < 2; ++a) {
+        const double out = v(c - 1 - w, a), in = v(c + w, a);
+        slope_A[a] = slope_A[a] - out + in;
+        slope_S[a] = slope_S[a] + w * out + (w + 1.0) * in - slope_A[a];
+      }
+    } else {
+      slope_steps = 0;
+      for (int a = 0; a < 2; ++a) {
+        double sum = 0, asum = 0;
+        for (int k = -w; k <= w; ++k) {
+          sum += k * v(c + k, a);
+          asum += v(c + k, a);
+        }
+        slope_S[a] = sum;
+        slope_A[a] = asum;
+      }
+    }
+    slope_c = c;
+    slope_w = w;
   }
   const GridSample& at(std::int64_t j) const { return ring[static_cast<std::size_t>(j % static_cast<std::int64_t>(ring.size()))]; }
 
@@ -482,15 +512,10 @@ struct Pipeline::Impl {
                   d1_3pt(p.v_north_mps, c.v_north_mps, n.v_north_mps, h1, h2),
                   -d2_3pt(p.depth_m, c.depth_m, n.depth_m, h1, h2));
     if (w > 1) {  // the slope over ±w grid samples: Σ k·v_{c+k} / (h·Σ k²)
-      double se = 0, sn = 0;
-      for (int k = 1; k <= w; ++k) {
-        const NavSample &a = at(ic + k).s, &b = at(ic - k).s;
-        se += k * (a.v_east_mps - b.v_east_mps);
-        sn += k * (a.v_north_mps - b.v_north_mps);
-      }
+      slope_sums(ic, w);
       const double sk2 = w * (w + 1.0) * (2.0 * w + 1.0) / 3.0;
-      vdot.x() = se / (sk2 * h1);
-      vdot.y() = sn / (sk2 * h1);
+      vdot.x() = slope_S[0] / (sk2 * h1);
+      vdot.y() = slope_S[1] / (sk2 * h1);
     }
     const Vector3d a_kin = vdot + lever_acc;
     const Vector3d v(c.v_east_mps, c.v_north_mps, vU);

@@ -42,7 +42,7 @@ struct EngineConfig {
   /// matters little there: a horizontal-acceleration error cancels for a constant tilt. The window is
   /// centred (unbiased for a quadratic velocity), so nodes form velocity_smoothing_s / 2 later (live
   /// latency). SISG only; RISG and 0 keep the three-point difference.
-  double velocity_smoothing_s = 10.0;
+  double velocity_smoothing_s = 30.0;
   double max_triax_gap_s = 5.0;             ///< longer triax gaps: filter restarted
 
   // Reference field and reductions.

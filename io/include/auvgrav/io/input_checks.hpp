@@ -46,11 +46,12 @@ struct TimeSpan {
   }
 };
 
-/// A TriaxSource that records the TimeSpan of what it passes on.
-class SpanTriaxSource final : public TriaxSource {
+/// A source (TriaxSource or NavSource) that records the TimeSpan of what it passes on.
+template <class Source, class Sample>
+class SpanSource final : public Source {
  public:
-  explicit SpanTriaxSource(TriaxSource& src) : src_(src) {}
-  bool next(TriaxSample& s) override {
+  explicit SpanSource(Source& src) : src_(src) {}
+  bool next(Sample& s) override {
     if (!src_.next(s)) return false;
     span_.add(s.t_ns);
     return true;
@@ -59,26 +60,11 @@ class SpanTriaxSource final : public TriaxSource {
   const TimeSpan& span() const { return span_; }
 
  private:
-  TriaxSource& src_;
+  Source& src_;
   TimeSpan span_;
 };
-
-/// A NavSource that records the TimeSpan of what it passes on.
-class SpanNavSource final : public NavSource {
- public:
-  explicit SpanNavSource(NavSource& src) : src_(src) {}
-  bool next(NavSample& s) override {
-    if (!src_.next(s)) return false;
-    span_.add(s.t_ns);
-    return true;
-  }
-  const ReaderStats& stats() const override { return src_.stats(); }
-  const TimeSpan& span() const { return span_; }
-
- private:
-  NavSource& src_;
-  TimeSpan span_;
-};
+using SpanTriaxSource = SpanSource<TriaxSource, TriaxSample>;
+using SpanNavSource = SpanSource<NavSource, NavSample>;
 
 /// What the streams' time stamps say is wrong ("" when nothing is): no samples, times that run backwards
 /// (at least 10 % of the steps), or triax and navigation spans (the navigation moved to the triax clock by
