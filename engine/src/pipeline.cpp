@@ -50,7 +50,7 @@ using NavVec = std::array<double, kNavChannels>;
 
 // Output-filter channels.
 enum Out : int {
-  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kOutN
+  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kModelSigma, kDepthNoise, kVelNoise, kOutN
 };
 
 struct NavNode {
@@ -64,6 +64,9 @@ struct NavNode {
     return speed_mps;
   }
   NavVec ch{};
+  // The navigation noise estimates when the node was formed (NoiseEstimates): carried with the data, so
+  // that the sigma of an output does not depend on how triax and nav arrivals interleaved (live).
+  double depth_noise_m = 0, velocity_noise_mps = 0;
 };
 
 // Fixed-capacity ring buffer (no allocation after construction); the capacity is a power of two so that
@@ -550,6 +553,8 @@ struct Pipeline::Impl {
     node.v_east_mps = c.v_east_mps;  // speed: at first use (the light pass never needs most nodes')
     node.v_north_mps = c.v_north_mps;
     node.ch = x;
+    node.depth_noise_m = depth_noise_m();
+    node.velocity_noise_mps = velocity_noise_mps();
     nodes.push_back(node);
   }
 
@@ -691,10 +696,16 @@ struct Pipeline::Impl {
       e.g_obs_mps2 = root - ch[11];
       e.up_x = s.ax_mps2 / s.v_mps2;
       e.up_y = s.ay_mps2 / s.v_mps2;
+      // RISG assumes V is gravity's length; the electronics' IIR shortens a rotating up vector, so V
+      // reads g·|IIR[M ẑ]| (the SISG model's u, interpolated here too): the shortfall is RISG's
+      // systematic error under attitude motion, stated in sigma (16.6 mGal on the survey).
+      e.model_sigma_mps2 = kStandardGravity_mps2 * std::max(0.0, 1.0 - std::sqrt(ch[0] * ch[0] + ch[1] * ch[1] + ch[2] * ch[2]));
       e.kinematic_mps2 = (s.v_mps2 - root) + ch[11];
       e.eotvos_mps2 = -ch[14];
     }
     e.tilt_leak_sigma_mps2 = leak(e.up_x, e.up_y);
+    e.depth_noise_m = a.depth_noise_m;
+    e.velocity_noise_mps = a.velocity_noise_mps;
     e.gamma_surface_mps2 = ch[kGammaCh];
     e.free_water_mps2 = ch[kFwCh];
     e.tide_mps2 = tide_correction(t_epoch, lat, lon, depth);
@@ -744,7 +755,8 @@ struct Pipeline::Impl {
     const std::int64_t t_lp = e.t_sensor_ns - delay_round_ns;
     const double v[kOutN] = {e.g_obs_mps2, e.kinematic_mps2, e.eotvos_mps2, e.gamma_surface_mps2, e.free_water_mps2,
                              e.tide_mps2, e.drift_mps2, e.thermal_mps2, e.lat_deg, e.lon_deg, e.depth_m,
-                             std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.up_x, e.up_y};
+                             std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.up_x, e.up_y,
+                             e.model_sigma_mps2, e.depth_noise_m, e.velocity_noise_mps};
     lp->push(t_lp, v, e.flags);
     drain_lowpass();
   }
@@ -781,16 +793,17 @@ struct Pipeline::Impl {
     const double noise_in = cfg.sensor_white_mps2_per_rthz * std::sqrt(0.5 * fs_triax);
     const double sensor_sigma = noise_in * std::sqrt(h2);
     const double eot_sigma =
-        2.0 * kOmegaEarth_radps * std::cos(rad_from_deg(p.lat_deg)) * velocity_noise_mps() * std::sqrt(h2);
+        2.0 * kOmegaEarth_radps * std::cos(rad_from_deg(p.lat_deg)) * v[kVelNoise] * std::sqrt(h2);
     // The pressure depth's white noise through its second difference (compute_depth_noise_gain).
-    const double depth_sigma = depth_noise_m() * depth_gain / o.weight;
+    const double depth_sigma = v[kDepthNoise] * depth_gain / o.weight;
     // The calibration error is slow: its σ averaged over the window stands for the window's σ.
     const double cal_sigma = v[kCalSigma];
     // The horizontal biases are constant: their leak through the window is b·(window's mean up − the
     // tie's), so the oscillating attitude averages out (it did not when |u_h| itself was averaged).
     const double leak_sigma = leak(v[kUpX], v[kUpY]);
+    const double model_sigma = v[kModelSigma];  // RISG's attitude-filter shortfall (0 in SISG)
     p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + depth_sigma * depth_sigma +
-                             cal_sigma * cal_sigma + leak_sigma * leak_sigma);
+                             cal_sigma * cal_sigma + leak_sigma * leak_sigma + model_sigma * model_sigma);
     p.half_wavelength_m = p.speed_mps * cfg.filter_length_s / 2.0;
     p.flags = o.flags;
     if (p.speed_mps < 0.05) p.flags |= kFlagStatic;

@@ -79,6 +79,11 @@ struct EpochTerms {
   /// The horizontal components of the measured up direction in the sensor frame (as the leak uses them:
   /// u_x/|u|², u_y/|u|² in SISG, f_x/V, f_y/V in RISG). A horizontal bias b leaks in as b·(up_x, up_y).
   double up_x = 0, up_y = 0;
+  /// RISG only: g·(1 − |IIR[M ẑ]|), the shortening of V by attitude motion within the sensor IIR's
+  /// memory, which RISG does not correct (it enters sigma); 0 in SISG.
+  double model_sigma_mps2 = 0;
+  /// The navigation noise the sigma uses at this epoch (NoiseEstimates, as of the bracketing nav node).
+  double depth_noise_m = 0, velocity_noise_mps = 0;
   std::uint32_t flags = 0;
   /// Gravity at the sensor after motion, Eötvös and tide, before the sensor-error model:
   /// the quantity a tie compares with its station value.
