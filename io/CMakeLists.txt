@@ -20,6 +20,8 @@ auvgrav_add_module(io
     src/live_tie.cpp
     src/evaluation.cpp
     src/scenario_run.cpp
+    src/onboard_support.cpp
+    src/onboard_node.cpp
   PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3)
 target_compile_definitions(auvgrav_io PRIVATE AUVGRAV_VERSION="${PROJECT_VERSION}")
@@ -37,7 +39,9 @@ add_library(auvgrav_cli STATIC
   cli/simulate.cpp
   cli/process.cpp
   cli/scenario.cpp
+  cli/onboard_args.cpp
   cli/live.cpp
+  cli/replay.cpp
   cli/bench.cpp
   cli/convert.cpp
 )

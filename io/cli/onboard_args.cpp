@@ -1,0 +1,70 @@
+// Options and report keys shared by `auvgrav live` and `auvgrav replay` (onboard_args.hpp).
+#include "cli/onboard_args.hpp"
+
+#include "auvgrav/io/calibration_file.hpp"
+#include "auvgrav/io/process_config.hpp"
+#include "auvgrav/models/conventions.hpp"
+
+namespace auvgrav::cli {
+
+void add_tie_options(CLI::App& sub, OnboardOpts& o) {
+  sub.add_option("--ties", o.ties,
+                 "The mission's ties (ties.csv: t_start, t_end, position, g_mgal, sigma_mgal): at the end of each tie "
+                 "window b0 of the calibration is re-estimated there; outputs before are flagged calibration "
+                 "provisional (256)")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--tie-b1-change-mgal-per-day", o.tie_b1_change_mgal_per_day,
+                 "With --ties: 1-sigma change of the drift rate b1 between the bench and the mission (added to the "
+                 "b1 variance)")
+      ->check(CLI::Range(0.0, 1.0e3))
+      ->capture_default_str();
+}
+
+void add_dds_options(CLI::App& sub, OnboardOpts& o) {
+  sub.add_option("--domain-id", o.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  sub.add_option("--transport", o.transport, "DDS transport: default (shared memory + UDP), shm, udp-loopback, udp")
+      ->check(CLI::IsMember({"default", "shm", "udp-loopback", "udp"}))
+      ->capture_default_str();
+}
+
+io::OnboardConfig onboard_config(const OnboardOpts& o, const std::string& participant_name) {
+  io::OnboardConfig c;
+  c.process = o.config.empty() ? io::ProcessConfig{} : io::load_process_config(o.config);
+  const std::string cal = !o.calibration.empty() ? o.calibration : c.process.calibration.prior_file;
+  c.calibration = cal.empty() ? drift::CalibrationModel::none() : io::read_calibration(cal);
+  c.ties_file = o.ties;
+  c.tie_b1_change_mgal_per_day = o.tie_b1_change_mgal_per_day;
+  c.out_dir = o.out;
+  c.recording_dir = o.record;
+  c.dds.domain_id = o.domain_id;
+  c.dds.participant_name = participant_name;
+  if (o.transport == "shm") c.dds.transport = io::DdsConfig::Transport::kShm;
+  else if (o.transport == "udp-loopback") c.dds.transport = io::DdsConfig::Transport::kUdpLoopback;
+  else if (o.transport == "udp") c.dds.transport = io::DdsConfig::Transport::kUdp;
+  c.durable_inputs = !o.volatile_inputs;
+  c.resume = o.resume;
+  c.checkpoint_s = o.checkpoint_s;
+  c.sync_full = o.sync == "full";
+  c.idle_exit_s = o.idle_exit_s;
+  c.max_duration_s = o.max_duration_s;
+  return c;
+}
+
+void add_tie_report(Report& report, const io::LiveTieCalibration& tie) {
+  int used = 0;
+  for (std::size_t i = 0; i < tie.ties().size(); ++i) {
+    const auto& u = tie.ties()[i];
+    if (!u.used) continue;
+    ++used;
+    const std::string k = "tie" + std::to_string(i + 1);
+    report.add(k + "_b0_before_mgal", mgal_from_mps2(u.b0_before_mps2), "mGal");
+    report.add(k + "_b0_before_sigma_mgal", mgal_from_mps2(u.b0_before_sigma_mps2), "mGal");
+    report.add(k + "_b0_after_mgal", mgal_from_mps2(u.b0_after_mps2), "mGal");
+    report.add(k + "_b0_after_sigma_mgal", mgal_from_mps2(u.b0_after_sigma_mps2), "mGal");
+    report.add(k + "_epochs", static_cast<double>(u.epochs));
+  }
+  report.add("ties_used", static_cast<double>(used));
+  report.add("calibration_provisional_to_end", tie.updated() ? 0.0 : 1.0);
+}
+
+}  // namespace auvgrav::cli

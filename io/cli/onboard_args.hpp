@@ -1,0 +1,42 @@
+#pragma once
+/// @file onboard_args.hpp
+/// What `auvgrav live` and `auvgrav replay` share: their options, the io::OnboardConfig they make, and the
+/// report keys of the tie recalibration. The node itself is io/include/auvgrav/io/onboard_node.hpp.
+
+#include "auvgrav/io/onboard_node.hpp"
+#include "cli/report.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace auvgrav::cli {
+
+struct OnboardOpts {
+  std::string config, calibration, out, record;
+  std::string ties;  // --ties: the mission's tie file; b0 re-estimated at each tie (io/live_tie.hpp)
+  double tie_b1_change_mgal_per_day = io::kDefaultB1ChangeMgalPerDay;
+  int domain_id = 0;
+  std::string transport = "default";
+  double idle_exit_s = 0;
+  double max_duration_s = 0;
+  bool resume = false;
+  double checkpoint_s = 1;
+  bool volatile_inputs = false;
+  std::string sync = "full";
+};
+
+/// --ties, --tie-b1-change-mgal-per-day.
+void add_tie_options(CLI::App& sub, OnboardOpts& o);
+/// --domain-id, --transport.
+void add_dds_options(CLI::App& sub, OnboardOpts& o);
+
+/// The node's configuration from the options: --config (or the defaults), --calibration (or the config's
+/// calibration.prior_file, or none), the ties, the output folder, and for live the recording, DDS and run options.
+io::OnboardConfig onboard_config(const OnboardOpts& o, const std::string& participant_name);
+
+/// The --json keys of the tie recalibration: tie<i>_b0_before_mgal … per used tie, ties_used,
+/// calibration_provisional_to_end.
+void add_tie_report(Report& report, const io::LiveTieCalibration& tie);
+
+}  // namespace auvgrav::cli
