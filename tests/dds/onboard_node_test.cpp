@@ -1,0 +1,188 @@
+// io::OnboardNode in-process, without the command line: the node runs in a thread on a reserved DDS domain,
+// this thread publishes a short simulated mission with the input writers (as `simulate --publish` does), then
+// stops the node with its StopToken. Checks: every published sample received, recorded and used; status()
+// polled from another thread follows the run; the stop is prompt; the track equals replay_recording() of the
+// recording, byte for byte; a second node on the same folder is refused without --resume.
+#include "auvgrav/io/onboard_node.hpp"
+#include "auvgrav/io/recording.hpp"
+#include "auvgrav/io/scenario_file.hpp"
+#include "auvgrav/scenarios/simulator.hpp"
+#include "../support/files.hpp"
+#include "dds_test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+namespace {
+
+using namespace auvgrav;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+// The dds_cli test mission shortened to 5 min of dock and a 300 m line (~9 min of data: ~560 triax at 1 Hz,
+// ~5600 nav at 10 Hz).
+scenarios::Scenario short_mission() {
+  return io::load_scenario_file(std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml",
+                                {"plan.0.static.duration_s=300", "plan.1.cruise.length_m=300"})
+      .scenario;
+}
+
+// Publishes every simulated sample as fast as the reliable writers accept it (retrying on back-pressure).
+class Publisher final : public scenarios::SimulationSink {
+ public:
+  explicit Publisher(io::DdsNode& node) : triax_(node), nav_(node) {}
+  bool wait_for_subscriber(std::chrono::milliseconds t) {
+    return triax_.wait_for_matched(1, t) && nav_.wait_for_matched(1, t);
+  }
+  void on_triax(const TriaxSample& s, const scenarios::TruthSample&) override {
+    while (!triax_.publish(s)) ++retries;
+    ++triax;
+  }
+  void on_nav(const NavSample& s) override {
+    while (!nav_.publish(s)) ++retries;
+    ++nav;
+  }
+  void on_tie(const GravityTie&) override {}
+  void finish() {
+    triax_.wait_for_acknowledgments(10000ms);
+    nav_.wait_for_acknowledgments(10000ms);
+  }
+  std::uint64_t triax = 0, nav = 0, retries = 0;
+
+ private:
+  io::TriaxWriter triax_;
+  io::NavWriter nav_;
+};
+
+io::OnboardConfig node_config(const std::string& out, int domain) {
+  io::OnboardConfig c;
+  c.out_dir = out;
+  c.dds.domain_id = domain;
+  c.dds.participant_name = "onboard-node-test";
+  c.dds.transport = io::DdsConfig::Transport::kUdpLoopback;
+  c.checkpoint_s = 0.5;
+  c.sync_full = false;
+  c.max_duration_s = 120;  // a bound if the stop never comes
+  c.log = [](const std::string&) {};
+  return c;
+}
+
+TEST(OnboardNode, RunsInAThreadReceivesEverythingStopsOnRequestAndReplaysIdentically) {
+  test::TempDir dir("onboard_node", "run");
+  const int domain = test::test_domain(test::Suite::kSpare, 0);
+  io::OnboardConfig cfg = node_config(dir / "live", domain);
+  std::atomic<std::uint64_t> outputs_seen{0}, status_calls{0};
+  cfg.on_output = [&](const engine::TrackPoint&) { ++outputs_seen; };
+  cfg.on_status = [&](const io::OnboardStatus&) { ++status_calls; };
+  io::OnboardNode node(cfg);
+  EXPECT_EQ(node.status().phase, io::OnboardStatus::Phase::kReady);
+  EXPECT_EQ(node.config().recording_dir, (fs::path(dir / "live") / "recording").string());
+
+  io::StopToken stop;
+  io::OnboardSummary summary;
+  std::exception_ptr failure;
+  std::thread runner([&] {
+    try {
+      summary = node.run(stop);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  struct Joiner {  // a failed ASSERT below still stops and joins the node's thread
+    io::StopToken& stop;
+    std::thread& t;
+    ~Joiner() {
+      stop.request_stop();
+      if (t.joinable()) t.join();
+    }
+  } joiner{stop, runner};
+
+  io::DdsNode pub_node([&] {
+    io::DdsConfig d;
+    d.domain_id = domain;
+    d.participant_name = "onboard-node-test-pub";
+    d.transport = io::DdsConfig::Transport::kUdpLoopback;
+    return d;
+  }());
+  Publisher pub(pub_node);
+  ASSERT_TRUE(pub.wait_for_subscriber(20s));
+  scenarios::Simulator sim(short_mission());
+  const scenarios::SimulationStats st = sim.run(pub);
+  pub.finish();
+  ASSERT_GT(pub.triax, 300u);
+  EXPECT_EQ(static_cast<std::int64_t>(pub.triax), st.triax_samples);
+
+  // Poll status() from this thread until the node has every sample and published a status (1 Hz; bounded).
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  io::OnboardStatus s = node.status();
+  while ((s.triax_received < pub.triax || s.nav_received < pub.nav || status_calls == 0) &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+    s = node.status();
+  }
+  EXPECT_EQ(s.phase, io::OnboardStatus::Phase::kListening);
+  EXPECT_EQ(s.triax_received, pub.triax);
+  EXPECT_EQ(s.nav_received, pub.nav);
+
+  const auto asked = std::chrono::steady_clock::now();
+  stop.request_stop();
+  runner.join();
+  const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
+  if (failure) std::rethrow_exception(failure);
+  EXPECT_LT(stop_s, 5.0) << "run() took " << stop_s << " s to return after the stop request";
+  EXPECT_EQ(node.status().phase, io::OnboardStatus::Phase::kStopped);
+
+  EXPECT_EQ(summary.triax.received, pub.triax);
+  EXPECT_EQ(summary.nav.received, pub.nav);
+  EXPECT_EQ(summary.triax.lost, 0u);
+  EXPECT_EQ(summary.counters.triax_in, st.triax_samples);
+  EXPECT_EQ(summary.counters.nav_in, st.nav_samples);
+  EXPECT_GT(summary.counters.triax_used, st.triax_samples * 9 / 10);
+  EXPECT_GT(summary.outputs, 0u);
+  EXPECT_EQ(outputs_seen.load(), summary.outputs);  // every output published once, to the callback too
+  EXPECT_GE(status_calls.load(), 1u);
+  EXPECT_GE(summary.checkpoints, 2u);
+  EXPECT_FALSE(summary.resume);
+  EXPECT_GT(summary.latency.count, 0u);
+
+  const io::RecordingStats rs = io::RecordingReader(summary.recording_dir).stats();
+  EXPECT_EQ(rs.triax, pub.triax);
+  EXPECT_EQ(rs.nav, pub.nav);
+
+  // The track equals the replay of the recording, byte for byte (all three files).
+  io::OnboardConfig rcfg = node_config(dir / "replay", domain);
+  const io::ReplaySummary r = io::replay_recording(rcfg, summary.recording_dir);
+  EXPECT_EQ(r.inputs, pub.triax + pub.nav);
+  EXPECT_EQ(r.outputs, summary.outputs);
+  for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly.m77t"}) {
+    const std::string live = test::slurp(fs::path(dir / "live") / f), replay = test::slurp(fs::path(dir / "replay") / f);
+    EXPECT_FALSE(live.empty()) << f;
+    EXPECT_TRUE(live == replay) << f << " differs between the node and replay_recording";
+  }
+
+  // The folder now holds a checkpoint: a second node without resume is refused before creating anything.
+  EXPECT_THROW(io::OnboardNode again(node_config(dir / "live", domain)), std::runtime_error);
+}
+
+TEST(OnboardNode, RefusesABadConfigurationByField) {
+  test::TempDir dir("onboard_node", "bad");
+  io::OnboardConfig c = node_config(dir / "out", test::test_domain(test::Suite::kSpare, 1));
+  c.checkpoint_s = 0;
+  try {
+    io::OnboardNode node(c);
+    FAIL() << "checkpoint_s = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint_s"), std::string::npos) << e.what();
+  }
+  c = node_config(dir / "out", test::test_domain(test::Suite::kSpare, 1));
+  c.resume = true;  // nothing to resume
+  EXPECT_THROW(io::OnboardNode node(c), std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir / "out")) << "a refused resume created the output folder";
+}
+
+}  // namespace
