@@ -40,6 +40,7 @@ add_subdirectory(drift)      # drift error model (+ Ceres fits)
 add_subdirectory(engine)     # streaming pipeline
 add_subdirectory(scenarios)  # synthetic-mission simulator (uses models only)
 add_subdirectory(io)         # formats, Fast DDS, command line (the auvgrav executable)
+add_subdirectory(examples)   # embedding the onboard engine (io::OnboardNode), built and run by ctest
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
