@@ -5,6 +5,7 @@ auvgrav_add_module(io
     src/scenario_file.cpp
     src/yaml_strict.cpp
     src/process_config.cpp
+    src/config_schema.cpp
     src/calibration_file.cpp
     src/csv_writer.cpp
     src/mission_files.cpp
@@ -40,6 +41,7 @@ add_library(auvgrav_cli STATIC
   cli/live.cpp
   cli/bench.cpp
   cli/convert.cpp
+  cli/config.cpp
 )
 target_include_directories(auvgrav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auvgrav_cli PUBLIC auvgrav::io auvgrav::models auvgrav::engine auvgrav::scenarios

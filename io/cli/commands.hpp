@@ -40,6 +40,9 @@ void add_replay(CLI::App& app, Context& ctx);  // live.cpp
 // `auvgrav scenario run`.
 void add_scenario(CLI::App& app, Context& ctx);  // scenario.cpp
 
+// `auvgrav config keys` — the key reference, from the schema.
+void add_config(CLI::App& app, Context& ctx);  // config.cpp
+
 // `auvgrav bench` — throughput per stage.
 void add_bench(CLI::App& app, Context& ctx);  // bench.cpp
 

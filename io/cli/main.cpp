@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   add_live(app, ctx);
   add_replay(app, ctx);
   add_bench(app, ctx);
+  add_config(app, ctx);
 
   try {
     app.parse(argc, argv);

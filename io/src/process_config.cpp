@@ -7,6 +7,7 @@
 #include "auvgrav/io/csv_reader.hpp"
 #include "auvgrav/models/time.hpp"
 #include "process_config_internal.hpp"
+#include "schema_binding.hpp"
 #include "yaml_strict.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
@@ -31,41 +33,6 @@ using engine::MotionMode;
 namespace {
 
 using namespace yaml_strict;
-
-const std::vector<std::string> kTopKeys = {
-    "mode",           "mount_pitch_deg",      "mount_roll_deg",    "mount_yaw_deg",   "lever_arm_m",
-    "iir_corner_hz",  "full_scale_g",         "nav_time_offset_s", "estimate_time_offset",
-    "max_time_offset_s", "max_nav_gap_s",     "velocity_smoothing_s", "max_triax_gap_s",   "water_density_kgm3", "geoid_height_m",
-    "tide",           "filter",               "noise",             "calibration"};
-const std::vector<std::string> kFilterKeys = {"kind", "length_s", "mode", "output_interval_s", "emit_edges"};
-const std::vector<std::string> kNoiseKeys = {"sensor_white_mps2_per_rthz", "velocity_noise_mps", "depth_noise_m", "horizontal_bias_mps2",
-                                             "tilt_leak_flag_mps2"};
-const std::vector<std::string> kCalibrationKeys = {"fit",          "prior_file", "prior_scenario", "drift_rate",
-                                                   "thermal",      "thermal_rate", "settling",     "average_s",
-                                                   "tie_margin_s", "prior",        "static"};
-const std::vector<std::string> kPriorKeys = {"b1_sigma_mgal_per_day",
-                                             "b1_change_sigma_mgal_per_day",
-                                             "thermal_sigma_mgal_per_K",
-                                             "thermal_rate_sigma_mgal_per_K_per_h",
-                                             "settling_sigma_mgal",
-                                             "settling_tau_day",
-                                             "max_abs_b1_mgal_per_day",
-                                             "max_abs_thermal_mgal_per_K",
-                                             "max_abs_settling_mgal"};
-const std::vector<std::string> kStaticKeys = {"detect",
-                                              "block_s",
-                                              "min_duration_s",
-                                              "max_speed_mps",
-                                              "max_depth_range_m",
-                                              "max_heading_range_deg",
-                                              "max_gravity_std_mgal",
-                                              "max_position_drift_m",
-                                              "site_radius_m",
-                                              "site_depth_tolerance_m",
-                                              "margin_s",
-                                              "offsets",
-                                              "windows",
-                                              "windows_file"};
 
 /// EngineConfig field names that are not key names here: refused with the key to write instead.
 const std::map<std::string, std::string> kTopHints = {
@@ -108,63 +75,230 @@ std::string choice_text(const std::vector<Choice<E>>& choices, E value) {
   return "";
 }
 
-/// Reads one section's keys into a ProcessConfig and records which were given (keys_set, relative to the
-/// configuration's root path).
-class Reader {
- public:
-  Reader(const std::string& root, ProcessConfig& config) : root_(root), config_(config) {}
+// ---------------------------------------------------------------------------------------------------------
+// The schema: every key, declared once (config_schema.hpp). Read and written in this order; the defaults
+// are the structs' initialisers (engine/config.hpp, CalibrationPlan), read through the bindings.
 
-  template <typename T>
-  bool get(const MapView& m, const std::string& key, T& out) {
-    if (!m.read(key, out)) return false;
-    note(m, key);
-    return true;
+using schema::above;
+using schema::below;
+using schema::closed;
+using schema::Type;
+using PField = schema::Field<ProcessConfig>;
+
+#define AG_REF(expr) +[](ProcessConfig& c) -> auto& { return c.expr; }
+#define AG_CHOICE(expr, E) \
+  +[](const ProcessConfig& c) { return static_cast<int>(c.expr); }, +[](ProcessConfig& c, int v) { c.expr = static_cast<E>(v); }
+
+PField num(const char* path, const char* unit, schema::Range range, double& (*ref)(ProcessConfig&), const char* doc) {
+  PField f{{path, Type::kNumber, unit, range, {}, "", doc}, {}};
+  f.bind.num = ref;
+  return f;
+}
+PField vec3(const char* path, const char* unit, schema::Range range, schema::Vec3& (*ref)(ProcessConfig&),
+            const char* doc) {
+  PField f{{path, Type::kVec3, unit, range, {}, "", doc}, {}};
+  f.bind.vec3 = ref;
+  return f;
+}
+PField flag(const char* path, bool& (*ref)(ProcessConfig&), const char* doc) {
+  PField f{{path, Type::kBool, "", {}, {}, "", doc}, {}};
+  f.bind.flag = ref;
+  return f;
+}
+PField file_path(const char* path, std::string& (*ref)(ProcessConfig&), const char* doc) {
+  PField f{{path, Type::kPath, "", {}, {}, "", doc}, {}};
+  f.bind.text = ref;
+  return f;
+}
+template <typename E>
+PField choice(const char* path, const std::vector<Choice<E>>& choices, int (*get)(const ProcessConfig&),
+              void (*set)(ProcessConfig&, int), const char* doc) {
+  PField f{{path, Type::kChoice, "", {}, {}, "", doc}, {}};
+  for (const Choice<E>& c : choices) {
+    f.key.choices.emplace_back(c.text);
+    f.bind.choice_values.push_back(static_cast<int>(c.value));
   }
+  f.bind.get_choice = get;
+  f.bind.set_choice = set;
+  return f;
+}
 
-  /// A path: a text, or nothing (`prior_file:`, `--set calibration.prior_file=`) for none.
-  bool path(const MapView& m, const std::string& key, std::string& out) {
-    if (!m.has(key)) return false;
-    const YAML::Node n = m.node(key);
-    if (n.IsNull()) {
-      out.clear();
-      note(m, key);
-      return true;
-    }
-    return get(m, key, out);
+void read_windows(const MapView& m, const std::string& key, ProcessConfig& c);
+std::string windows_text(const ProcessConfig& c);
+
+constexpr double kMaxDuration = EngineConfig::kMaxDuration_s;  // 1e8 s: calibration durations become int64 ns
+
+const std::vector<PField>& fields() {
+  static const std::vector<PField> kFields = [] {
+    std::vector<PField> f = {
+        choice("mode", kModes, AG_CHOICE(engine.mode, MotionMode),
+               "sisg: attitude-based; risg: rotation-invariant, uses |f| (no attitude)"),
+        num("mount_pitch_deg", "deg", closed(-180, 180), AG_REF(engine.mount_pitch_deg),
+            "installation: sensor → body pitch (seed appendix)"),
+        num("mount_roll_deg", "deg", closed(-180, 180), AG_REF(engine.mount_roll_deg), "installation: sensor → body roll"),
+        num("mount_yaw_deg", "deg", closed(-180, 180), AG_REF(engine.mount_yaw_deg), "installation: sensor → body yaw"),
+        vec3("lever_arm_m", "m", closed(-100, 100), AG_REF(engine.lever_arm_m), "nav reference → sensor, body RFU"),
+        num("iir_corner_hz", "Hz", closed(0, 100), AG_REF(engine.iir_corner_hz),
+            "the electronics' 5-stage IIR corner (IA = 13); 0 = not modelled"),
+        num("full_scale_g", "g", above(0.5, 10), AG_REF(engine.full_scale_g),
+            "samples beyond this (or flagged) are rejected as clipped"),
+        num("nav_time_offset_s", "s", closed(-EngineConfig::kMaxClockOffset_s, EngineConfig::kMaxClockOffset_s),
+            AG_REF(engine.nav_time_offset_s), "nav clock − triax clock"),
+        flag("estimate_time_offset", AG_REF(engine.estimate_time_offset),
+             "estimate the offset by cross-correlation of vertical accelerations"),
+        num("max_time_offset_s", "s", above(0, EngineConfig::kMaxOffsetSearch_s), AG_REF(engine.max_time_offset_s),
+            "search range of the estimate"),
+        num("max_nav_gap_s", "s", above(0, EngineConfig::kMaxDuration_s), AG_REF(engine.max_nav_gap_s),
+            "longer nav gaps: triax epochs rejected (counted), outputs flagged"),
+        num("velocity_smoothing_s", "s", closed(0, 600), AG_REF(engine.velocity_smoothing_s),
+            "SISG horizontal accelerations: least-squares slope of the DVL velocities over this; 0 = 3-point"),
+        num("max_triax_gap_s", "s", above(0, EngineConfig::kMaxDuration_s), AG_REF(engine.max_triax_gap_s),
+            "longer triax gaps: filter restarted"),
+        num("water_density_kgm3", "kg/m3", closed(900, 1100), AG_REF(engine.water_density_kgm3),
+            "free-water gradient 0.3086 − 4πGρ_w mGal/m"),
+        num("geoid_height_m", "m", closed(-200, 200), AG_REF(engine.geoid_height_m), "sea surface above the ellipsoid"),
+        flag("tide", AG_REF(engine.tide), "correct the solid-earth tide (Longman 1959)"),
+        choice("filter.kind", kKinds, AG_CHOICE(engine.filter_kind, FilterKind), "output FIR window"),
+        num("filter.length_s", "s", closed(1, EngineConfig::kMaxFilterLength_s), AG_REF(engine.filter_length_s),
+            "FIR length (the seed's preset: boxcar, 60 s)"),
+        choice("filter.mode", kFilterModes, AG_CHOICE(engine.filter_mode, FilterMode),
+               "zero_phase: reprocessing, centred; causal: onboard, delayed by length/2"),
+        num("filter.output_interval_s", "s", closed(0.01, EngineConfig::kMaxFilterLength_s),
+            AG_REF(engine.output_interval_s), "time between outputs"),
+        flag("filter.emit_edges", AG_REF(engine.emit_edges), "emit flagged outputs at data edges instead of dropping them"),
+        num("noise.sensor_white_mps2_per_rthz", "m/s2/√Hz", closed(0, 1e-2), AG_REF(engine.sensor_white_mps2_per_rthz),
+            "sensor white noise assumed for sigma"),
+        num("noise.velocity_noise_mps", "m/s", closed(0, 10), AG_REF(engine.velocity_noise_mps),
+            "DVL white noise (1σ) until estimated from the data"),
+        num("noise.depth_noise_m", "m", closed(0, 100), AG_REF(engine.depth_noise_m),
+            "pressure-depth white noise (1σ) until estimated from the data"),
+        num("noise.horizontal_bias_mps2", "m/s2", closed(0, 1), AG_REF(engine.horizontal_bias_mps2),
+            "1σ of the X/Y biases: their leak at the tilt enters sigma"),
+        num("noise.tilt_leak_flag_mps2", "m/s2", above(0, 1), AG_REF(engine.tilt_leak_flag_mps2),
+            "outputs whose leak σ exceeds this are flagged tilt leak"),
+        choice("calibration.fit", kFits, AG_CHOICE(calibration.fit, CalibrationPlan::Fit),
+               "what the sensor-error model is fitted to"),
+        file_path("calibration.prior_file", AG_REF(calibration.prior_file),
+                  "calibration JSON from `auvgrav fit` (e.g. a bench fit); \"\" = none"),
+        file_path("calibration.prior_scenario", AG_REF(calibration.prior_scenario),
+                  "`scenario run` only: a scenario whose own fit is the prior; \"\" = none"),
+        flag("calibration.drift_rate", AG_REF(calibration.drift_rate), "estimate b1"),
+        flag("calibration.thermal", AG_REF(calibration.thermal), "estimate c"),
+        flag("calibration.thermal_rate", AG_REF(calibration.thermal_rate), "estimate d"),
+        flag("calibration.settling", AG_REF(calibration.settling), "estimate a, τ"),
+        num("calibration.average_s", "s", above(0, kMaxDuration), AG_REF(calibration.average_s),
+            "tie observations: averages over this long"),
+        num("calibration.tie_margin_s", "s", closed(0, kMaxDuration), AG_REF(calibration.tie_margin_s),
+            "skip this much at both ends of a tie window"),
+        num("calibration.prior.b1_sigma_mgal_per_day", "mGal/day", closed(1e-6, 1000),
+            AG_REF(calibration.prior.b1_sigma_mgal_per_day), "no bench: b1 = 0 ± this"),
+        num("calibration.prior.b1_change_sigma_mgal_per_day", "mGal/day", closed(1e-6, 1000),
+            AG_REF(calibration.prior.b1_change_sigma_mgal_per_day), "with a bench: change of b1 since the bench"),
+        num("calibration.prior.thermal_sigma_mgal_per_K", "mGal/K", closed(1e-6, 1000),
+            AG_REF(calibration.prior.thermal_sigma_mgal_per_K), "no bench c: c = 0 ± this"),
+        num("calibration.prior.thermal_rate_sigma_mgal_per_K_per_h", "mGal/(K/h)", closed(1e-6, 1e4),
+            AG_REF(calibration.prior.thermal_rate_sigma_mgal_per_K_per_h), "no bench d: d = 0 ± this"),
+        num("calibration.prior.settling_sigma_mgal", "mGal", closed(0, 1000), AG_REF(calibration.prior.settling_sigma_mgal),
+            "settling amplitude a = 0 ± this (0: no settling term)"),
+        num("calibration.prior.settling_tau_day", "day", closed(1e-3, 1000), AG_REF(calibration.prior.settling_tau_day),
+            "settling time constant τ of the prior"),
+        num("calibration.prior.max_abs_b1_mgal_per_day", "mGal/day", closed(1e-3, 1e4),
+            AG_REF(calibration.prior.max_abs_b1_mgal_per_day), "larger b1 estimates are not believed"),
+        num("calibration.prior.max_abs_thermal_mgal_per_K", "mGal/K", closed(1e-3, 1e4),
+            AG_REF(calibration.prior.max_abs_thermal_mgal_per_K), "larger c estimates are not believed"),
+        num("calibration.prior.max_abs_settling_mgal", "mGal", closed(1e-3, 1e4),
+            AG_REF(calibration.prior.max_abs_settling_mgal), "larger a estimates are not believed"),
+        flag("calibration.static.detect", AG_REF(calibration.static_periods.detect), "detect rests in the data"),
+        num("calibration.static.block_s", "s", above(0, kMaxDuration), AG_REF(calibration.static_periods.detector.block_s),
+            "detection block length"),
+        num("calibration.static.min_duration_s", "s", above(0, kMaxDuration),
+            AG_REF(calibration.static_periods.detector.min_duration_s), "shortest rest (>= block_s)"),
+        num("calibration.static.max_speed_mps", "m/s", above(0, 10), AG_REF(calibration.static_periods.detector.max_speed_mps),
+            "rest: speed under this"),
+        num("calibration.static.max_depth_range_m", "m", above(0, 1e4),
+            AG_REF(calibration.static_periods.detector.max_depth_range_m), "rest: depth range per block under this"),
+        num("calibration.static.max_heading_range_deg", "deg", above(0, 360),
+            AG_REF(calibration.static_periods.detector.max_heading_range_deg), "rest: heading range per block under this"),
+        num("calibration.static.max_gravity_std_mgal", "mGal", above(0, 1e6),
+            AG_REF(calibration.static_periods.detector.max_gravity_std_mgal),
+            "rest: scatter of motion-corrected gravity under this"),
+        num("calibration.static.max_position_drift_m", "m", above(0, 1e6),
+            AG_REF(calibration.static_periods.detector.max_position_drift_m), "rest: position drift under this"),
+        num("calibration.static.site_radius_m", "m", above(0, 1e7), AG_REF(calibration.static_periods.detector.site_radius_m),
+            "rests within this are one site"),
+        num("calibration.static.site_depth_tolerance_m", "m", above(0, 1e4),
+            AG_REF(calibration.static_periods.detector.site_depth_tolerance_m), "… and within this depth"),
+        num("calibration.static.margin_s", "s", closed(0, kMaxDuration), AG_REF(calibration.static_periods.margin_s),
+            "skip this much at both ends of a rest"),
+        choice("calibration.static.offsets", kOffsets, AG_CHOICE(calibration.static_periods.per_site, bool),
+               "one free offset per site or per period"),
+    };
+    PField windows{{"calibration.static.windows", Type::kWindows, "", {}, {}, "",
+                    "declared rests [[start, end], ...] (ISO 8601 UTC or Unix seconds)"},
+                   {}};
+    windows.bind.read_custom = read_windows;
+    windows.bind.write_custom = windows_text;
+    f.push_back(windows);
+    f.push_back(file_path("calibration.static.windows_file", AG_REF(calibration.static_periods.windows_file),
+                          "more declared rests, one \"start,end\" a line; \"\" = none"));
+    return f;
+  }();
+  return kFields;
+}
+
+#undef AG_REF
+#undef AG_CHOICE
+
+/// The keys of the map at `section` (leaves and sub-sections), in table order.
+std::vector<std::string> section_keys(const std::string& section) {
+  std::vector<std::string> keys;
+  for (const PField& f : fields()) {
+    const std::string& p = f.key.path;
+    if (!section.empty() && !(p.size() > section.size() && p.compare(0, section.size(), section) == 0 &&
+                              p[section.size()] == '.'))
+      continue;
+    const std::string rest = section.empty() ? p : p.substr(section.size() + 1);
+    const std::string child = rest.substr(0, rest.find('.'));
+    if (std::find(keys.begin(), keys.end(), child) == keys.end()) keys.push_back(child);
   }
+  return keys;
+}
 
-  void note_key(const MapView& m, const std::string& key) { note(m, key); }
 
-  template <typename E>
-  bool choice(const MapView& m, const std::string& key, E& out, const std::vector<Choice<E>>& choices) {
-    std::string text;
-    if (!m.read(key, text)) return false;
-    std::vector<std::string> names;
-    for (const Choice<E>& c : choices) {
-      names.emplace_back(c.text);
-      if (text == c.text) {
-        out = c.value;
-        note(m, key);
-        return true;
+/// calibration.static.windows: a list of [start, end] (ISO 8601 UTC text or Unix seconds), end after start.
+void read_windows(const MapView& m, const std::string& key, ProcessConfig& c) {
+  const Ctx& ctx = m.ctx();
+  auto& windows = c.calibration.static_periods.windows;
+  windows.clear();
+  const std::string wpath = m.path(key);
+  const auto items = list_items(ctx, m.node(key), wpath);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string ip = index_path(wpath, i);
+    if (!items[i].IsSequence() || items[i].size() != 2)
+      ctx.fail(ip, items[i].Mark(), "a window is [start, end] (ISO 8601 UTC text or Unix seconds), got " + describe(items[i]));
+    std::int64_t t[2];
+    for (std::size_t k = 0; k < 2; ++k) {
+      const YAML::Node n = items[i][k];
+      const std::string kp = index_path(ip, k);
+      const std::string text = read_text(ctx, n, kp);
+      try {
+        t[k] = parse_time_field(text);
+      } catch (const std::invalid_argument& bad_time) {
+        ctx.fail(kp, n.Mark(), std::string("not a time: ") + bad_time.what());
       }
     }
-    m.fail(key, "unknown value \"" + text + "\"" + suggestion(text, names, "values"));
+    if (t[1] <= t[0]) ctx.fail(ip, items[i].Mark(), "the window's end must be after its start");
+    windows.emplace_back(t[0], t[1]);
   }
+}
 
- private:
-  void note(const MapView& m, const std::string& key) {
-    const std::string full = m.path(key);
-    config_.keys_set.push_back(root_.empty() ? full : full.substr(root_.size() + 1));
-  }
-
-  std::string root_;
-  ProcessConfig& config_;
-};
-
-/// A duration the calibration passes turn into int64 ns: at most EngineConfig::kMaxDuration_s (1e8 s).
-void at_most_duration(const MapView& m, const std::string& key, double v) {
-  m.check(key, v <= EngineConfig::kMaxDuration_s,
-          "must be <= 1e8 s (3.2 years; times are int64 ns), got " + number_text(v));
+std::string windows_text(const ProcessConfig& c) {
+  const auto& windows = c.calibration.static_periods.windows;
+  std::string s = "[";
+  for (std::size_t i = 0; i < windows.size(); ++i)
+    s += (i ? ", " : "") + std::string("[") + quoted(models::format_iso8601_utc_ns(windows[i].first)) + ", " +
+         quoted(models::format_iso8601_utc_ns(windows[i].second)) + "]";
+  return s + "]";
 }
 
 /// Resolves a path given in the configuration and checks that it names an existing file.
@@ -238,140 +372,56 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
   ProcessConfig c;
   EngineConfig& e = c.engine;
   CalibrationPlan& p = c.calibration;
-  Reader r(path, c);
 
-  const MapView top(ctx, node, path, kTopKeys, kTopHints);
-  r.choice(top, "mode", e.mode, kModes);
-  for (const auto& [key, value] : {std::pair<const char*, double*>{"mount_pitch_deg", &e.mount_pitch_deg},
-                                    {"mount_roll_deg", &e.mount_roll_deg},
-                                    {"mount_yaw_deg", &e.mount_yaw_deg}}) {
-    r.get(top, key, *value);
-    // As the scenario's sensor: outside this is a unit slip (radians would be inside, but degrees is in the name).
-    in_range(top, key, *value, -180.0, 180.0, "deg");
+  // One MapView per section, made when its first key is reached (so unknown keys are refused section by
+  // section, in the order of the table); every key read per its schema entry.
+  std::map<std::string, std::unique_ptr<MapView>> views;
+  const auto view = [&](const std::string& section) -> const MapView& {
+    auto it = views.find(section);
+    if (it != views.end()) return *it->second;
+    std::unique_ptr<MapView> v;
+    if (section.empty()) {
+      v = std::make_unique<MapView>(ctx, node, path, section_keys(""), kTopHints);
+    } else {
+      const std::string parent = schema::section_of(section);
+      const std::string leaf = schema::leaf_of(section);
+      auto pit = views.find(parent);
+      assert(pit != views.end() && "sections come after their parent in the table");
+      const MapView& pv = *pit->second;
+      v = std::make_unique<MapView>(ctx, pv.node(leaf), pv.path(leaf), section_keys(section));
+    }
+    return *views.emplace(section, std::move(v)).first->second;
+  };
+  for (const PField& f : fields()) {
+    const std::string section = schema::section_of(f.key.path);
+    const MapView& m = view(section);
+    if (schema::read_field(m, schema::leaf_of(f.key.path), f, c)) c.keys_set.push_back(f.key.path);
   }
-  r.get(top, "lever_arm_m", e.lever_arm_m);
-  r.get(top, "iir_corner_hz", e.iir_corner_hz);
-  r.get(top, "full_scale_g", e.full_scale_g);
-  r.get(top, "nav_time_offset_s", e.nav_time_offset_s);
-  r.get(top, "estimate_time_offset", e.estimate_time_offset);
-  r.get(top, "max_time_offset_s", e.max_time_offset_s);
-  r.get(top, "max_nav_gap_s", e.max_nav_gap_s);
-  r.get(top, "velocity_smoothing_s", e.velocity_smoothing_s);
-  r.get(top, "max_triax_gap_s", e.max_triax_gap_s);
-  r.get(top, "water_density_kgm3", e.water_density_kgm3);
-  r.get(top, "geoid_height_m", e.geoid_height_m);
-  r.get(top, "tide", e.tide);
+  const MapView& top = view("");
+  const MapView& filter = view("filter");
+  const MapView& noise = view("noise");
+  const MapView& cal = view("calibration");
+  const MapView& stat = view("calibration.static");
 
-  const MapView filter(ctx, top.node("filter"), top.path("filter"), kFilterKeys);
-  r.choice(filter, "kind", e.filter_kind, kKinds);
-  r.get(filter, "length_s", e.filter_length_s);
-  r.choice(filter, "mode", e.filter_mode, kFilterModes);
-  r.get(filter, "output_interval_s", e.output_interval_s);
-  r.get(filter, "emit_edges", e.emit_edges);
-
-  const MapView noise(ctx, top.node("noise"), top.path("noise"), kNoiseKeys);
-  r.get(noise, "sensor_white_mps2_per_rthz", e.sensor_white_mps2_per_rthz);
-  r.get(noise, "velocity_noise_mps", e.velocity_noise_mps);
-  r.get(noise, "depth_noise_m", e.depth_noise_m);
-  r.get(noise, "horizontal_bias_mps2", e.horizontal_bias_mps2);
-  r.get(noise, "tilt_leak_flag_mps2", e.tilt_leak_flag_mps2);
-
-  const MapView cal(ctx, top.node("calibration"), top.path("calibration"), kCalibrationKeys);
-  r.choice(cal, "fit", p.fit, kFits);
-  if (r.path(cal, "prior_file", p.prior_file)) p.prior_file = resolve_existing(cal, "prior_file", p.prior_file, paths);
-  if (r.path(cal, "prior_scenario", p.prior_scenario)) {
+  // Checks beyond a key's own range.
+  if (!p.prior_file.empty()) p.prior_file = resolve_existing(cal, "prior_file", p.prior_file, paths);
+  if (!p.prior_scenario.empty()) {
     p.prior_scenario = resolve_existing(cal, "prior_scenario", p.prior_scenario, paths);
     std::error_code ec;
-    cal.check("prior_scenario",
-              p.prior_scenario.empty() || paths.own_file.empty() || !fs::equivalent(p.prior_scenario, paths.own_file, ec),
+    cal.check("prior_scenario", paths.own_file.empty() || !fs::equivalent(p.prior_scenario, paths.own_file, ec),
               "names this file itself: a scenario cannot be its own prior");
   }
   cal.check_pair("prior_scenario", "prior_file", p.prior_file.empty() || p.prior_scenario.empty(),
                  "give prior_file or prior_scenario, not both");
-  r.get(cal, "drift_rate", p.drift_rate);
-  r.get(cal, "thermal", p.thermal);
-  r.get(cal, "thermal_rate", p.thermal_rate);
-  r.get(cal, "settling", p.settling);
-  r.get(cal, "average_s", p.average_s);
-  positive(cal, "average_s", p.average_s);
-  at_most_duration(cal, "average_s", p.average_s);
-  r.get(cal, "tie_margin_s", p.tie_margin_s);
-  non_negative(cal, "tie_margin_s", p.tie_margin_s);
-  at_most_duration(cal, "tie_margin_s", p.tie_margin_s);
-
-  {
-    auto& pr = p.prior;
-    const MapView prior(ctx, cal.node("prior"), cal.path("prior"), kPriorKeys);
-    for (const auto& [key, value, lo, hi] :
-         {std::tuple<const char*, double*, double, double>{"b1_sigma_mgal_per_day", &pr.b1_sigma_mgal_per_day, 1e-6, 1000},
-          {"b1_change_sigma_mgal_per_day", &pr.b1_change_sigma_mgal_per_day, 1e-6, 1000},
-          {"thermal_sigma_mgal_per_K", &pr.thermal_sigma_mgal_per_K, 1e-6, 1000},
-          {"thermal_rate_sigma_mgal_per_K_per_h", &pr.thermal_rate_sigma_mgal_per_K_per_h, 1e-6, 1e4},
-          {"settling_sigma_mgal", &pr.settling_sigma_mgal, 0, 1000},
-          {"settling_tau_day", &pr.settling_tau_day, 1e-3, 1000},
-          {"max_abs_b1_mgal_per_day", &pr.max_abs_b1_mgal_per_day, 1e-3, 1e4},
-          {"max_abs_thermal_mgal_per_K", &pr.max_abs_thermal_mgal_per_K, 1e-3, 1e4},
-          {"max_abs_settling_mgal", &pr.max_abs_settling_mgal, 1e-3, 1e4}}) {
-      r.get(prior, key, *value);
-      prior.check(key, std::isfinite(*value) && *value >= lo && *value <= hi,
-                  "must be in [" + number_text(lo) + ", " + number_text(hi) + "]");
-    }
-  }
-
   auto& st = p.static_periods;
-  const MapView stat(ctx, cal.node("static"), cal.path("static"), kStaticKeys);
-  r.get(stat, "detect", st.detect);
-  auto& d = st.detector;
-  for (const auto& [key, value] : {std::pair<const char*, double*>{"block_s", &d.block_s},
-                                    {"min_duration_s", &d.min_duration_s},
-                                    {"max_speed_mps", &d.max_speed_mps},
-                                    {"max_depth_range_m", &d.max_depth_range_m},
-                                    {"max_heading_range_deg", &d.max_heading_range_deg},
-                                    {"max_gravity_std_mgal", &d.max_gravity_std_mgal},
-                                    {"max_position_drift_m", &d.max_position_drift_m},
-                                    {"site_radius_m", &d.site_radius_m},
-                                    {"site_depth_tolerance_m", &d.site_depth_tolerance_m}}) {
-    r.get(stat, key, *value);
-    positive(stat, key, *value);
-  }
-  at_most_duration(stat, "block_s", d.block_s);
-  at_most_duration(stat, "min_duration_s", d.min_duration_s);
-  stat.check_pair("min_duration_s", "block_s", d.min_duration_s >= d.block_s, "min_duration_s must be >= block_s");
-  r.get(stat, "margin_s", st.margin_s);
-  non_negative(stat, "margin_s", st.margin_s);
-  at_most_duration(stat, "margin_s", st.margin_s);
-  r.choice(stat, "offsets", st.per_site, kOffsets);
-  if (stat.has("windows")) {
-    st.windows.clear();
-    const std::string wpath = stat.path("windows");
-    const auto items = list_items(ctx, stat.node("windows"), wpath);
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      const std::string ip = index_path(wpath, i);
-      if (!items[i].IsSequence() || items[i].size() != 2)
-        ctx.fail(ip, items[i].Mark(), "a window is [start, end] (ISO 8601 UTC text or Unix seconds), got " + describe(items[i]));
-      std::int64_t t[2];
-      for (std::size_t k = 0; k < 2; ++k) {
-        const YAML::Node n = items[i][k];
-        const std::string kp = index_path(ip, k);
-        const std::string text = read_text(ctx, n, kp);
-        try {
-          t[k] = parse_time_field(text);
-        } catch (const std::invalid_argument& bad_time) {
-          ctx.fail(kp, n.Mark(), std::string("not a time: ") + bad_time.what());
-        }
-      }
-      if (t[1] <= t[0]) ctx.fail(ip, items[i].Mark(), "the window's end must be after its start");
-      st.windows.emplace_back(t[0], t[1]);
-    }
-    r.note_key(stat, "windows");
-  }
-  if (r.path(stat, "windows_file", st.windows_file))
-    st.windows_file = resolve_existing(stat, "windows_file", st.windows_file, paths);
+  stat.check_pair("min_duration_s", "block_s", st.detector.min_duration_s >= st.detector.block_s,
+                  "min_duration_s must be >= block_s");
+  if (!st.windows_file.empty()) st.windows_file = resolve_existing(stat, "windows_file", st.windows_file, paths);
 
   try {
     e.validate();
   } catch (const std::invalid_argument& err) {
-    const std::vector<FieldKey> fields = {
+    const std::vector<FieldKey> field_keys = {
         {"lever_arm_m", &top, "lever_arm_m", nullptr},
         {"iir_corner_hz", &top, "iir_corner_hz", &EngineConfig::iir_corner_hz},
         {"full_scale_g", &top, "full_scale_g", &EngineConfig::full_scale_g},
@@ -391,7 +441,7 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
         {"horizontal_bias_mps2", &noise, "horizontal_bias_mps2", &EngineConfig::horizontal_bias_mps2},
         {"tilt_leak_flag_mps2", &noise, "tilt_leak_flag_mps2", &EngineConfig::tilt_leak_flag_mps2},
     };
-    fail_validation(err.what(), fields, e, top);
+    fail_validation(err.what(), field_keys, e, top);
   }
   return c;
 }
@@ -400,91 +450,46 @@ void write_process_keys(const ProcessConfig& c, std::ostream& out, int indent,
                         const std::vector<std::string>& omit_if_unset) {
   assert(indent >= 0);
   const std::string pad(static_cast<std::size_t>(indent), ' ');
-  const std::string sub = pad + "  ";
-  const EngineConfig& e = c.engine;
-  const CalibrationPlan& p = c.calibration;
-  const auto written = [&](const char* key) {
+  const auto written = [&](const std::string& key) {
     return std::find(omit_if_unset.begin(), omit_if_unset.end(), key) == omit_if_unset.end() || c.was_set(key);
   };
   std::string omitted;
   for (const std::string& key : omit_if_unset) {
     if (!c.was_set(key)) omitted += (omitted.empty() ? "" : ", ") + key;
   }
-
-  out << pad << "mode: " << choice_text(kModes, e.mode) << "\n";
-  if (!omitted.empty()) out << pad << "# not set here (taken from the sensor's installation): " << omitted << "\n";
-  if (written("mount_pitch_deg")) write_num(out, pad, "mount_pitch_deg", e.mount_pitch_deg);
-  if (written("mount_roll_deg")) write_num(out, pad, "mount_roll_deg", e.mount_roll_deg);
-  if (written("mount_yaw_deg")) write_num(out, pad, "mount_yaw_deg", e.mount_yaw_deg);
-  if (written("lever_arm_m")) write_vec3(out, pad, "lever_arm_m", e.lever_arm_m);
-  if (written("iir_corner_hz")) write_num(out, pad, "iir_corner_hz", e.iir_corner_hz);
-  if (written("full_scale_g")) write_num(out, pad, "full_scale_g", e.full_scale_g);
-  write_num(out, pad, "nav_time_offset_s", e.nav_time_offset_s);
-  write_bool(out, pad, "estimate_time_offset", e.estimate_time_offset);
-  write_num(out, pad, "max_time_offset_s", e.max_time_offset_s);
-  write_num(out, pad, "max_nav_gap_s", e.max_nav_gap_s);
-  write_num(out, pad, "velocity_smoothing_s", e.velocity_smoothing_s);
-  write_num(out, pad, "max_triax_gap_s", e.max_triax_gap_s);
-  write_num(out, pad, "water_density_kgm3", e.water_density_kgm3);
-  write_num(out, pad, "geoid_height_m", e.geoid_height_m);
-  write_bool(out, pad, "tide", e.tide);
-  out << pad << "filter:\n";
-  out << sub << "kind: " << choice_text(kKinds, e.filter_kind) << "\n";
-  write_num(out, sub, "length_s", e.filter_length_s);
-  out << sub << "mode: " << choice_text(kFilterModes, e.filter_mode) << "\n";
-  write_num(out, sub, "output_interval_s", e.output_interval_s);
-  write_bool(out, sub, "emit_edges", e.emit_edges);
-  out << pad << "noise:\n";
-  write_num(out, sub, "sensor_white_mps2_per_rthz", e.sensor_white_mps2_per_rthz);
-  write_num(out, sub, "velocity_noise_mps", e.velocity_noise_mps);
-  write_num(out, sub, "depth_noise_m", e.depth_noise_m);
-  write_num(out, sub, "horizontal_bias_mps2", e.horizontal_bias_mps2);
-  write_num(out, sub, "tilt_leak_flag_mps2", e.tilt_leak_flag_mps2);
-  out << pad << "calibration:\n";
-  out << sub << "fit: " << choice_text(kFits, p.fit) << "\n";
-  write_text(out, sub, "prior_file", p.prior_file);
-  write_text(out, sub, "prior_scenario", p.prior_scenario);
-  write_bool(out, sub, "drift_rate", p.drift_rate);
-  write_bool(out, sub, "thermal", p.thermal);
-  write_bool(out, sub, "thermal_rate", p.thermal_rate);
-  write_bool(out, sub, "settling", p.settling);
-  write_num(out, sub, "average_s", p.average_s);
-  write_num(out, sub, "tie_margin_s", p.tie_margin_s);
-  {
-    const std::string sub2 = sub + "  ";
-    const auto& pr = p.prior;
-    out << sub << "prior:\n";
-    write_num(out, sub2, "b1_sigma_mgal_per_day", pr.b1_sigma_mgal_per_day);
-    write_num(out, sub2, "b1_change_sigma_mgal_per_day", pr.b1_change_sigma_mgal_per_day);
-    write_num(out, sub2, "thermal_sigma_mgal_per_K", pr.thermal_sigma_mgal_per_K);
-    write_num(out, sub2, "thermal_rate_sigma_mgal_per_K_per_h", pr.thermal_rate_sigma_mgal_per_K_per_h);
-    write_num(out, sub2, "settling_sigma_mgal", pr.settling_sigma_mgal);
-    write_num(out, sub2, "settling_tau_day", pr.settling_tau_day);
-    write_num(out, sub2, "max_abs_b1_mgal_per_day", pr.max_abs_b1_mgal_per_day);
-    write_num(out, sub2, "max_abs_thermal_mgal_per_K", pr.max_abs_thermal_mgal_per_K);
-    write_num(out, sub2, "max_abs_settling_mgal", pr.max_abs_settling_mgal);
+  bool comment_written = false;
+  std::string section;  // of the key written last
+  for (const PField& f : fields()) {
+    // Headers of the sections entered ("calibration:", "  prior:"), as deep as the key.
+    const std::string s = schema::section_of(f.key.path);
+    if (s != section) {
+      std::size_t common = 0;  // components shared with the previous section
+      const auto parts = [](const std::string& p) {
+        std::vector<std::string> v;
+        std::size_t i = 0;
+        while (!p.empty()) {
+          const std::size_t dot = p.find('.', i);
+          v.push_back(p.substr(i, dot - i));
+          if (dot == std::string::npos) break;
+          i = dot + 1;
+        }
+        return v;
+      };
+      const std::vector<std::string> now = parts(s), before = parts(section);
+      while (common < now.size() && common < before.size() && now[common] == before[common]) ++common;
+      for (std::size_t d = common; d < now.size(); ++d) out << pad << std::string(2 * d, ' ') << now[d] << ":\n";
+      section = s;
+    }
+    const bool omittable =
+        std::find(omit_if_unset.begin(), omit_if_unset.end(), f.key.path) != omit_if_unset.end();
+    if (omittable && !comment_written) {
+      if (!omitted.empty()) out << pad << "# not set here (taken from the sensor's installation): " << omitted << "\n";
+      comment_written = true;
+    }
+    if (!written(f.key.path)) continue;
+    const std::size_t depth = s.empty() ? 0 : 1 + static_cast<std::size_t>(std::count(s.begin(), s.end(), '.'));
+    out << pad << std::string(2 * depth, ' ') << schema::leaf_of(f.key.path) << ": " << schema::value_text(f, c) << "\n";
   }
-  const auto& st = p.static_periods;
-  const std::string sub2 = sub + "  ";
-  out << sub << "static:\n";
-  write_bool(out, sub2, "detect", st.detect);
-  write_num(out, sub2, "block_s", st.detector.block_s);
-  write_num(out, sub2, "min_duration_s", st.detector.min_duration_s);
-  write_num(out, sub2, "max_speed_mps", st.detector.max_speed_mps);
-  write_num(out, sub2, "max_depth_range_m", st.detector.max_depth_range_m);
-  write_num(out, sub2, "max_heading_range_deg", st.detector.max_heading_range_deg);
-  write_num(out, sub2, "max_gravity_std_mgal", st.detector.max_gravity_std_mgal);
-  write_num(out, sub2, "max_position_drift_m", st.detector.max_position_drift_m);
-  write_num(out, sub2, "site_radius_m", st.detector.site_radius_m);
-  write_num(out, sub2, "site_depth_tolerance_m", st.detector.site_depth_tolerance_m);
-  write_num(out, sub2, "margin_s", st.margin_s);
-  out << sub2 << "offsets: " << choice_text(kOffsets, st.per_site) << "\n";
-  out << sub2 << "windows: [";
-  for (std::size_t i = 0; i < st.windows.size(); ++i)
-    out << (i ? ", " : "") << "[" << quoted(models::format_iso8601_utc_ns(st.windows[i].first)) << ", "
-        << quoted(models::format_iso8601_utc_ns(st.windows[i].second)) << "]";
-  out << "]\n";
-  write_text(out, sub2, "windows_file", st.windows_file);
 }
 
 }  // namespace yaml_strict
@@ -498,36 +503,20 @@ bool ProcessConfig::was_set(const std::string& key) const {
 std::string to_string(CalibrationPlan::Fit fit) { return choice_text(kFits, fit); }
 
 const std::vector<std::string>& process_config_keys() {
-  static const std::vector<std::string> kCalibrationKeysFlat = [] {
-    std::vector<std::string> keys;
-    for (const std::string& k : kCalibrationKeys) {
-      if (k == "static") {
-        for (const std::string& s : kStaticKeys) keys.push_back("static." + s);
-      } else if (k == "prior") {
-        for (const std::string& s : kPriorKeys) keys.push_back("prior." + s);
-      } else {
-        keys.push_back(k);
-      }
-    }
-    return keys;
-  }();
   static const std::vector<std::string> kKeys = [] {
     std::vector<std::string> keys;
-    for (const std::string& k : kTopKeys) {
-      const std::vector<std::string>* sub = k == "filter"        ? &kFilterKeys
-                                            : k == "noise"       ? &kNoiseKeys
-                                            : k == "calibration" ? &kCalibrationKeysFlat
-                                                                 : nullptr;
-      if (sub == nullptr) {
-        keys.push_back(k);
-      } else {
-        for (const std::string& s : *sub) keys.push_back(k + "." + s);
-      }
-    }
+    for (const PField& f : fields()) keys.push_back(f.key.path);
     return keys;
   }();
   return kKeys;
 }
+
+namespace schema {
+const std::vector<Key>& process_keys() {
+  static const std::vector<Key> kKeys = keys_with_defaults(fields());
+  return kKeys;
+}
+}  // namespace schema
 
 const std::vector<std::string>& installation_keys() {
   static const std::vector<std::string> kKeys = {"mount_pitch_deg", "mount_roll_deg", "mount_yaw_deg", "lever_arm_m",

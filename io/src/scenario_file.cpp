@@ -8,6 +8,7 @@
 // shared with the processing configuration (yaml_strict.hpp), and so is the reader of the `process:` section
 // (process_config_internal.hpp).
 #include "auvgrav/io/scenario_file.hpp"
+#include "auvgrav/io/config_schema.hpp"
 
 #include "auvgrav/models/time.hpp"
 #include "auvgrav/scenarios/plan.hpp"
@@ -824,3 +825,10 @@ void write_resolved_scenario(const ScenarioFile& file, std::ostream& out) {
 }
 
 }  // namespace auvgrav::io
+
+namespace auvgrav::io::schema {
+const std::vector<Key>& scenario_keys() {
+  static const std::vector<Key> kKeys;
+  return kKeys;
+}
+}  // namespace auvgrav::io::schema

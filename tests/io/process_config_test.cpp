@@ -514,12 +514,12 @@ std::vector<Refusal> refusals() {
       {"mount angle out of range", "mount_yaw_deg: 270  #<-\n", "mount_yaw_deg", "[-180, 180] deg, got 270"},
       // EngineConfig::validate(), reported at the key.
       {"filter length zero", "filter:\n  kind: boxcar\n  length_s: 0  #<-\n", "filter.length_s",
-       "must be > 0, got 0"},
+       "must be in [1, 1e6] s, got 0"},
       {"output interval negative", "filter: {output_interval_s: -10}  #<-\n", "filter.output_interval_s",
-       "must be > 0, got -10"},
-      {"full scale too large", "full_scale_g: 20  #<-\n", "full_scale_g", "must be in (0.5, 10], got 20"},
-      {"water density", "water_density_kgm3: 800  #<-\n", "water_density_kgm3", "must be in [900, 1100], got 800"},
-      {"geoid height", "geoid_height_m: -250  #<-\n", "geoid_height_m", "must be in [-200, 200], got -250"},
+       "must be in [0.01, 1e6] s, got -10"},
+      {"full scale too large", "full_scale_g: 20  #<-\n", "full_scale_g", "must be in (0.5, 10] g, got 20"},
+      {"water density", "water_density_kgm3: 800  #<-\n", "water_density_kgm3", "must be in [900, 1100] kg/m3, got 800"},
+      {"geoid height", "geoid_height_m: -250  #<-\n", "geoid_height_m", "must be in [-200, 200] m, got -250"},
       {"iir corner negative", "iir_corner_hz: -0.1  #<-\n", "iir_corner_hz", "must be >= 0"},
       {"nav gap zero", "max_nav_gap_s: 0  #<-\n", "max_nav_gap_s", "must be > 0, got 0"},
       {"triax gap negative", "max_triax_gap_s: -1  #<-\n", "max_triax_gap_s", "must be > 0"},
@@ -532,17 +532,25 @@ std::vector<Refusal> refusals() {
       // conversions (undefined behaviour) before these were refused.
       {"clock offset absurd", "nav_time_offset_s: 1e18  #<-\n", "nav_time_offset_s", "must be in [-1e9, 1e9] s"},
       {"clock offset absurd negative", "nav_time_offset_s: -2e9  #<-\n", "nav_time_offset_s", "[-1e9, 1e9]"},
-      {"filter length absurd", "filter:\n  length_s: 1e12  #<-\n", "filter.length_s", "must be in (0, 1e6] s"},
-      {"output interval absurd", "filter: {output_interval_s: 2e6}  #<-\n", "filter.output_interval_s", "(0, 1e6]"},
+      {"filter length absurd", "filter:\n  length_s: 1e12  #<-\n", "filter.length_s", "must be in [1, 1e6] s"},
+      {"output interval absurd", "filter: {output_interval_s: 2e6}  #<-\n", "filter.output_interval_s", "[0.01, 1e6]"},
       {"offset search absurd", "max_time_offset_s: 1e7  #<-\n", "max_time_offset_s", "must be in (0, 86400] s"},
       {"nav gap absurd", "max_nav_gap_s: 1e10  #<-\n", "max_nav_gap_s", "must be in (0, 1e8] s"},
       {"triax gap absurd", "max_triax_gap_s: 1e10  #<-\n", "max_triax_gap_s", "(0, 1e8]"},
-      {"average absurd", "calibration:\n  average_s: 1e12  #<-\n", "calibration.average_s", "must be <= 1e8 s"},
-      {"tie margin absurd", "calibration:\n  tie_margin_s: 1e12  #<-\n", "calibration.tie_margin_s", "<= 1e8 s"},
+      {"average absurd", "calibration:\n  average_s: 1e12  #<-\n", "calibration.average_s", "must be in (0, 1e8] s"},
+      {"tie margin absurd", "calibration:\n  tie_margin_s: 1e12  #<-\n", "calibration.tie_margin_s", "[0, 1e8] s"},
       {"static margin absurd", "calibration:\n  static:\n    margin_s: 1e12  #<-\n", "calibration.static.margin_s",
-       "<= 1e8 s"},
+       "[0, 1e8] s"},
       {"static block absurd", "calibration:\n  static:\n    block_s: 1e12  #<-\n    min_duration_s: 1e13\n",
-       "calibration.static.block_s", "<= 1e8 s"},
+       "calibration.static.block_s", "(0, 1e8] s"},
+      // The schema's physical ranges (config_schema.hpp): accepted before, then refused by the engine or not at all.
+      {"filter length tiny", "filter:\n  length_s: 1e-9  #<-\n", "filter.length_s", "must be in [1, 1e6] s, got 1e-09"},
+      {"output interval tiny", "filter: {output_interval_s: 1e-9}  #<-\n", "filter.output_interval_s", "[0.01, 1e6] s"},
+      {"lever arm absurd", "lever_arm_m: [0, 1e6, 0]  #<-\n", "lever_arm_m[1]", "must be in [-100, 100] m, got 1e+06"},
+      {"iir corner absurd", "iir_corner_hz: 1e9  #<-\n", "iir_corner_hz", "must be in [0, 100] Hz"},
+      {"velocity noise absurd", "noise: {velocity_noise_mps: 1e9}  #<-\n", "noise.velocity_noise_mps", "[0, 10] m/s"},
+      {"static speed absurd", "calibration:\n  static: {max_speed_mps: 1e9}  #<-\n",
+       "calibration.static.max_speed_mps", "must be in (0, 10] m/s"},
       // Calibration plan.
       {"average zero", "calibration:\n  average_s: 0  #<-\n", "calibration.average_s", "must be > 0, got 0"},
       {"tie margin negative", "calibration:\n  tie_margin_s: -5  #<-\n", "calibration.tie_margin_s",
@@ -597,7 +605,7 @@ TEST(ProcessConfig, ErrorMessageFormat) {
     load_process_config(write_temp("format.yaml", "mode: sisg\nfilter:\n  length_s: -60\n"));
     FAIL() << "accepted";
   } catch (const ScenarioError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir() / "format.yaml").string() + ":3: filter.length_s: must be > 0, got -60");
+    EXPECT_EQ(std::string(e.what()), (dir() / "format.yaml").string() + ":3: filter.length_s: must be in [1, 1e6] s, got -60");
   }
 }
 

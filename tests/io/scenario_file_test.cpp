@@ -1035,7 +1035,13 @@ std::vector<Refusal> process_refusals() {
   const std::string self = "auvgrav_scenario_file_test_process_refusal.yaml";  // write_temp's name for the file
   return {
       {"engine rule at its key", kWithTie + "process:\n  filter:\n    length_s: 0  #<-\n", {},
-       "process.filter.length_s", "must be > 0, got 0"},
+       "process.filter.length_s", "must be in [1, 1e6] s, got 0"},
+      {"filter length absurd", kWithTie + "process:\n  filter: {length_s: 1e12}  #<-\n", {},
+       "process.filter.length_s", "must be in [1, 1e6] s, got 1e+12"},
+      {"filter length tiny", kWithTie + "process:\n  filter: {length_s: 1e-9}  #<-\n", {},
+       "process.filter.length_s", "must be in [1, 1e6] s, got 1e-09"},
+      {"clock offset absurd", kWithTie + "process:\n  nav_time_offset_s: 1e18  #<-\n", {},
+       "process.nav_time_offset_s", "must be in [-1e9, 1e9] s, got 1e+18"},
       {"unknown key", kWithTie + "process:\n  mdoe: risg  #<-\n", {}, "process.mdoe", "did you mean mode?"},
       {"bad choice", kWithTie + "process:\n  calibration: {fit: all}  #<-\n", {}, "process.calibration.fit",
        "unknown value \"all\""},
@@ -1052,7 +1058,7 @@ std::vector<Refusal> process_refusals() {
        "process.calibration.prior_file", "no such file"},
       // Overrides into the section: errors name the override.
       {"override breaks an engine rule", kWithTie, {"process.filter.length_s=0"}, "process.filter.length_s",
-       "must be > 0, got 0"},
+       "must be in [1, 1e6] s, got 0"},
       {"override key does not exist", kWithTie, {"process.filtr.kind=boxcar"}, "process.filtr",
        "did you mean filter?"},
       {"override value of the wrong type", kWithTie + "process:\n  tide: true\n", {"process.tide=yes"},

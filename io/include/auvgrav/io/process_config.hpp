@@ -22,8 +22,11 @@
 /// closest key suggested), wrong types, numbers with units, quoted numbers, non-finite numbers, booleans
 /// other than true/false and impossible values are refused with file, line and key path (ScenarioError, the
 /// scenario loader's strict reader); the engine's rules are EngineConfig::validate()'s, reported at the key.
-/// Besides validate(): mount angles in [-180, 180] deg, average_s > 0, tie_margin_s >= 0, not both
-/// prior_file and prior_scenario.
+/// Every key is declared once, with its type, unit, physical range, default and doc, in the schema table of
+/// process_config.cpp (config_schema.hpp: schema::process_keys()); the reader, the writer and the README's
+/// key reference (`auvgrav config keys --markdown`) all come from it, and a value outside its range is
+/// refused at its key. Besides the ranges: min_duration_s >= block_s, not both prior_file and prior_scenario,
+/// and EngineConfig::validate() as a backstop.
 ///
 /// Paths (prior_file, prior_scenario): a relative path is taken from the folder of the file that contains it
 /// (the configuration file, or the scenario file for a `process:` section), or from the current directory
