@@ -14,6 +14,7 @@
 #include "auvgrav/scenarios/plan.hpp"
 
 #include "process_config_internal.hpp"
+#include "schema_binding.hpp"
 #include "yaml_strict.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -24,6 +25,8 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <sstream>
+#include <type_traits>
 #include <utility>
 
 namespace auvgrav::io {
@@ -69,10 +72,6 @@ namespace {
 using namespace yaml_strict;
 
 // Scenario-specific value checks (the generic ones are in yaml_strict.hpp).
-void heading_range(const MapView& m, const std::string& key, double v) {
-  m.check(key, v >= 0.0 && v < 360.0,
-          "must be in [0, 360) deg, clockwise from true north, got " + number_text(v));
-}
 void band(const MapView& m, const std::string& lo_key, double lo, const std::string& hi_key, double hi) {
   positive(m, lo_key, lo);
   positive(m, hi_key, hi);
@@ -80,14 +79,66 @@ void band(const MapView& m, const std::string& lo_key, double lo, const std::str
                lo_key + " = " + number_text(lo) + " Hz is above " + hi_key + " = " + number_text(hi) + " Hz");
 }
 
+/// The schema path of a concrete key path: list indices dropped ("plan[2].cruise.speed_mps" →
+/// "plan[].cruise.speed_mps").
+std::string schema_path(const std::string& path) {
+  std::string out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+    }
+  }
+  return out;
+}
+
+/// The keys of the map at `section` ("" for the top, "plan[].cruise", "anomaly.prisms[]"), from the schema,
+/// in its order: what a MapView there accepts.
+std::vector<std::string> keys_of(const std::string& section) {
+  std::vector<std::string> keys;
+  for (const schema::Key& k : schema::scenario_keys()) {
+    const std::string& p = k.path;
+    std::string rest;
+    if (section.empty()) {
+      rest = p;
+    } else if (p.size() > section.size() && p.compare(0, section.size(), section) == 0 && p[section.size()] == '.') {
+      rest = p.substr(section.size() + 1);
+    } else {
+      continue;
+    }
+    const std::string child = rest.substr(0, rest.find_first_of(".["));
+    if (std::find(keys.begin(), keys.end(), child) == keys.end()) keys.push_back(child);
+  }
+  return keys;
+}
+
+/// Reads a number or [x, y, z] (when given) and checks it against the schema's range of its key.
+template <typename V>
+bool checked(const MapView& m, const std::string& key, V& v) {
+  if (!m.read(key, v)) return false;
+  const schema::Key& spec = schema::scenario_key(schema_path(m.path(key)));
+  if constexpr (std::is_same_v<V, double>) {
+    if (!spec.range.contains(v)) m.fail(key, spec.refusal(v));
+  } else {
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!spec.range.contains(v[i])) m.ctx().fail(index_path(m.path(key), i), m.node(key)[i].Mark(), spec.refusal(v[i]));
+    }
+  }
+  return true;
+}
+/// The range check alone, for a value read (and checked more specifically) before.
+void in_schema_range(const MapView& m, const std::string& key, double v) {
+  if (!m.has(key)) return;
+  const schema::Key& spec = schema::scenario_key(schema_path(m.path(key)));
+  if (!spec.range.contains(v)) m.fail(key, spec.refusal(v));
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Sections
 
 void read_trajectory(const MapView& m, scenarios::Trajectory& t) {
-  m.read("origin_lat_deg", t.origin_lat_deg);
-  in_range(m, "origin_lat_deg", t.origin_lat_deg, -90.0, 90.0, "deg");
-  m.read("origin_lon_deg", t.origin_lon_deg);
-  in_range(m, "origin_lon_deg", t.origin_lon_deg, -180.0, 180.0, "deg");
+  checked(m, "origin_lat_deg", t.origin_lat_deg);
+  checked(m, "origin_lon_deg", t.origin_lon_deg);
   if (m.read("start_time_utc", t.start_time_utc)) {
     try {
       (void)models::parse_iso8601_utc_ns(t.start_time_utc);
@@ -95,22 +146,18 @@ void read_trajectory(const MapView& m, scenarios::Trajectory& t) {
       m.fail("start_time_utc", std::string("not an ISO 8601 UTC time (YYYY-MM-DDThh:mm:ssZ): ") + e.what());
     }
   }
-  m.read("turn_radius_m", t.turn_radius_m);
-  positive(m, "turn_radius_m", t.turn_radius_m);
-  m.read("max_accel_mps2", t.max_accel_mps2);
-  positive(m, "max_accel_mps2", t.max_accel_mps2);
-  m.read("max_vertical_speed_mps", t.max_vertical_speed_mps);
-  positive(m, "max_vertical_speed_mps", t.max_vertical_speed_mps);
+  checked(m, "turn_radius_m", t.turn_radius_m);
+  checked(m, "max_accel_mps2", t.max_accel_mps2);
+  checked(m, "max_vertical_speed_mps", t.max_vertical_speed_mps);
 }
 
 void read_oscillation(const Ctx& ctx, const YAML::Node& n, const std::string& path, const std::string& amplitude_key,
                       scenarios::Oscillation& o) {
-  const MapView m(ctx, n, path, {"enabled", amplitude_key, "f_min_hz", "f_max_hz"});
+  const MapView m(ctx, n, path, keys_of(path));
   m.read("enabled", o.enabled);
-  m.read(amplitude_key, o.amplitude);
-  non_negative(m, amplitude_key, o.amplitude);
-  m.read("f_min_hz", o.f_min_hz);
-  m.read("f_max_hz", o.f_max_hz);
+  checked(m, amplitude_key, o.amplitude);
+  checked(m, "f_min_hz", o.f_min_hz);
+  checked(m, "f_max_hz", o.f_max_hz);
   band(m, "f_min_hz", o.f_min_hz, "f_max_hz", o.f_max_hz);
 }
 
@@ -120,97 +167,75 @@ void read_motion(const MapView& m, scenarios::Motion& motion) {
   read_oscillation(m.ctx(), m.node("roll"), m.path("roll"), "amplitude_deg", motion.roll);
   read_oscillation(m.ctx(), m.node("heading_wander"), m.path("heading_wander"), "amplitude_deg",
                    motion.heading_wander);
-  m.read("tilt_pitch_deg_per_day", motion.tilt_pitch_deg_per_day);
-  m.read("tilt_roll_deg_per_day", motion.tilt_roll_deg_per_day);
+  checked(m, "tilt_pitch_deg_per_day", motion.tilt_pitch_deg_per_day);
+  checked(m, "tilt_roll_deg_per_day", motion.tilt_roll_deg_per_day);
 }
 
 void read_shaking(const MapView& m, scenarios::Shaking& s) {
   m.read("enabled", s.enabled);
-  m.read("start_s", s.start_s);
-  non_negative(m, "start_s", s.start_s);
-  m.read("duration_s", s.duration_s);
-  positive(m, "duration_s", s.duration_s);
-  m.read("peak_accel_mps2", s.peak_accel_mps2);
-  non_negative(m, "peak_accel_mps2", s.peak_accel_mps2);
-  m.read("vertical_ratio", s.vertical_ratio);
-  non_negative(m, "vertical_ratio", s.vertical_ratio);
-  m.read("f_min_hz", s.f_min_hz);
-  m.read("f_max_hz", s.f_max_hz);
+  checked(m, "start_s", s.start_s);
+  checked(m, "duration_s", s.duration_s);
+  checked(m, "peak_accel_mps2", s.peak_accel_mps2);
+  checked(m, "vertical_ratio", s.vertical_ratio);
+  checked(m, "f_min_hz", s.f_min_hz);
+  checked(m, "f_max_hz", s.f_max_hz);
   band(m, "f_min_hz", s.f_min_hz, "f_max_hz", s.f_max_hz);
 }
 
 void read_anomaly(const MapView& m, scenarios::AnomalyField& a) {
-  m.read("seafloor_depth_m", a.seafloor_depth_m);
-  positive(m, "seafloor_depth_m", a.seafloor_depth_m);
-  m.read("gradient_east_mgal_per_km", a.gradient_east_mgal_per_km);
-  m.read("gradient_north_mgal_per_km", a.gradient_north_mgal_per_km);
+  checked(m, "seafloor_depth_m", a.seafloor_depth_m);
+  checked(m, "gradient_east_mgal_per_km", a.gradient_east_mgal_per_km);
+  checked(m, "gradient_north_mgal_per_km", a.gradient_north_mgal_per_km);
 
   const std::vector<YAML::Node> prisms = list_items(m.ctx(), m.node("prisms"), m.path("prisms"));
   a.prisms.clear();
   for (std::size_t i = 0; i < prisms.size(); ++i) {
-    static const std::vector<std::string> kKeys = {"west_m",      "east_m",      "south_m",
-                                                   "north_m",     "top_below_seafloor_m", "thickness_m",
-                                                   "density_contrast_kgm3"};
+    static const std::vector<std::string> kKeys = keys_of("anomaly.prisms[]");
     const MapView p(m.ctx(), prisms[i], index_path(m.path("prisms"), i), kKeys);
     for (const std::string& k : kKeys) p.require(k);
     scenarios::Prism prism{};
-    p.read("west_m", prism.west_m);
-    p.read("east_m", prism.east_m);
-    p.read("south_m", prism.south_m);
-    p.read("north_m", prism.north_m);
-    p.read("top_below_seafloor_m", prism.top_below_seafloor_m);
-    p.read("thickness_m", prism.thickness_m);
-    p.read("density_contrast_kgm3", prism.density_contrast_kgm3);
+    checked(p, "west_m", prism.west_m);
+    checked(p, "east_m", prism.east_m);
+    checked(p, "south_m", prism.south_m);
+    checked(p, "north_m", prism.north_m);
+    checked(p, "top_below_seafloor_m", prism.top_below_seafloor_m);
+    checked(p, "thickness_m", prism.thickness_m);
+    checked(p, "density_contrast_kgm3", prism.density_contrast_kgm3);
     p.check_pair("east_m", "west_m", prism.west_m < prism.east_m,
                  "west_m = " + number_text(prism.west_m) + " must be < east_m = " + number_text(prism.east_m));
     p.check_pair("north_m", "south_m", prism.south_m < prism.north_m,
                  "south_m = " + number_text(prism.south_m) + " must be < north_m = " + number_text(prism.north_m));
-    non_negative(p, "top_below_seafloor_m", prism.top_below_seafloor_m);
-    positive(p, "thickness_m", prism.thickness_m);
     a.prisms.push_back(prism);
   }
 
   const std::vector<YAML::Node> masses = list_items(m.ctx(), m.node("point_masses"), m.path("point_masses"));
   a.point_masses.clear();
   for (std::size_t i = 0; i < masses.size(); ++i) {
-    static const std::vector<std::string> kKeys = {"east_m", "north_m", "depth_below_seafloor_m", "mass_kg"};
+    static const std::vector<std::string> kKeys = keys_of("anomaly.point_masses[]");
     const MapView p(m.ctx(), masses[i], index_path(m.path("point_masses"), i), kKeys);
     for (const std::string& k : kKeys) p.require(k);
     scenarios::PointMass pm{};
-    p.read("east_m", pm.east_m);
-    p.read("north_m", pm.north_m);
-    p.read("depth_below_seafloor_m", pm.depth_below_seafloor_m);
-    p.read("mass_kg", pm.mass_kg);
-    positive(p, "depth_below_seafloor_m", pm.depth_below_seafloor_m);
+    checked(p, "east_m", pm.east_m);
+    checked(p, "north_m", pm.north_m);
+    checked(p, "depth_below_seafloor_m", pm.depth_below_seafloor_m);
+    checked(p, "mass_kg", pm.mass_kg);
     a.point_masses.push_back(pm);
   }
 }
 
-void temperature(const MapView& m, const std::string& key, double v) {
-  // Sea water and a lab bench: a value outside this is a unit mistake (kelvin, Fahrenheit).
-  in_range(m, key, v, -5.0, 50.0, "degC");
-}
-
 void read_environment(const MapView& m, scenarios::Environment& env) {
-  m.read("water_density_kgm3", env.water_density_kgm3);
-  in_range(m, "water_density_kgm3", env.water_density_kgm3, 900.0, 1100.0, "kg/m3");  // models::WaterColumn
-  m.read("geoid_height_m", env.geoid_height_m);
-  in_range(m, "geoid_height_m", env.geoid_height_m, -200.0, 200.0, "m");  // models::WaterColumn
+  checked(m, "water_density_kgm3", env.water_density_kgm3);
+  checked(m, "geoid_height_m", env.geoid_height_m);
   m.read("tide_enabled", env.tide_enabled);
-  m.read("surface_temp_degC", env.surface_temp_degC);
-  temperature(m, "surface_temp_degC", env.surface_temp_degC);
-  m.read("temp_gradient_degC_per_m", env.temp_gradient_degC_per_m);
-  m.read("deep_temp_degC", env.deep_temp_degC);
-  temperature(m, "deep_temp_degC", env.deep_temp_degC);
-  m.read("daily_temp_amplitude_degC", env.daily_temp_amplitude_degC);
-  non_negative(m, "daily_temp_amplitude_degC", env.daily_temp_amplitude_degC);
+  checked(m, "surface_temp_degC", env.surface_temp_degC);
+  checked(m, "temp_gradient_degC_per_m", env.temp_gradient_degC_per_m);
+  checked(m, "deep_temp_degC", env.deep_temp_degC);
+  checked(m, "daily_temp_amplitude_degC", env.daily_temp_amplitude_degC);
 }
 
 void read_sensor(const MapView& m, scenarios::Sensor& s) {
-  m.read("log_rate_hz", s.log_rate_hz);
-  positive(m, "log_rate_hz", s.log_rate_hz);
-  m.read("internal_rate_hz", s.internal_rate_hz);
-  positive(m, "internal_rate_hz", s.internal_rate_hz);
+  checked(m, "log_rate_hz", s.log_rate_hz);
+  checked(m, "internal_rate_hz", s.internal_rate_hz);
   {
     const double ratio = s.internal_rate_hz / s.log_rate_hz;
     const double n = std::round(ratio);
@@ -225,57 +250,47 @@ void read_sensor(const MapView& m, scenarios::Sensor& s) {
             "internal_rate_hz = " + number_text(s.internal_rate_hz) + " Hz gives a step of " + number_text(step_ns) +
                 " ns, not a whole number of nanoseconds");
   }
-  m.read("iir_corner_hz", s.iir_corner_hz);
-  positive(m, "iir_corner_hz", s.iir_corner_hz);
+  checked(m, "iir_corner_hz", s.iir_corner_hz);
   m.check_pair("iir_corner_hz", "internal_rate_hz", s.iir_corner_hz < 0.5 * s.internal_rate_hz,
                "iir_corner_hz = " + number_text(s.iir_corner_hz) +
                    " Hz is at or above the internal Nyquist frequency (internal_rate_hz / 2 = " +
                    number_text(0.5 * s.internal_rate_hz) + " Hz)");
   m.read("iir_enabled", s.iir_enabled);
-  m.read("full_scale_g", s.full_scale_g);
-  positive(m, "full_scale_g", s.full_scale_g);
+  checked(m, "full_scale_g", s.full_scale_g);
   m.read("clipping_enabled", s.clipping_enabled);
-  m.read("quantum_mps2", s.quantum_mps2);
-  non_negative(m, "quantum_mps2", s.quantum_mps2);
+  checked(m, "quantum_mps2", s.quantum_mps2);
 
   m.read("bias_enabled", s.bias_enabled);
-  m.read("bias_mgal", s.bias_mgal);
+  checked(m, "bias_mgal", s.bias_mgal);
   m.read("scale_enabled", s.scale_enabled);
-  m.read("scale_ppm", s.scale_ppm);
+  checked(m, "scale_ppm", s.scale_ppm);
   m.read("misalignment_enabled", s.misalignment_enabled);
-  m.read("misalignment_urad", s.misalignment_urad);
+  checked(m, "misalignment_urad", s.misalignment_urad);
   m.read("mount_enabled", s.mount_enabled);
   for (const auto& [key, value] : {std::pair<const char*, double*>{"mount_pitch_deg", &s.mount_pitch_deg},
                                     {"mount_roll_deg", &s.mount_roll_deg},
                                     {"mount_yaw_deg", &s.mount_yaw_deg}}) {
-    m.read(key, *value);
-    in_range(m, key, *value, -180.0, 180.0, "deg");
+    checked(m, key, *value);
   }
-  m.read("lever_arm_m", s.lever_arm_m);
+  checked(m, "lever_arm_m", s.lever_arm_m);
 
   m.read("drift_enabled", s.drift_enabled);
-  m.read("drift_mgal_per_day", s.drift_mgal_per_day);
-  m.read("settling_mgal", s.settling_mgal);
-  m.read("settling_tau_day", s.settling_tau_day);
-  positive(m, "settling_tau_day", s.settling_tau_day);
+  checked(m, "drift_mgal_per_day", s.drift_mgal_per_day);
+  checked(m, "settling_mgal", s.settling_mgal);
+  checked(m, "settling_tau_day", s.settling_tau_day);
 
   m.read("thermal_enabled", s.thermal_enabled);
-  m.read("thermal_mgal_per_degC", s.thermal_mgal_per_degC);
-  m.read("t_ref_degC", s.t_ref_degC);
-  temperature(m, "t_ref_degC", s.t_ref_degC);
-  m.read("housing_time_constant_s", s.housing_time_constant_s);
-  non_negative(m, "housing_time_constant_s", s.housing_time_constant_s);
+  checked(m, "thermal_mgal_per_degC", s.thermal_mgal_per_degC);
+  checked(m, "t_ref_degC", s.t_ref_degC);
+  checked(m, "housing_time_constant_s", s.housing_time_constant_s);
 
   m.read("noise_enabled", s.noise_enabled);
-  m.read("white_mps2_per_rthz", s.white_mps2_per_rthz);
-  non_negative(m, "white_mps2_per_rthz", s.white_mps2_per_rthz);
-  m.read("flicker_mps2_per_rthz_at_1mhz", s.flicker_mps2_per_rthz_at_1mhz);
-  non_negative(m, "flicker_mps2_per_rthz_at_1mhz", s.flicker_mps2_per_rthz_at_1mhz);
+  checked(m, "white_mps2_per_rthz", s.white_mps2_per_rthz);
+  checked(m, "flicker_mps2_per_rthz_at_1mhz", s.flicker_mps2_per_rthz_at_1mhz);
 }
 
 void read_navigation(const MapView& m, scenarios::Navigation& n, double internal_rate_hz) {
-  m.read("rate_hz", n.rate_hz);
-  positive(m, "rate_hz", n.rate_hz);
+  checked(m, "rate_hz", n.rate_hz);
   {
     // The simulator steps at the sensor's internal rate and samples the navigation on that grid.
     const double ratio = internal_rate_hz / n.rate_hz;
@@ -285,40 +300,29 @@ void read_navigation(const MapView& m, scenarios::Navigation& n, double internal
                 " Hz must divide sensor.internal_rate_hz = " + number_text(internal_rate_hz) +
                 " Hz by a whole number (navigation samples lie on the internal time grid)");
   }
-  m.read("time_offset_s", n.time_offset_s);
-  m.read("time_jitter_s", n.time_jitter_s);
-  non_negative(m, "time_jitter_s", n.time_jitter_s);
+  checked(m, "time_offset_s", n.time_offset_s);
+  checked(m, "time_jitter_s", n.time_jitter_s);
   // Uniform in ±J: two consecutive stamps move by less than 2J < interval/2, so they stay increasing.
   m.check_pair("time_jitter_s", "rate_hz", n.time_jitter_s < 0.25 / n.rate_hz,
                "time_jitter_s = " + number_text(n.time_jitter_s) + " s must be below a quarter of the nav interval, " +
                    number_text(0.25 / n.rate_hz) + " s at rate_hz = " + number_text(n.rate_hz) +
                    " Hz (so that jittered stamps stay strictly increasing)");
   m.read("errors_enabled", n.errors_enabled);
-  m.read("position_drift_fraction", n.position_drift_fraction);
-  non_negative(m, "position_drift_fraction", n.position_drift_fraction);
-  m.read("fix_interval_s", n.fix_interval_s);
-  non_negative(m, "fix_interval_s", n.fix_interval_s);
-  m.read("fix_sigma_m", n.fix_sigma_m);
-  non_negative(m, "fix_sigma_m", n.fix_sigma_m);
-  m.read("velocity_noise_mps", n.velocity_noise_mps);
-  non_negative(m, "velocity_noise_mps", n.velocity_noise_mps);
-  m.read("velocity_bias_mps", n.velocity_bias_mps);
-  m.read("heading_noise_deg", n.heading_noise_deg);
-  non_negative(m, "heading_noise_deg", n.heading_noise_deg);
-  m.read("heading_bias_deg", n.heading_bias_deg);
-  m.read("pitch_roll_noise_deg", n.pitch_roll_noise_deg);
-  non_negative(m, "pitch_roll_noise_deg", n.pitch_roll_noise_deg);
-  m.read("pitch_roll_bias_deg", n.pitch_roll_bias_deg);
-  m.read("depth_noise_m", n.depth_noise_m);
-  non_negative(m, "depth_noise_m", n.depth_noise_m);
-  m.read("dropout_probability", n.dropout_probability);
-  m.check("dropout_probability", n.dropout_probability >= 0.0 && n.dropout_probability < 1.0,
-          "must be in [0, 1), got " + number_text(n.dropout_probability));
+  checked(m, "position_drift_fraction", n.position_drift_fraction);
+  checked(m, "fix_interval_s", n.fix_interval_s);
+  checked(m, "fix_sigma_m", n.fix_sigma_m);
+  checked(m, "velocity_noise_mps", n.velocity_noise_mps);
+  checked(m, "velocity_bias_mps", n.velocity_bias_mps);
+  checked(m, "heading_noise_deg", n.heading_noise_deg);
+  checked(m, "heading_bias_deg", n.heading_bias_deg);
+  checked(m, "pitch_roll_noise_deg", n.pitch_roll_noise_deg);
+  checked(m, "pitch_roll_bias_deg", n.pitch_roll_bias_deg);
+  checked(m, "depth_noise_m", n.depth_noise_m);
+  checked(m, "dropout_probability", n.dropout_probability);
 }
 
 void read_ties(const MapView& m, scenarios::Ties& t) {
-  m.read("sigma_mgal", t.sigma_mgal);
-  non_negative(m, "sigma_mgal", t.sigma_mgal);
+  checked(m, "sigma_mgal", t.sigma_mgal);
   m.read("errors_enabled", t.errors_enabled);
 }
 
@@ -335,7 +339,7 @@ class PlanReader {
     if (items.empty()) ctx_.fail(path, plan.Mark(), "the plan is empty: give at least one leg");
     for (std::size_t i = 0; i < items.size(); ++i) {
       const std::string item_path = index_path(path, i);
-      const MapView item(ctx_, items[i], item_path, {"static", "cruise", "lawnmower", "return"});
+      const MapView item(ctx_, items[i], item_path, keys_of("plan[]"));
       if (item.size() != 1) {
         ctx_.fail(item_path, items[i].Mark(),
                   "each plan item is a map with exactly one key (static, cruise, lawnmower or return), got " +
@@ -347,20 +351,17 @@ class PlanReader {
       if (kind == "static") {
         // No heading: a static leg keeps the heading the vehicle has (the first leg's heading, 0 here,
         // sets the initial heading).
-        read_static(MapView(ctx_, body, body_path, {"label", "duration_s", "depth_m", "tie"},
+        read_static(MapView(ctx_, body, body_path, keys_of("plan[].static"),
                             {{"heading_deg", "a static leg keeps the vehicle's current heading; it has no heading_deg"},
                              {"speed_mps", "a static leg does not move; use a cruise leg"}}));
       } else if (kind == "cruise") {
-        read_cruise(MapView(ctx_, body, body_path,
-                            {"label", "heading_deg", "speed_mps", "depth_m", "length_m", "duration_s", "line_id"},
+        read_cruise(MapView(ctx_, body, body_path, keys_of("plan[].cruise"),
                             {{"tie", "a tie station must be a static leg (the vehicle cannot tie while moving)"}}));
       } else if (kind == "lawnmower") {
-        read_lawnmower(MapView(ctx_, body, body_path,
-                               {"lines", "line_length_m", "line_spacing_m", "first_heading_deg", "speed_mps",
-                                "depth_m", "turn", "first_line_id"},
+        read_lawnmower(MapView(ctx_, body, body_path, keys_of("plan[].lawnmower"),
                                {{"tie", "a tie station must be a static leg (the vehicle cannot tie while moving)"}}));
       } else {
-        read_return(MapView(ctx_, body, body_path, {"speed_mps", "depth_m"}));
+        read_return(MapView(ctx_, body, body_path, keys_of("plan[].return")));
       }
     }
     return std::move(legs_);
@@ -400,10 +401,10 @@ class PlanReader {
     leg.kind = Leg::Kind::kStatic;
     m.read("label", leg.label);
     m.require("duration_s");
-    m.read("duration_s", leg.duration_s);
-    positive(m, "duration_s", leg.duration_s);
+    checked(m, "duration_s", leg.duration_s);
     m.read("depth_m", leg.depth_m);
     depth(m, leg.depth_m);
+    in_schema_range(m, "depth_m", leg.depth_m);
     m.read("tie", leg.tie);
     legs_.push_back(leg);
     origins_.push_back({m.path("duration_s"), m.mark("duration_s")});
@@ -414,21 +415,20 @@ class PlanReader {
     leg.kind = Leg::Kind::kCruise;
     m.read("label", leg.label);
     m.require("heading_deg");
-    m.read("heading_deg", leg.heading_deg);
-    heading_range(m, "heading_deg", leg.heading_deg);
+    checked(m, "heading_deg", leg.heading_deg);
     m.require("speed_mps");
     m.read("speed_mps", leg.speed_mps);
     speed(m, "speed_mps", leg.speed_mps);
+    in_schema_range(m, "speed_mps", leg.speed_mps);
     m.read("depth_m", leg.depth_m);
     depth(m, leg.depth_m);
-    const bool has_length = m.read("length_m", leg.length_m);
-    const bool has_duration = m.read("duration_s", leg.duration_s);
+    in_schema_range(m, "depth_m", leg.depth_m);
+    const bool has_length = checked(m, "length_m", leg.length_m);
+    const bool has_duration = checked(m, "duration_s", leg.duration_s);
     if (has_length && has_duration) m.fail("duration_s", "give length_m or duration_s, not both");
     if (!has_length && !has_duration) {
       ctx_.fail(m.path(), m.mark(), "a cruise leg needs length_m or duration_s");
     }
-    if (has_length) positive(m, "length_m", leg.length_m);
-    if (has_duration) positive(m, "duration_s", leg.duration_s);
     m.read("line_id", leg.line_id, -1, std::numeric_limits<int>::max());
     claim_line_id(m, "line_id", leg.line_id);
     legs_.push_back(leg);
@@ -442,16 +442,15 @@ class PlanReader {
       m.require(key);
     }
     m.read("lines", p.lines, 1, 100000);
-    m.read("line_length_m", p.line_length_m);
-    positive(m, "line_length_m", p.line_length_m);
-    m.read("line_spacing_m", p.line_spacing_m);
-    positive(m, "line_spacing_m", p.line_spacing_m);
-    m.read("first_heading_deg", p.first_heading_deg);
-    heading_range(m, "first_heading_deg", p.first_heading_deg);
+    checked(m, "line_length_m", p.line_length_m);
+    checked(m, "line_spacing_m", p.line_spacing_m);
+    checked(m, "first_heading_deg", p.first_heading_deg);
     m.read("speed_mps", p.speed_mps);
     speed(m, "speed_mps", p.speed_mps);
+    in_schema_range(m, "speed_mps", p.speed_mps);
     m.read("depth_m", p.depth_m);
     depth(m, p.depth_m);
+    in_schema_range(m, "depth_m", p.depth_m);
     std::string turn;
     m.read("turn", turn);
     if (turn == "left") {
@@ -479,8 +478,10 @@ class PlanReader {
     double speed_mps = 0.0, depth_m = 0.0;
     m.read("speed_mps", speed_mps);
     speed(m, "speed_mps", speed_mps);
+    in_schema_range(m, "speed_mps", speed_mps);
     m.read("depth_m", depth_m);
     depth(m, depth_m);
+    in_schema_range(m, "depth_m", depth_m);
     try {
       legs_.push_back(scenarios::return_leg(legs_, speed_mps, depth_m));
     } catch (const std::invalid_argument& e) {
@@ -501,7 +502,7 @@ void read_expectations(const Ctx& ctx, const YAML::Node& n, std::vector<scenario
   out.clear();
   const std::vector<std::string>& metrics = expectation_metrics();
   for (std::size_t i = 0; i < items.size(); ++i) {
-    const MapView m(ctx, items[i], index_path("expect", i), {"metric", "min", "max"});
+    const MapView m(ctx, items[i], index_path("expect", i), keys_of("expect[]"));
     m.require("metric");
     if (!m.has("min") && !m.has("max")) {
       ctx.fail(m.path(), m.mark(), "an expectation needs a bound: max, min or both");
@@ -514,10 +515,11 @@ void read_expectations(const Ctx& ctx, const YAML::Node& n, std::vector<scenario
     for (const scenarios::Expectation& prev : out) {
       m.check("metric", prev.metric != e.metric, "metric \"" + e.metric + "\" is given twice");
     }
-    if (m.read("max", e.max)) positive(m, "max", e.max);
+    checked(m, "max", e.max);
     if (m.read("min", e.min)) {
       m.check("min", e.min > 0.0,
               "must be > 0, got " + number_text(e.min) + " (every metric is >= 0: min 0 bounds nothing)");
+      in_schema_range(m, "min", e.min);
       if (m.has("max")) {
         m.check_pair("min", "max", e.min < e.max,
                      "min = " + number_text(e.min) + " is not below max = " + number_text(e.max));
@@ -554,9 +556,9 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
   for (const std::string& text : overrides) applied.push_back(apply_override(root, text, name));
   const Ctx ctx(name, applied);
 
-  const MapView top(ctx, root, "",
-                    {"name", "description", "seed", "trajectory", "motion", "shaking", "anomaly", "environment",
-                     "sensor", "navigation", "ties", "plan", "expect", "process"});
+  std::vector<std::string> top_keys = keys_of("");
+  top_keys.push_back("process");  // the processing configuration's keys (process_config.cpp's schema)
+  const MapView top(ctx, root, "", top_keys);
   ScenarioFile file;
   file.path = name;
   Scenario& s = file.scenario;
@@ -565,64 +567,17 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
   top.check("name", !s.name.empty(), "must not be empty");
   top.read("description", s.description);
   if (top.has("seed")) s.seed = read_unsigned(ctx, top.node("seed"), "seed");
-  read_trajectory(MapView(ctx, top.node("trajectory"), "trajectory",
-                          {"origin_lat_deg", "origin_lon_deg", "start_time_utc", "turn_radius_m", "max_accel_mps2",
-                           "max_vertical_speed_mps"},
-                          {{"legs", "the legs are given by the top-level plan: list"}}),
-                  s.trajectory);
-  read_motion(MapView(ctx, top.node("motion"), "motion",
-                      {"heave", "pitch", "roll", "heading_wander", "tilt_pitch_deg_per_day", "tilt_roll_deg_per_day"}),
-              s.motion);
-  read_shaking(MapView(ctx, top.node("shaking"), "shaking",
-                       {"enabled", "start_s", "duration_s", "peak_accel_mps2", "vertical_ratio", "f_min_hz",
-                        "f_max_hz"}),
-               s.shaking);
-  read_anomaly(MapView(ctx, top.node("anomaly"), "anomaly",
-                       {"seafloor_depth_m", "prisms", "point_masses", "gradient_east_mgal_per_km",
-                        "gradient_north_mgal_per_km"}),
-               s.anomaly);
-  read_environment(MapView(ctx, top.node("environment"), "environment",
-                           {"water_density_kgm3", "geoid_height_m", "tide_enabled", "surface_temp_degC",
-                            "temp_gradient_degC_per_m", "deep_temp_degC", "daily_temp_amplitude_degC"}),
-                   s.environment);
-  read_sensor(MapView(ctx, top.node("sensor"), "sensor",
-                      {"log_rate_hz",
-                       "internal_rate_hz",
-                       "iir_corner_hz",
-                       "iir_enabled",
-                       "full_scale_g",
-                       "clipping_enabled",
-                       "quantum_mps2",
-                       "bias_enabled",
-                       "bias_mgal",
-                       "scale_enabled",
-                       "scale_ppm",
-                       "misalignment_enabled",
-                       "misalignment_urad",
-                       "mount_enabled",
-                       "mount_pitch_deg",
-                       "mount_roll_deg",
-                       "mount_yaw_deg",
-                       "lever_arm_m",
-                       "drift_enabled",
-                       "drift_mgal_per_day",
-                       "settling_mgal",
-                       "settling_tau_day",
-                       "thermal_enabled",
-                       "thermal_mgal_per_degC",
-                       "t_ref_degC",
-                       "housing_time_constant_s",
-                       "noise_enabled",
-                       "white_mps2_per_rthz",
-                       "flicker_mps2_per_rthz_at_1mhz"}),
-              s.sensor);
-  read_navigation(MapView(ctx, top.node("navigation"), "navigation",
-                          {"rate_hz", "time_offset_s", "time_jitter_s", "errors_enabled", "position_drift_fraction",
-                           "fix_interval_s", "fix_sigma_m", "velocity_noise_mps", "velocity_bias_mps", "heading_noise_deg",
-                           "heading_bias_deg", "pitch_roll_noise_deg", "pitch_roll_bias_deg", "depth_noise_m",
-                           "dropout_probability"}),
-                  s.navigation, s.sensor.internal_rate_hz);
-  read_ties(MapView(ctx, top.node("ties"), "ties", {"sigma_mgal", "errors_enabled"}), s.ties);
+  const auto section = [&](const std::string& key, const std::map<std::string, std::string>& hints = {}) {
+    return MapView(ctx, top.node(key), key, keys_of(key), hints);
+  };
+  read_trajectory(section("trajectory", {{"legs", "the legs are given by the top-level plan: list"}}), s.trajectory);
+  read_motion(section("motion"), s.motion);
+  read_shaking(section("shaking"), s.shaking);
+  read_anomaly(section("anomaly"), s.anomaly);
+  read_environment(section("environment"), s.environment);
+  read_sensor(section("sensor"), s.sensor);
+  read_navigation(section("navigation"), s.navigation, s.sensor.internal_rate_hz);
+  read_ties(section("ties"), s.ties);
   PlanReader plan(ctx, s.anomaly.seafloor_depth_m);
   top.require("plan");
   s.trajectory.legs = plan.read(top.node("plan"));
@@ -826,9 +781,192 @@ void write_resolved_scenario(const ScenarioFile& file, std::ostream& out) {
 
 }  // namespace auvgrav::io
 
+// ---------------------------------------------------------------------------------------------------------
+// The schema of the scenario file (config_schema.hpp): every key once, with its physical range. The readers
+// above take each number's range from here (checked()); the defaults of the sections are the structs'
+// initialisers (scenarios/scenario.hpp), taken from a resolved default scenario; a list item's fields carry
+// theirs here.
+
 namespace auvgrav::io::schema {
+
+namespace {
+
+Key num(const char* path, const char* unit, Range r, const char* doc, const char* dflt = "") {
+  return {path, Type::kNumber, unit, r, {}, dflt, doc};
+}
+Key vec(const char* path, const char* unit, Range r, const char* doc) { return {path, Type::kVec3, unit, r, {}, "", doc}; }
+Key flag(const char* path, const char* doc, const char* dflt = "") { return {path, Type::kBool, "", {}, {}, dflt, doc}; }
+Key text(const char* path, const char* doc, const char* dflt = "") { return {path, Type::kText, "", {}, {}, dflt, doc}; }
+Key integer(const char* path, Range r, const char* doc, const char* dflt = "") {
+  return {path, Type::kInteger, "", r, {}, dflt, doc};
+}
+
+constexpr double kMaxLegS = 1e8;     // 3.2 years (times are int64 ns); seafloor_tilt rests 653 days
+constexpr double kMaxLengthM = 1e7;  // 10 000 km
+constexpr double kMaxSpeedMps = 20;  // AUVs make 1-3 m/s; 20 is a fast surface vessel
+constexpr double kMaxDepthM = 11000; // the Challenger Deep
+constexpr double kMaxHorizM = 1e7;   // prism / mass coordinates from the origin
+constexpr const char* kReq = "(required)";
+
+std::vector<Key> table() {
+  const Range deg180 = closed(-180, 180);
+  const Range temp = closed(-5, 50);  // sea water and a lab bench: outside is a kelvin or Fahrenheit slip
+  const Range band = above(0, 1000);
+  std::vector<Key> k = {
+      text("name", "scenario name (not empty)", kReq),
+      text("description", "one line"),
+      {"seed", Type::kUnsigned, "", {}, {}, "", "random seed of every noise and error"},
+      num("trajectory.origin_lat_deg", "deg", open(-90, 90), "start (dock) latitude; the poles are refused (local ENU)"),
+      num("trajectory.origin_lon_deg", "deg", deg180, "start (dock) longitude"),
+      {"trajectory.start_time_utc", Type::kTime, "", {}, {}, "", "mission start, YYYY-MM-DDThh:mm:ssZ"},
+      num("trajectory.turn_radius_m", "m", above(0, 1e5), "mean radius of heading changes"),
+      num("trajectory.max_accel_mps2", "m/s2", above(0, 10), "horizontal speed changes"),
+      num("trajectory.max_vertical_speed_mps", "m/s", above(0, 10), "descent / ascent rate"),
+  };
+  for (const char* osc : {"heave", "pitch", "roll", "heading_wander"}) {
+    const std::string p = std::string("motion.") + osc + ".";
+    const bool heave = std::string(osc) == "heave";
+    k.push_back(flag((p + "enabled").c_str(), "oscillation on"));
+    k.push_back(heave ? num((p + "amplitude_m").c_str(), "m", closed(0, 100), "peak heave")
+                      : num((p + "amplitude_deg").c_str(), "deg", closed(0, 90), "peak angle"));
+    k.push_back(num((p + "f_min_hz").c_str(), "Hz", band, "lowest frequency (<= f_max_hz)"));
+    k.push_back(num((p + "f_max_hz").c_str(), "Hz", band, "highest frequency"));
+  }
+  const std::vector<Key> rest = {
+      num("motion.tilt_pitch_deg_per_day", "deg/day", closed(-100, 100), "slow pitch creep (seafloor sensors)"),
+      num("motion.tilt_roll_deg_per_day", "deg/day", closed(-100, 100), "slow roll creep"),
+      flag("shaking.enabled", "an episode of strong shaking"),
+      num("shaking.start_s", "s", closed(0, kMaxLegS), "from the mission start"),
+      num("shaking.duration_s", "s", above(0, kMaxLegS), "how long"),
+      num("shaking.peak_accel_mps2", "m/s2", closed(0, 100), "peak acceleration"),
+      num("shaking.vertical_ratio", "", closed(0, 10), "vertical / horizontal amplitude"),
+      num("shaking.f_min_hz", "Hz", band, "lowest frequency (<= f_max_hz)"),
+      num("shaking.f_max_hz", "Hz", band, "highest frequency"),
+      num("anomaly.seafloor_depth_m", "m", above(0, kMaxDepthM), "flat seafloor below the sea surface"),
+      num("anomaly.gradient_east_mgal_per_km", "mGal/km", closed(-1000, 1000), "regional gradient, east"),
+      num("anomaly.gradient_north_mgal_per_km", "mGal/km", closed(-1000, 1000), "regional gradient, north"),
+      num("anomaly.prisms[].west_m", "m", closed(-kMaxHorizM, kMaxHorizM), "west edge, east of the origin (< east_m)", kReq),
+      num("anomaly.prisms[].east_m", "m", closed(-kMaxHorizM, kMaxHorizM), "east edge", kReq),
+      num("anomaly.prisms[].south_m", "m", closed(-kMaxHorizM, kMaxHorizM), "south edge (< north_m)", kReq),
+      num("anomaly.prisms[].north_m", "m", closed(-kMaxHorizM, kMaxHorizM), "north edge", kReq),
+      num("anomaly.prisms[].top_below_seafloor_m", "m", closed(0, 1e5), "top of the prism below the seafloor", kReq),
+      num("anomaly.prisms[].thickness_m", "m", above(0, 1e5), "vertical extent", kReq),
+      num("anomaly.prisms[].density_contrast_kgm3", "kg/m3", closed(-5000, 5000), "density contrast", kReq),
+      num("anomaly.point_masses[].east_m", "m", closed(-kMaxHorizM, kMaxHorizM), "east of the origin", kReq),
+      num("anomaly.point_masses[].north_m", "m", closed(-kMaxHorizM, kMaxHorizM), "north of the origin", kReq),
+      num("anomaly.point_masses[].depth_below_seafloor_m", "m", above(0, 1e5), "depth below the seafloor", kReq),
+      num("anomaly.point_masses[].mass_kg", "kg", closed(-1e16, 1e16), "mass (anomaly; may be negative)", kReq),
+      num("environment.water_density_kgm3", "kg/m3", closed(900, 1100), "free-water gradient (models::WaterColumn)"),
+      num("environment.geoid_height_m", "m", closed(-200, 200), "sea surface above the ellipsoid"),
+      flag("environment.tide_enabled", "solid-earth tide (Longman 1959) in the truth"),
+      num("environment.surface_temp_degC", "degC", temp, "water temperature at the surface"),
+      num("environment.temp_gradient_degC_per_m", "degC/m", closed(-1, 1), "temperature change with depth"),
+      num("environment.deep_temp_degC", "degC", temp, "deep water temperature"),
+      num("environment.daily_temp_amplitude_degC", "degC", closed(0, 20), "daily temperature cycle"),
+      num("sensor.log_rate_hz", "Hz", above(0, 1000), "output (logging) rate"),
+      num("sensor.internal_rate_hz", "Hz", above(0, 1e4), "the electronics' rate: an integer multiple of log_rate_hz"),
+      num("sensor.iir_corner_hz", "Hz", above(0, 100), "the IIR corner (below internal_rate_hz / 2)"),
+      flag("sensor.iir_enabled", "model the IIR"),
+      num("sensor.full_scale_g", "g", above(0, 10), "clipping at ± this"),
+      flag("sensor.clipping_enabled", "clip beyond full scale"),
+      num("sensor.quantum_mps2", "m/s2", closed(0, 1e-2), "output resolution; 0 disables"),
+      flag("sensor.bias_enabled", "per-axis bias on"),
+      vec("sensor.bias_mgal", "mGal", closed(-1e6, 1e6), "per-axis bias"),
+      flag("sensor.scale_enabled", "scale factor errors on"),
+      vec("sensor.scale_ppm", "ppm", closed(-1e5, 1e5), "per-axis scale factor error"),
+      flag("sensor.misalignment_enabled", "axis misalignment on"),
+      vec("sensor.misalignment_urad", "urad", closed(-1e5, 1e5), "residual after the factory alignment"),
+      flag("sensor.mount_enabled", "installation angles on"),
+      num("sensor.mount_pitch_deg", "deg", deg180, "installation: sensor → body pitch"),
+      num("sensor.mount_roll_deg", "deg", deg180, "installation: sensor → body roll"),
+      num("sensor.mount_yaw_deg", "deg", deg180, "installation: sensor → body yaw"),
+      vec("sensor.lever_arm_m", "m", closed(-100, 100), "nav reference → sensor, body RFU"),
+      flag("sensor.drift_enabled", "drift and settling on"),
+      vec("sensor.drift_mgal_per_day", "mGal/day", closed(-1e4, 1e4), "per-axis linear drift"),
+      vec("sensor.settling_mgal", "mGal", closed(-1e4, 1e4), "a in a·(1 − e^(−t/τ))"),
+      num("sensor.settling_tau_day", "day", above(0, 1000), "τ of the settling"),
+      flag("sensor.thermal_enabled", "temperature sensitivity on"),
+      vec("sensor.thermal_mgal_per_degC", "mGal/degC", closed(-1e4, 1e4), "per-axis temperature sensitivity"),
+      num("sensor.t_ref_degC", "degC", temp, "temperature of zero thermal error"),
+      num("sensor.housing_time_constant_s", "s", closed(0, 1e6), "the sensor follows the water with this lag"),
+      flag("sensor.noise_enabled", "sensor noise on"),
+      num("sensor.white_mps2_per_rthz", "m/s2/√Hz", closed(0, 1e-2), "one-sided white noise density"),
+      num("sensor.flicker_mps2_per_rthz_at_1mhz", "m/s2/√Hz", closed(0, 1e-2), "1/f noise density at 1 mHz; 0 disables"),
+      num("navigation.rate_hz", "Hz", above(0, 1000), "divides sensor.internal_rate_hz by a whole number"),
+      num("navigation.time_offset_s", "s", closed(-1e9, 1e9), "nav clock − triax clock"),
+      num("navigation.time_jitter_s", "s", closed(0, 1), "uniform stamp jitter ± this (< a quarter of the interval)"),
+      flag("navigation.errors_enabled", "navigation errors on"),
+      num("navigation.position_drift_fraction", "", closed(0, 1), "random walk, fraction of the distance travelled"),
+      num("navigation.fix_interval_s", "s", closed(0, kMaxLegS), "USBL-like fixes reset the position error; 0 = none"),
+      num("navigation.fix_sigma_m", "m", closed(0, 1e4), "1σ of a fix"),
+      num("navigation.velocity_noise_mps", "m/s", closed(0, 10), "DVL white noise (1σ)"),
+      num("navigation.velocity_bias_mps", "m/s", closed(-10, 10), "DVL bias"),
+      num("navigation.heading_noise_deg", "deg", closed(0, 180), "1σ heading noise"),
+      num("navigation.heading_bias_deg", "deg", deg180, "heading bias"),
+      num("navigation.pitch_roll_noise_deg", "deg", closed(0, 90), "1σ pitch / roll noise"),
+      num("navigation.pitch_roll_bias_deg", "deg", closed(-90, 90), "pitch / roll bias"),
+      num("navigation.depth_noise_m", "m", closed(0, 100), "1σ pressure-depth noise"),
+      num("navigation.dropout_probability", "", below(0, 1), "per-sample probability that a nav sample is missing"),
+      num("ties.sigma_mgal", "mGal", closed(0, 1000), "uncertainty of the tie station values"),
+      flag("ties.errors_enabled", "add a random error of sigma_mgal to each tie value"),
+      text("plan[].static.label", "name in summaries", "\"\""),
+      num("plan[].static.duration_s", "s", above(0, kMaxLegS), "time at rest", kReq),
+      num("plan[].static.depth_m", "m", closed(0, kMaxDepthM), "depth (<= anomaly.seafloor_depth_m)", "0"),
+      flag("plan[].static.tie", "a gravity tie station (ties.csv)", "false"),
+      text("plan[].cruise.label", "name in summaries", "\"\""),
+      num("plan[].cruise.heading_deg", "deg", below(0, 360), "course, clockwise from true north", kReq),
+      num("plan[].cruise.speed_mps", "m/s", above(0, kMaxSpeedMps), "horizontal speed", kReq),
+      num("plan[].cruise.depth_m", "m", closed(0, kMaxDepthM), "depth (<= anomaly.seafloor_depth_m)", "0"),
+      num("plan[].cruise.length_m", "m", above(0, kMaxLengthM), "horizontal length (this or duration_s)"),
+      num("plan[].cruise.duration_s", "s", above(0, kMaxLegS), "duration (this or length_m)"),
+      integer("plan[].cruise.line_id", closed(-1, 2147483647), "survey line id (unique; -1 = none)", "-1"),
+      integer("plan[].lawnmower.lines", closed(1, 100000), "number of survey lines", kReq),
+      num("plan[].lawnmower.line_length_m", "m", above(0, kMaxLengthM), "length of each line", kReq),
+      num("plan[].lawnmower.line_spacing_m", "m", above(0, 1e6), "distance between lines", kReq),
+      num("plan[].lawnmower.first_heading_deg", "deg", below(0, 360), "heading of the first line", kReq),
+      num("plan[].lawnmower.speed_mps", "m/s", above(0, kMaxSpeedMps), "speed on the lines and turns", kReq),
+      num("plan[].lawnmower.depth_m", "m", closed(0, kMaxDepthM), "depth", kReq),
+      {"plan[].lawnmower.turn", Type::kChoice, "", {}, {"left", "right"}, kReq, "side of the first turn"},
+      integer("plan[].lawnmower.first_line_id", closed(0, 2147483647), "id of the first line (then +1 each)", "0"),
+      num("plan[].return.speed_mps", "m/s", above(0, kMaxSpeedMps), "speed back to the origin", kReq),
+      num("plan[].return.depth_m", "m", closed(0, kMaxDepthM), "depth", kReq),
+      {"expect[].metric", Type::kChoice, "", {}, expectation_metrics(), kReq, "what `scenario run` evaluates"},
+      num("expect[].min", "", above(0, 1e12), "passes when min <= value (metric's unit)"),
+      num("expect[].max", "", above(0, 1e12), "passes when value <= max (metric's unit)"),
+  };
+  k.insert(k.end(), rest.begin(), rest.end());
+  return k;
+}
+
+}  // namespace
+
 const std::vector<Key>& scenario_keys() {
-  static const std::vector<Key> kKeys;
+  static const std::vector<Key> kKeys = [] {
+    std::vector<Key> keys = table();
+    // The defaults of the sections: a resolved default scenario (every value written by the writer).
+    scenarios::Scenario s;
+    std::ostringstream text;
+    write_resolved_scenario(s, text);
+    const YAML::Node root = YAML::Load(text.str());
+    for (Key& k : keys) {
+      if (!k.default_text.empty() || k.path.find('[') != std::string::npos) continue;
+      YAML::Node n = YAML::Clone(root);
+      std::size_t i = 0;
+      while (true) {
+        const std::size_t dot = k.path.find('.', i);
+        const YAML::Node next = n[k.path.substr(i, dot == std::string::npos ? std::string::npos : dot - i)];
+        n.reset(next);
+        if (dot == std::string::npos) break;
+        i = dot + 1;
+      }
+      YAML::Emitter e;
+      e.SetSeqFormat(YAML::Flow);
+      e << n;
+      k.default_text = k.type == Type::kText || k.type == Type::kTime ? yaml_strict::quoted(n.Scalar()) : e.c_str();
+    }
+    return keys;
+  }();
   return kKeys;
 }
+
 }  // namespace auvgrav::io::schema

@@ -72,7 +72,6 @@ TEST(ConfigSchema, ProcessTableIsEveryKeyInOrder) {
 }
 
 TEST(ConfigSchema, ScenarioTableIsComplete) {
-  if (schema::scenario_keys().empty()) GTEST_SKIP() << "the scenario files' table comes in the next step";
   check_table(schema::scenario_keys());
 }
 

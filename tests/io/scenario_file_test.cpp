@@ -432,6 +432,38 @@ const std::vector<Refusal>& refusals() {
                  "                speed_mps: 1, depth_m: 150, turn: left}  #<-\n"),
        {}, "plan[1].lawnmower.depth_m", "below the seafloor"},
       {"nav rate zero", with_plan("navigation:\n  rate_hz: 0  #<-\n", ""), {}, "navigation.rate_hz", "must be > 0"},
+      // Physical ranges of the schema (config_schema.hpp): each was accepted before, and the simulator then
+      // failed (or ran for ever) after writing partial files.
+      {"static leg absurdly long", with_plan("", "  - static: {duration_s: 1e15}  #<-\n"), {},
+       "plan[1].static.duration_s", "must be in (0, 1e8] s, got 1e+15"},
+      {"cruise absurdly fast", with_plan("", "  - cruise: {heading_deg: 90, speed_mps: 1e9, length_m: 100}  #<-\n"), {},
+       "plan[1].cruise.speed_mps", "must be in (0, 20] m/s, got 1e+09"},
+      {"cruise absurdly long", with_plan("", "  - cruise: {heading_deg: 90, speed_mps: 1.5, length_m: 1e12}  #<-\n"),
+       {}, "plan[1].cruise.length_m", "must be in (0, 1e7] m, got 1e+12"},
+      {"origin at the pole", with_plan("trajectory: {origin_lat_deg: 90}  #<-\n", ""), {},
+       "trajectory.origin_lat_deg", "must be in (-90, 90) deg, got 90"},
+      {"nav clock offset absurd", with_plan("navigation:\n  time_offset_s: 1e18  #<-\n", ""), {},
+       "navigation.time_offset_s", "must be in [-1e9, 1e9] s, got 1e+18"},
+      {"shaking absurdly long", with_plan("shaking:\n  duration_s: 1e15  #<-\n", ""), {}, "shaking.duration_s",
+       "must be in (0, 1e8] s"},
+      {"lawnmower absurdly fast",
+       with_plan("", "  - lawnmower: {lines: 2, line_length_m: 100, line_spacing_m: 10, first_heading_deg: 0,\n"
+                     "                speed_mps: 1e9, depth_m: 10, turn: left}  #<-\n"),
+       {}, "plan[1].lawnmower.speed_mps", "(0, 20] m/s"},
+      {"return absurdly fast",
+       with_plan("", "  - cruise: {heading_deg: 90, speed_mps: 1.5, length_m: 100}\n"
+                     "  - return: {speed_mps: 1e9, depth_m: 0}  #<-\n"),
+       {}, "plan[2].return.speed_mps", "(0, 20] m/s"},
+      {"bias absurd on one axis", with_plan("sensor:\n  bias_mgal: [0, 1e9, 0]  #<-\n", ""), {},
+       "sensor.bias_mgal[1]", "must be in [-1e6, 1e6] mGal, got 1e+09"},
+      {"prism coordinate absurd",
+       with_plan("anomaly:\n  prisms:\n    - {west_m: -1e12, east_m: 100, south_m: 0, north_m: 100,  #<-\n"
+                 "       top_below_seafloor_m: 0, thickness_m: 10, density_contrast_kgm3: 300}\n", ""),
+       {}, "anomaly.prisms[0].west_m", "[-1e7, 1e7] m"},
+      {"expectation bound absurd", with_plan("expect:\n  - {metric: rms_error_mgal, max: 1e300}  #<-\n", ""), {},
+       "expect[0].max", "(0, 1e12]"},
+      {"range reached by an override", kMinimal, {"plan.0.static.duration_s=1e15"}, "plan[0].static.duration_s",
+       "must be in (0, 1e8] s"},
       {"log rate negative", with_plan("sensor:\n  log_rate_hz: -1  #<-\n", ""), {}, "sensor.log_rate_hz",
        "must be > 0"},
       {"internal rate not a multiple", with_plan("sensor:\n  log_rate_hz: 3\n  internal_rate_hz: 20  #<-\n", ""), {},
@@ -449,7 +481,7 @@ const std::vector<Refusal>& refusals() {
       {"iir corner at nyquist", with_plan("sensor:\n  internal_rate_hz: 20\n  iir_corner_hz: 10  #<-\n", ""), {},
        "sensor.iir_corner_hz", "internal Nyquist frequency (internal_rate_hz / 2 = 10 Hz)"},
       {"latitude beyond the pole", with_plan("trajectory:\n  origin_lat_deg: 91  #<-\n", ""), {},
-       "trajectory.origin_lat_deg", "[-90, 90]"},
+       "trajectory.origin_lat_deg", "(-90, 90) deg"},
       {"longitude out of range", with_plan("trajectory:\n  origin_lon_deg: -181  #<-\n", ""), {},
        "trajectory.origin_lon_deg", "[-180, 180]"},
       {"bad start time", with_plan("trajectory:\n  start_time_utc: 2026-13-01T00:00:00Z  #<-\n", ""), {},
@@ -726,7 +758,7 @@ TEST(ScenarioFile, ResolvedRoundTripIsExact) {
   s.sensor.white_mps2_per_rthz = 1.2345678901234567e-7;
   s.motion.tilt_pitch_deg_per_day = -0.000441264632649;
   s.anomaly.prisms.push_back({-1.5, 2.25, -3.125, 4.0625, 0.1, 0.7, -123.456});
-  s.anomaly.point_masses.push_back({0.1, 0.2, 0.3, 6.02214076e23});
+  s.anomaly.point_masses.push_back({0.1, 0.2, 0.3, 6.02214076e14});  // within the range of mass_kg
   Leg cruise;
   cruise.kind = Leg::Kind::kCruise;
   cruise.label = "déjà vu";  // UTF-8 passes through

@@ -57,6 +57,11 @@
 ///           explicitly needs a tie leg in the plan. Installation keys not set here (installation_keys())
 ///           come from `sensor:` at run time.
 ///
+/// Every key, with its type, unit, physical range, default and doc, is declared once in the schema table of
+/// scenario_file.cpp (config_schema.hpp: schema::scenario_keys(); the README's key reference is generated
+/// from it); the readers take the keys of each map and each number's range from it, so a value outside its
+/// range (a 1e15 s leg, a 1e9 m/s cruise, a latitude of 90) is refused at load time, at its key.
+///
 /// Refused, with a ScenarioError naming file, line and full key path: YAML syntax errors; unknown or
 /// duplicate keys (with the closest known key suggested); non-numeric values, numbers carrying a unit
 /// ("1.5 m/s"), quoted numbers, non-finite numbers, wrong types (map/list/scalar), booleans other than
