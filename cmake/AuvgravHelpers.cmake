@@ -39,7 +39,9 @@ function(auvgrav_add_module name)
   endif()
   add_library(auvgrav::${name} ALIAS ${target})
   install(TARGETS ${target} EXPORT auvgravTargets ARCHIVE DESTINATION lib)
-  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION include)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)  # (io/ keeps its headers in rooms: io/CMakeLists.txt)
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION include)
+  endif()
 endfunction()
 
 # auvgrav_add_test(NAME SOURCES ... LIBS ... LABELS ...): a GoogleTest executable registered with ctest.

@@ -1,5 +1,5 @@
 // Embedding the onboard engine in vehicle software (a ROS 2 node, a MOOS app, a vendor logger):
-// io::OnboardNode (io/include/auvgrav/io/onboard_node.hpp) is configured with one struct, runs in its own
+// io::OnboardNode (io/onboard/include/auvgrav/io/onboard/onboard_node.hpp) is configured with one struct, runs in its own
 // thread until a StopToken is set, and can be polled for its status from any thread. The host keeps its own
 // main loop, signal handling and logging; the node brings DDS, recording, checkpoints and the causal engine.
 //
@@ -9,9 +9,9 @@
 // rt/auvgrav/triax + rt/auvgrav/nav (e.g. `auvgrav simulate scenarios/demo_live.yaml --publish`), printing
 // the status twice a second. With --self-test (the ctest) it also plays the vehicle's sensor drivers: a
 // thread publishes 2000 triax and 1000 nav samples, and the example exits 1 unless the node received them all.
-#include "auvgrav/io/calibration_file.hpp"
-#include "auvgrav/io/dds.hpp"
-#include "auvgrav/io/onboard_node.hpp"
+#include "auvgrav/io/formats/calibration_file.hpp"
+#include "auvgrav/io/dds/dds.hpp"
+#include "auvgrav/io/onboard/onboard_node.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

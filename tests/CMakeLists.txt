@@ -23,7 +23,7 @@ auvgrav_add_test_dir(scenarios LIBS auvgrav::scenarios)
 auvgrav_add_test_dir(io LIBS auvgrav::io)
 auvgrav_add_test_dir(dds LIBS auvgrav::io LABELS dds)
 # The 10 000-sample burst (dds_process_test, TenThousandBurst*) was a known issue until issue #5: Fast DDS
-# 2.9's KEEP_ALL write() returned false long before max_blocking_time (io/src/dds.cpp now offers the sample
+# 2.9's KEEP_ALL write() returned false long before max_blocking_time (io/dds/src/dds.cpp now offers the sample
 # again until then), and foreign readers on a shared domain id held the writer back (the test now has its
 # own domain ids). It runs in the normal dds label again, as its own ctest test so its time shows.
 set_tests_properties(dds_dds_process_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-*TenThousandBurst*")

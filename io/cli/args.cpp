@@ -1,6 +1,6 @@
 #include "cli/args.hpp"
 
-#include "auvgrav/io/evaluation.hpp"
+#include "auvgrav/io/mission/evaluation.hpp"
 #include "cli/report.hpp"
 
 #include <charconv>

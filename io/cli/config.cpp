@@ -1,6 +1,6 @@
 // `auvgrav config keys`: the key reference of the processing configuration and the scenario files, from the
 // schema that the readers use (io/config_schema.hpp). `--markdown` gives the README's section.
-#include "auvgrav/io/config_schema.hpp"
+#include "auvgrav/io/config/config_schema.hpp"
 #include "cli/commands.hpp"
 
 #include <iostream>

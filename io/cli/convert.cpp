@@ -4,9 +4,9 @@
 // reported as "file:line: reason"; the binary file holds exactly the samples `process` would have used,
 // bit for bit.
 
-#include "auvgrav/io/binary.hpp"
-#include "auvgrav/io/csv_reader.hpp"
-#include "auvgrav/io/staged_file.hpp"
+#include "auvgrav/io/formats/binary.hpp"
+#include "auvgrav/io/formats/csv_reader.hpp"
+#include "auvgrav/io/formats/staged_file.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 

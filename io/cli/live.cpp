@@ -1,10 +1,10 @@
-// auvgrav live — the onboard node (io/include/auvgrav/io/onboard_node.hpp) from the command line: subscribes
+// auvgrav live — the onboard node (io/onboard/include/auvgrav/io/onboard/onboard_node.hpp) from the command line: subscribes
 // to rt/auvgrav/triax + rt/auvgrav/nav, runs the engine's causal path, publishes rt/auvgrav/gravity (every
 // output) and rt/auvgrav/status (1 Hz), writes the track files as it goes and records every received input
 // sample (rosbag2 SQLite3 layout) before processing it; --resume continues an interrupted run. This file is
 // the options, SIGINT/SIGTERM (a stop request to the node) and the report.
 
-#include "auvgrav/io/onboard_node.hpp"
+#include "auvgrav/io/onboard/onboard_node.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/onboard_args.hpp"

@@ -2,7 +2,7 @@
 // Exit codes: 0 success, 1 runtime failure (I/O, a check that failed), 2 bad usage or configuration
 // (the message names the argument, or the file, line and key).
 
-#include "auvgrav/io/scenario_file.hpp"
+#include "auvgrav/io/config/scenario_file.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 

@@ -1,8 +1,8 @@
 // Options and report keys shared by `auvgrav live` and `auvgrav replay` (onboard_args.hpp).
 #include "cli/onboard_args.hpp"
 
-#include "auvgrav/io/calibration_file.hpp"
-#include "auvgrav/io/process_config.hpp"
+#include "auvgrav/io/formats/calibration_file.hpp"
+#include "auvgrav/io/config/process_config.hpp"
 #include "auvgrav/models/conventions.hpp"
 
 namespace auvgrav::cli {

@@ -1,9 +1,9 @@
 #pragma once
 /// @file onboard_args.hpp
 /// What `auvgrav live` and `auvgrav replay` share: their options, the io::OnboardConfig they make, and the
-/// report keys of the tie recalibration. The node itself is io/include/auvgrav/io/onboard_node.hpp.
+/// report keys of the tie recalibration. The node itself is io/onboard/include/auvgrav/io/onboard/onboard_node.hpp.
 
-#include "auvgrav/io/onboard_node.hpp"
+#include "auvgrav/io/onboard/onboard_node.hpp"
 #include "cli/report.hpp"
 
 #include <CLI/CLI.hpp>

@@ -1,10 +1,10 @@
 // auvgrav process / fit / evaluate — post-mission reprocessing from files.
 
-#include "auvgrav/io/calibration_file.hpp"
-#include "auvgrav/io/evaluation.hpp"
-#include "auvgrav/io/mission_processing.hpp"
-#include "auvgrav/io/process_config.hpp"
-#include "auvgrav/io/staged_file.hpp"
+#include "auvgrav/io/formats/calibration_file.hpp"
+#include "auvgrav/io/mission/evaluation.hpp"
+#include "auvgrav/io/mission/mission_processing.hpp"
+#include "auvgrav/io/config/process_config.hpp"
+#include "auvgrav/io/formats/staged_file.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 #include "cli/args.hpp"

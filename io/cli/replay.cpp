@@ -1,7 +1,7 @@
 // auvgrav replay — feeds a recording's inputs, in the order live consumed them, through the same causal
 // path (io::replay_recording, onboard_node.hpp): the track it writes is identical to live's, bit for bit.
 
-#include "auvgrav/io/onboard_node.hpp"
+#include "auvgrav/io/onboard/onboard_node.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/onboard_args.hpp"

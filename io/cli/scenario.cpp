@@ -1,6 +1,6 @@
 // auvgrav scenario run SCENARIO.yaml — simulate + process + evaluate, checked against the scenario's bounds.
 
-#include "auvgrav/io/scenario_run.hpp"
+#include "auvgrav/io/mission/scenario_run.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 

@@ -1,12 +1,12 @@
 // auvgrav simulate SCENARIO.yaml --out DIR [--seed N] [--set key=value ...] [--publish [--rate R]]
 // Simulates a mission with known truth and writes triax.csv, nav.csv, ties.csv, truth.csv and
-// scenario.resolved.yaml (formats: io/include/auvgrav/io/csv.hpp); with --publish it is also a DDS
+// scenario.resolved.yaml (formats: io/formats/include/auvgrav/io/formats/csv.hpp); with --publish it is also a DDS
 // publisher of the triax and navigation streams (two writers, as on a vehicle).
 
-#include "auvgrav/io/dds.hpp"
-#include "auvgrav/io/mission_files.hpp"
-#include "auvgrav/io/scenario_file.hpp"
-#include "auvgrav/io/staged_file.hpp"
+#include "auvgrav/io/dds/dds.hpp"
+#include "auvgrav/io/formats/mission_files.hpp"
+#include "auvgrav/io/config/scenario_file.hpp"
+#include "auvgrav/io/formats/staged_file.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"

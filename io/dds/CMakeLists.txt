@@ -1,7 +1,7 @@
 # auvgrav_dds_types — the DDS types of io/, generated at build time by fastddsgen 2.3.0 from idl/*.idl
 # (-typeros2: registered names auvgrav_msgs::msg::dds_::X_, as a ROS 2 node expects). Generated code
 # is not ours: no auvgrav_warnings here, and its headers are SYSTEM includes for the consumers.
-# Only io/src/dds.cpp and io/src/recording.cpp use it (PRIVATE dependency of auvgrav::io); the
+# Only io/dds/src/dds.cpp and io/recording/src/recording.cpp use it (PRIVATE dependency of auvgrav::io); the
 # private header convert.hpp (plain struct <-> generated type) is in this folder.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 

@@ -21,7 +21,7 @@
 #include "TriaxSample.h"
 #include "TriaxSamplePubSubTypes.h"
 #include "auvgrav/engine/track.hpp"
-#include "auvgrav/io/dds.hpp"
+#include "auvgrav/io/dds/dds.hpp"
 #include "auvgrav/models/samples.hpp"
 
 namespace auvgrav::io::dds_convert {

@@ -3,9 +3,9 @@
 // Writes triax.csv twice — full-precision doubles as the simulator writes them (shortest round trip,
 // ~17 significant digits) and logger-like values (7 decimals) — and a binary file, then reads each back
 // (best of 5) and prints samples/s by wall-clock and by process CPU time (the machine may be shared).
-#include "auvgrav/io/binary.hpp"
-#include "auvgrav/io/csv.hpp"
-#include "auvgrav/io/csv_reader.hpp"
+#include "auvgrav/io/formats/binary.hpp"
+#include "auvgrav/io/formats/csv.hpp"
+#include "auvgrav/io/formats/csv_reader.hpp"
 
 #include <chrono>
 #include <cmath>

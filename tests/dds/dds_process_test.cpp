@@ -17,8 +17,8 @@
 #include <thread>
 #include <vector>
 
-#include "auvgrav/io/dds.hpp"
-#include "auvgrav/io/recording.hpp"
+#include "auvgrav/io/dds/dds.hpp"
+#include "auvgrav/io/recording/recording.hpp"
 #include "dds_test_util.hpp"
 #include "../support/dds_domain.hpp"
 

@@ -5,13 +5,14 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <thread>
 
 #include "auvgrav/engine/pipeline.hpp"
-#include "auvgrav/io/dds.hpp"
+#include "auvgrav/io/dds/dds.hpp"
 #include "dds_test_util.hpp"
 
 using namespace std::chrono_literals;
@@ -348,8 +349,17 @@ TEST(DdsHeaders, PublicHeadersIncludeNoMiddleware) {
   const std::regex include_re(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
   const std::regex forbidden(R"(fastdds|fastrtps|fastcdr|sqlite|yaml-cpp|PubSubTypes|auvgrav_msgs|eprosima)",
                              std::regex::icase);
-  for (const char* header : {"io/include/auvgrav/io/dds.hpp", "io/include/auvgrav/io/recording.hpp"}) {
-    std::ifstream in(std::string(AUVGRAV_SOURCE_DIR) + "/" + header);
+  // Every public header of every room of io/ (io/<room>/include/…).
+  std::vector<std::string> headers;
+  for (const auto& room : std::filesystem::directory_iterator(std::string(AUVGRAV_SOURCE_DIR) + "/io")) {
+    const auto inc = room.path() / "include";
+    if (!std::filesystem::is_directory(inc)) continue;
+    for (const auto& f : std::filesystem::recursive_directory_iterator(inc))
+      if (f.path().extension() == ".hpp") headers.push_back(f.path().string());
+  }
+  ASSERT_GE(headers.size(), 15u);  // (19 when written: the rooms are found, not listed)
+  for (const std::string& header : headers) {
+    std::ifstream in(header);
     ASSERT_TRUE(in) << header;
     std::string line;
     int includes = 0;

@@ -10,7 +10,7 @@
 #include <string>
 #include <thread>
 
-#include "auvgrav/io/dds.hpp"
+#include "auvgrav/io/dds/dds.hpp"
 #include "dds_test_util.hpp"
 
 using namespace std::chrono_literals;

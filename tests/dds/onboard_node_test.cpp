@@ -3,9 +3,9 @@
 // stops the node with its StopToken. Checks: every published sample received, recorded and used; status()
 // polled from another thread follows the run; the stop is prompt; the track equals replay_recording() of the
 // recording, byte for byte; a second node on the same folder is refused without --resume.
-#include "auvgrav/io/onboard_node.hpp"
-#include "auvgrav/io/recording.hpp"
-#include "auvgrav/io/scenario_file.hpp"
+#include "auvgrav/io/onboard/onboard_node.hpp"
+#include "auvgrav/io/recording/recording.hpp"
+#include "auvgrav/io/config/scenario_file.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
 #include "../support/files.hpp"
 #include "dds_test_util.hpp"

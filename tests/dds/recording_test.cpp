@@ -1,6 +1,6 @@
 // Recording in the rosbag2 SQLite3 layout: round trip, metadata.yaml, the schema as the sqlite3 CLI
 // sees it, the CDR bytes, crash safety (a killed recorder loses at most the open batch), bad input.
-#include "auvgrav/io/recording.hpp"
+#include "auvgrav/io/recording/recording.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -12,7 +12,7 @@
 //     --resume on a folder holding a checkpoint, without a checkpoint, with a checkpoint missing a key,
 //     and without the recording.
 // Real processes over shared memory on this host; every wait is bounded and the temp folder removed.
-#include "auvgrav/io/recording.hpp"
+#include "auvgrav/io/recording/recording.hpp"
 #include "run_cli.hpp"
 #include "../support/dds_domain.hpp"
 #include "../support/files.hpp"

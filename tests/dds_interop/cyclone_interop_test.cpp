@@ -39,11 +39,11 @@
 #include <thread>
 #include <vector>
 
-#include "auvgrav/io/csv_reader.hpp"
-#include "auvgrav/io/dds.hpp"
-#include "auvgrav/io/recording.hpp"
-#include "auvgrav/io/scenario_file.hpp"
-#include "auvgrav/io/track_writers.hpp"
+#include "auvgrav/io/formats/csv_reader.hpp"
+#include "auvgrav/io/dds/dds.hpp"
+#include "auvgrav/io/recording/recording.hpp"
+#include "auvgrav/io/config/scenario_file.hpp"
+#include "auvgrav/io/formats/track_writers.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
 #include "run_cli.hpp"

@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
   const dds_entity_t subs_rd =
       check_entity(dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, NULL, NULL), "DCPSSubscription reader");
 
-  /* Inputs as a vehicle's publishers offer them (io/include/auvgrav/io/dds.hpp): reliable, transient-local
+  /* Inputs as a vehicle's publishers offer them (io/dds/include/auvgrav/io/dds/dds.hpp): reliable, transient-local
      (a restarting engine gets the backlog), keep-all (nothing overwritten), up to 10 s blocked per write.
      live's input readers are transient-local by default, which a VOLATILE writer (ROS 2's default) does not
      match: for such writers, live takes --volatile-inputs. */

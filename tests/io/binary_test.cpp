@@ -1,6 +1,6 @@
 // Binary sample format (io/binary.hpp): byte layout, round trips, truncation, refusals, CSV/binary factory.
-#include "auvgrav/io/binary.hpp"
-#include "auvgrav/io/csv.hpp"
+#include "auvgrav/io/formats/binary.hpp"
+#include "auvgrav/io/formats/csv.hpp"
 
 #include <gtest/gtest.h>
 

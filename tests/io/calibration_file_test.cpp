@@ -1,7 +1,7 @@
 // Calibration file (io/calibration_file.hpp): JSON round trip, mGal at the edge, strict refusal of
 // malformed files with a message naming the file and the field.
 
-#include "auvgrav/io/calibration_file.hpp"
+#include "auvgrav/io/formats/calibration_file.hpp"
 
 #include "auvgrav/models/conventions.hpp"
 

@@ -1,8 +1,8 @@
-// The configuration schema (io/include/auvgrav/io/config_schema.hpp): its tables are complete, every number
+// The configuration schema (io/config/include/auvgrav/io/config/config_schema.hpp): its tables are complete, every number
 // has a physical range that holds its default, and the README's key reference is the generated one.
-#include "auvgrav/io/config_schema.hpp"
+#include "auvgrav/io/config/config_schema.hpp"
 
-#include "auvgrav/io/process_config.hpp"
+#include "auvgrav/io/config/process_config.hpp"
 
 #include <gtest/gtest.h>
 

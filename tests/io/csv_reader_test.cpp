@@ -1,7 +1,7 @@
 // Streaming CSV readers (io/csv_reader.hpp): round trips with CsvWriter, column mapping, time forms,
 // bad-line accounting by reason and line, refusals (missing column, overlapping files, missing file).
-#include "auvgrav/io/csv.hpp"
-#include "auvgrav/io/csv_reader.hpp"
+#include "auvgrav/io/formats/csv.hpp"
+#include "auvgrav/io/formats/csv_reader.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 

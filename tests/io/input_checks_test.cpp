@@ -1,5 +1,5 @@
 // A run that produced nothing usable fails, and says why (io/input_checks.hpp).
-#include "auvgrav/io/input_checks.hpp"
+#include "auvgrav/io/mission/input_checks.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-// Processing configuration files: io/include/auvgrav/io/process_config.hpp.
+// Processing configuration files: io/config/include/auvgrav/io/config/process_config.hpp.
 // Defaults are those of engine/config.hpp and CalibrationPlan; refusals are checked for the key path and the
 // 1-based line, which each case marks in its YAML text with "#<-" (so the expected line is not hand-counted).
-#include "auvgrav/io/process_config.hpp"
+#include "auvgrav/io/config/process_config.hpp"
 
-#include "auvgrav/io/scenario_file.hpp"  // ScenarioError
+#include "auvgrav/io/config/scenario_file.hpp"  // ScenarioError
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>

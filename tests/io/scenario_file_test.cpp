@@ -1,7 +1,7 @@
-// Scenario files: io/include/auvgrav/io/scenario_file.hpp.
+// Scenario files: io/config/include/auvgrav/io/config/scenario_file.hpp.
 // Defaults are those of scenarios/scenario.hpp; refusals are checked for the key path and the 1-based line,
 // which each case marks in its YAML text with "#<-" (so the expected line is not hand-counted).
-#include "auvgrav/io/scenario_file.hpp"
+#include "auvgrav/io/config/scenario_file.hpp"
 
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/frames.hpp"

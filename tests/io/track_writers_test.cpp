@@ -1,7 +1,7 @@
 // Track writers (io/track_writers.hpp): anomaly.csv columns and mGal conversion, GeoJSON validity and
 // geometry (parsed with nlohmann::json), MGD77T field layout against the NGDC field list
 // (tests/data/reference/mgd77/mgd77t_format_fields.tsv) and values for known points.
-#include "auvgrav/io/track_writers.hpp"
+#include "auvgrav/io/formats/track_writers.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 

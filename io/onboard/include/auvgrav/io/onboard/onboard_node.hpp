@@ -1,0 +1,195 @@
+#pragma once
+/// @file onboard_node.hpp
+/// The onboard engine as a library unit: what `auvgrav live` runs, for any vehicle software to embed (a
+/// ROS 2 node, a MOOS app, a vendor logger; examples/embed_onboard.cpp). No Fast DDS type appears here.
+///
+/// OnboardNode subscribes to rt/auvgrav/triax + rt/auvgrav/nav (dds.hpp), records every received input
+/// sample before processing it (recording.hpp), runs the engine's causal path, publishes rt/auvgrav/gravity
+/// (every output) and rt/auvgrav/status (1 Hz), and writes the track files (track_writers.hpp) as it goes.
+/// With ties (live_tie.hpp) it re-estimates the bench calibration's b0 at each mission tie.
+///
+/// Checkpoint and resume: every OnboardConfig::checkpoint_s and on a clean stop the node commits the
+/// recording, flushes the track files and writes OUT/checkpoint.json atomically (temporary file, fsync,
+/// rename): the recording, the configuration fingerprint, the inputs recorded, the last sample times, the
+/// outputs written and each track file's position. With OnboardConfig::resume the constructor checks the
+/// checkpoint against the configuration and the recording, opens the recording for append and cuts the
+/// track files back to the checkpoint (repairing a partial tail); run() then replays the recording through
+/// the causal pipeline (the engine state is rebuilt, not serialised; gravity is not published again for
+/// outputs already published) and continues live. Samples the publishers' durable history re-sends that
+/// the recording already holds are dropped by (t_ns, seq) / t_ns and counted; a hole that could not be
+/// recovered is counted too (triax by seq, nav estimated from its interval).
+///
+/// replay_recording() feeds a recording's inputs, in the order the node consumed them, through the same
+/// causal path: the track it writes is the node's, bit for bit.
+///
+/// Threads: construct, run() and destroy on one thread (run() blocks until stopped); status() and
+/// StopToken::request_stop() may be called from any thread (request_stop() also from a signal handler).
+/// The callbacks (OnboardConfig::on_output, on_status, log) run on run()'s thread.
+///
+/// Failures (style.md point 7): a bad configuration, a refused resume or outputs that cannot be created
+/// throw from the constructor, before anything is created when the check does not need the outputs (a
+/// refused resume creates nothing); a runtime failure (no input at all within the wait, a disk error)
+/// throws from run(), after which status().phase is kFailed.
+
+#include "auvgrav/drift/calibration.hpp"
+#include "auvgrav/engine/pipeline.hpp"
+#include "auvgrav/engine/track.hpp"
+#include "auvgrav/io/dds/dds.hpp"
+#include "auvgrav/io/onboard/live_tie.hpp"
+#include "auvgrav/io/config/process_config.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace auvgrav::io {
+
+/// A request to stop OnboardNode::run(), shared with whoever stops it. Async-signal-safe (a lock-free
+/// atomic), so a SIGINT handler may call request_stop().
+class StopToken {
+ public:
+  void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
+  bool stop_requested() const noexcept { return stop_.load(std::memory_order_relaxed); }
+
+ private:
+  static_assert(std::atomic<bool>::is_always_lock_free, "StopToken must be usable from a signal handler");
+  std::atomic<bool> stop_{false};
+};
+
+/// What the node reports while it runs (status()) and at each 1 Hz status publication (on_status).
+struct OnboardStatus {
+  enum class Phase {
+    kReady,      ///< constructed, run() not called yet
+    kReplaying,  ///< resume: rebuilding the engine state from the recording
+    kListening,  ///< receiving, recording and processing
+    kFinishing,  ///< stopped: the filter's tail, the final checkpoint and the summary
+    kStopped,    ///< run() returned normally
+    kFailed,     ///< run() threw (error says why)
+  };
+  Phase phase = Phase::kReady;
+  std::uint64_t triax_received = 0, nav_received = 0;  ///< handed out by the subscriber (duplicates included)
+  std::uint64_t outputs = 0;                           ///< outputs of the sequence (replayed ones included)
+  engine::RunCounters counters;                        ///< the engine's counters
+  std::int64_t last_output_t_ns = 0;                   ///< time of the newest output, UTC ns (0: none yet)
+  int triax_publishers = 0, nav_publishers = 0;        ///< writers matched now
+  std::string health = "ok";                           ///< as published on rt/auvgrav/status
+  std::uint64_t checkpoints = 0;                       ///< checkpoints written so far
+  double elapsed_s = 0;                                ///< since listening started, s
+  std::string error;                                   ///< kFailed: the exception's message
+};
+
+/// Everything the node is given. Fields marked "replay too" are what replay_recording() uses.
+struct OnboardConfig {
+  /// Processing configuration (replay too). The node runs the causal filter: engine.filter_mode is set to
+  /// kCausal and engine.emit_edges to true whatever is given.
+  ProcessConfig process;
+  drift::CalibrationModel calibration = drift::CalibrationModel::none();  ///< applied to the stream (replay too)
+  /// The mission's ties file (ties.csv), empty for none (replay too): b0 re-estimated at each tie (live_tie.hpp).
+  std::string ties_file;
+  double tie_b1_change_mgal_per_day = kDefaultB1ChangeMgalPerDay;  ///< σ_Δb1 for the ties, mGal/day (replay too)
+  std::string out_dir;        ///< track files, summary.json, checkpoint.json (replay too; created if missing)
+  std::string recording_dir;  ///< rosbag2 recording; empty = OUT/recording
+  DdsConfig dds;              ///< domain, transport, security, participant name
+  /// TRANSIENT_LOCAL inputs (the publishers' history reaches a restarted node); false: VOLATILE, to match
+  /// third-party VOLATILE writers.
+  bool durable_inputs = true;
+  bool resume = false;         ///< continue the interrupted run in out_dir (see the file comment)
+  double checkpoint_s = 1;     ///< checkpoint at most this often, s (> 0)
+  /// true: every recording commit and checkpoint is fsync'ed (track files too), so a power loss cannot leave
+  /// a checkpoint ahead of the recording; false: SQLite synchronous=NORMAL, safe against a process crash only.
+  bool sync_full = true;
+  /// Stop when no input arrived for this long after the publishers left, s (0 = only the stop token).
+  /// With idle_exit_s > 0 and no input at all within wait_for_publishers_s + idle_exit_s, run() throws.
+  double idle_exit_s = 0;
+  double wait_for_publishers_s = 60;  ///< s, see idle_exit_s
+  double max_duration_s = 0;          ///< stop after this long listening, s (0 = no limit)
+  /// Called for every output published on rt/auvgrav/gravity, after it was written and recorded (so not for
+  /// the outputs an interrupted run had already published, which the resume replay recomputes). Optional.
+  std::function<void(const engine::TrackPoint&)> on_output;
+  /// Called at every status publication (1 Hz). Optional.
+  std::function<void(const OnboardStatus&)> on_status;
+  /// Receives each diagnostic line ("live: …", no newline); empty: written to stderr.
+  std::function<void(const std::string&)> log;
+};
+
+/// Latency quantiles of a LatencyHistogram (±1.2 % of the exact value), s.
+struct LatencySummary {
+  std::uint64_t count = 0;
+  double p50_s = 0, p99_s = 0, max_s = 0;
+};
+
+/// What a resumed run did (OnboardSummary::resume; summary.json "live.resume").
+struct ResumeSummary {
+  std::uint64_t replayed_inputs = 0, replayed_outputs = 0;
+  double replay_s = 0;
+  std::uint64_t outputs_already_published = 0;
+  std::uint64_t track_points_kept = 0, track_bytes_cut = 0, track_bytes_dropped = 0;
+  std::uint64_t triax_backlog_duplicates = 0, nav_backlog_duplicates = 0;  ///< re-sent, already recorded
+  std::uint64_t triax_unrecovered = 0;         ///< by seq
+  std::uint64_t nav_unrecovered_estimate = 0;  ///< from the nav interval
+};
+
+/// run()'s result; summary.json holds the same (keys "live", "tie_calibration").
+struct OnboardSummary {
+  std::string out_dir, recording_dir;
+  TopicStats triax, nav;  ///< the subscriber's counters
+  engine::RunCounters counters;
+  std::uint64_t outputs = 0;
+  double filter_delay_s = 0;
+  /// latency: triax sample source time stamp → wall time its epoch was processed; output_latency: → wall time
+  /// of the first gravity output after it (kOnboardLatencyNote).
+  LatencySummary latency, output_latency;
+  double elapsed_s = 0;  ///< listening, s
+  std::uint64_t checkpoints = 0;
+  double checkpoint_mean_s = 0, checkpoint_max_s = 0;
+  std::optional<ResumeSummary> resume;
+  std::shared_ptr<const LiveTieCalibration> ties;  ///< null without ties_file
+};
+
+/// What the latency figures mean (summary.json "latency_note").
+extern const char* const kOnboardLatencyNote;
+
+class OnboardNode {
+ public:
+  /// Checks the configuration (and with resume the checkpoint and the recording), creates the output folder,
+  /// the recorder, the track writers, the DDS participant, subscriber and writers, and the pipeline.
+  /// @throws std::invalid_argument for a bad field (named), std::runtime_error for a refused resume, a folder
+  ///         holding an earlier run's checkpoint without resume, or outputs that cannot be created.
+  explicit OnboardNode(OnboardConfig config);
+  ~OnboardNode();
+  OnboardNode(const OnboardNode&) = delete;
+  OnboardNode& operator=(const OnboardNode&) = delete;
+
+  /// Replays the recording (resume), then receives, records and processes until `stop` is requested (checked
+  /// at least every 100 ms), idle_exit_s or max_duration_s; then writes the filter's tail, the final
+  /// checkpoint, closes the recording and the track files and writes summary.json. Once per node.
+  /// @throws std::logic_error on a second call, std::runtime_error on a runtime failure (see the file comment).
+  OnboardSummary run(const StopToken& stop);
+
+  /// A snapshot, safe to call from any thread (refreshed at least every 100 ms while listening).
+  OnboardStatus status() const;
+  /// The configuration as the node uses it (causal filter; recording_dir resolved).
+  const OnboardConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// replay_recording()'s result.
+struct ReplaySummary {
+  std::string out_dir;
+  std::uint64_t inputs = 0, outputs = 0;
+  double elapsed_s = 0;
+  std::shared_ptr<const LiveTieCalibration> ties;  ///< null without ties_file
+};
+
+/// Re-runs the node's causal path on a recording (`auvgrav replay`): the inputs in recorded order through the
+/// pipeline, the track files and summary.json in config.out_dir. Uses the fields marked "replay too".
+/// @throws std::runtime_error naming the recording or output that cannot be read or written.
+ReplaySummary replay_recording(const OnboardConfig& config, const std::string& recording_dir);
+
+}  // namespace auvgrav::io

@@ -1,0 +1,165 @@
+// The bench calibration's level re-estimated onboard from the mission's dock ties (live_tie.hpp).
+#include "auvgrav/io/onboard/live_tie.hpp"
+
+#include "auvgrav/models/conventions.hpp"
+#include "auvgrav/models/time.hpp"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace auvgrav::io {
+namespace {
+
+constexpr std::size_t kB0 = static_cast<std::size_t>(drift::Parameter::kB0);
+constexpr std::size_t kB1 = static_cast<std::size_t>(drift::Parameter::kB1);
+
+std::string fmt(const char* f, double a, double b) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+
+}  // namespace
+
+LiveTieCalibration::LiveTieCalibration(const drift::CalibrationModel& bench, std::vector<GravityTie> ties,
+                                       const ProcessConfig& config, double b1_change_mps2_per_day)
+    : provisional_(drift::CalibrationModel::none()),
+      current_(drift::CalibrationModel::none()),
+      b1_change_(b1_change_mps2_per_day),
+      config_(config) {
+  if (bench.is_none())
+    throw std::invalid_argument("--ties: the tie re-estimates the b0 of a calibration; give one (--calibration or "
+                                "calibration.prior_file)");
+  if (!(std::isfinite(b1_change_) && b1_change_ >= 0))
+    throw std::invalid_argument("--tie-b1-change-mgal-per-day: must be finite and >= 0");
+  drift::CalibrationModel::Contents c = bench.contents();
+  // The drift rate may change between the bench and the mission (assumption, live_tie.hpp).
+  if (b1_change_ > 0) {
+    c.parameters[kB1].estimated = true;
+    c.covariance(kB1, kB1) += b1_change_ * b1_change_;
+    c.warnings.push_back("b1 variance inflated by (" + fmt("%.3g", mgal_from_mps2(b1_change_), 0) +
+                         " mGal/day)^2 for a change of the drift rate between the bench and the mission (assumed)");
+  }
+  // So may the level (a power cycle, transport): kDefaultB0ChangeMgal.
+  c.parameters[kB0].estimated = true;
+  c.covariance(kB0, kB0) += std::pow(kMps2PerMgal * kDefaultB0ChangeMgal, 2);
+  c.warnings.push_back("b0 variance inflated by (" + fmt("%.3g", kDefaultB0ChangeMgal, 0) +
+                       " mGal)^2 for a change of the level between the bench and the mission (assumed)");
+  c.data_used += "; applied onboard extrapolated from the bench (provisional until a mission tie)";
+  provisional_ = drift::CalibrationModel(c);
+  current_ = provisional_;
+  std::sort(ties.begin(), ties.end(),
+            [](const GravityTie& a, const GravityTie& b) { return a.t_start_ns < b.t_start_ns; });
+  const double floor = config.engine.sensor_white_mps2_per_rthz / std::sqrt(2.0 * config.calibration.average_s);
+  for (const auto& t : ties) {
+    LiveTieUse u;
+    u.tie = t;
+    uses_.push_back(u);
+    // One collector per tie (the post-processing collector, ties taken one at a time): each closes on its own.
+    collectors_.push_back(std::make_unique<TieObservationCollector>(std::vector<GravityTie>{t}, config.calibration,
+                                                                   config.engine.filter_kind,
+                                                                   config.engine.filter_length_s));
+    collectors_.back()->set_noise_floor(floor);
+  }
+}
+
+LiveTieCalibration::~LiveTieCalibration() = default;
+
+std::optional<std::size_t> LiveTieCalibration::on_epoch(const engine::EpochTerms& e) {
+  std::optional<std::size_t> changed;
+  for (std::size_t i = 0; i < uses_.size(); ++i) {
+    if (uses_[i].closed) continue;
+    if (e.t_ns > uses_[i].tie.t_end_ns) {
+      uses_[i].applied_from_t_ns = e.t_ns;
+      close(i);
+      if (uses_[i].used) changed = i;
+      continue;
+    }
+    collectors_[i]->on_epoch(e);
+  }
+  return changed;
+}
+
+void LiveTieCalibration::finish() {
+  for (auto& u : uses_) {
+    if (u.closed) continue;
+    u.note = "not used: the data ended before the tie window did";
+  }
+}
+
+void LiveTieCalibration::close(std::size_t i) {
+  LiveTieUse& u = uses_[i];
+  u.closed = true;
+  ++n_closed_;
+  const std::vector<drift::CalibrationObservation> obs = collectors_[i]->finish();
+  u.epochs = collectors_[i]->epochs_per_tie().front();
+  u.bins = static_cast<int>(obs.size());
+  if (obs.empty()) {
+    u.note = std::string("not used: no usable epochs in the tie window (filter windows inside [t_start + ") +
+             fmt("%.0f s, t_end - %.0f s]", config_.calibration.tie_margin_s, config_.calibration.tie_margin_s) +
+             "); calibration kept (" + (updated_ ? "the last tie's b0" : "the bench's, extrapolated") + ")";
+    return;
+  }
+  // t̄: the bins' mean time, the new t0.
+  double sum_dt_s = 0;
+  for (const auto& o : obs) sum_dt_s += seconds_from_ns(o.t_ns - obs.front().t_ns);
+  const std::int64_t t_bar = obs.front().t_ns + static_cast<std::int64_t>(
+                                                     std::llround(sum_dt_s / static_cast<double>(obs.size()) * 1e9));
+  u.t_ns = t_bar;
+  u.b0_before_mps2 = current_.drift_error_mps2(t_bar);
+  u.b0_before_sigma_mps2 = current_.sigma_mps2(t_bar, current_.t_ref_degC(), 0.0);  // drift part only
+
+  // The model without b0, t0 moved to t̄ (settling restarts there).
+  drift::CalibrationModel::Contents c = current_.contents();
+  c.t0_ns = t_bar;
+  c.parameters[kB0].value = 0;
+  const drift::CalibrationModel m0(c);
+  double sw = 0, swr = 0;
+  Eigen::Matrix<double, drift::kNumParameters, 1> g_bar = Eigen::Matrix<double, drift::kNumParameters, 1>::Zero();
+  for (const auto& o : obs) {
+    const double w = 1.0 / (o.sigma_mps2 * o.sigma_mps2);
+    sw += w;
+    swr += w * (o.error_mps2 - m0.error_mps2(o.t_ns, o.temp_degC, o.dtemp_dt_Kps));
+    g_bar += w * m0.gradient(o.t_ns, o.temp_degC, o.dtemp_dt_Kps);
+  }
+  g_bar /= sw;
+  const double b0 = swr / sw;
+  // Statistical σ: bins closer than one filter length share data through the low-pass.
+  const double span_s = seconds_from_ns(obs.back().t_ns - obs.front().t_ns);
+  const double n = static_cast<double>(obs.size());
+  const double n_eff = std::clamp(span_s / config_.engine.filter_length_s + 1.0, 1.0, n);
+  const double stat_var = (1.0 / sw) * (n / n_eff);
+  const double tie_var = u.tie.sigma_mps2 * u.tie.sigma_mps2;
+  // b0 = ē − Σ_k ḡ_k p_k (k ≠ b0): Σ' = A Σ Aᵀ with row b0 of A = −ḡᵀ (b0's own column 0), plus the noise.
+  Eigen::Matrix<double, drift::kNumParameters, drift::kNumParameters> A =
+      Eigen::Matrix<double, drift::kNumParameters, drift::kNumParameters>::Identity();
+  A.row(kB0) = -g_bar.transpose();
+  A(kB0, kB0) = 0;
+  Eigen::Matrix<double, drift::kNumParameters, drift::kNumParameters> cov = A * c.covariance * A.transpose();
+  cov(kB0, kB0) += stat_var + tie_var;
+  cov = 0.5 * (cov + cov.transpose()).eval();
+  c.covariance = cov;
+  c.parameters[kB0].value = b0;
+  c.parameters[kB0].estimated = true;
+  c.data_used = provisional_.data_used() + "; b0 re-estimated onboard at the tie " +
+                models::format_iso8601_utc_ns(u.tie.t_start_ns) + " .. " +
+                models::format_iso8601_utc_ns(u.tie.t_end_ns) + " (" + std::to_string(obs.size()) + " bins of " +
+                fmt("%.0f s; statistical sigma %.3f mGal", config_.calibration.average_s, mgal_from_mps2(std::sqrt(stat_var))) +
+                fmt(", tie sigma %.3f mGal)", mgal_from_mps2(u.tie.sigma_mps2), 0);
+  current_ = drift::CalibrationModel(c);
+  updated_ = true;
+  u.used = true;
+  u.b0_after_mps2 = b0;
+  u.b0_after_sigma_mps2 = std::sqrt(cov(kB0, kB0));
+  const double days = static_cast<double>(t_bar - provisional_.t0_ns()) / (kSecondsPerDay * 1e9);
+  u.note = "b0 at the tie " + fmt("%.3f +- %.3f mGal", mgal_from_mps2(u.b0_before_mps2), mgal_from_mps2(u.b0_before_sigma_mps2)) +
+           " (bench model " + fmt("%.2f days after its t0) -> %.3f", days, mgal_from_mps2(b0)) +
+           fmt(" +- %.3f mGal from %.0f bins", mgal_from_mps2(u.b0_after_sigma_mps2), n) + " (" +
+           std::to_string(u.epochs) + " filtered epochs); b1, c, d from the bench";
+}
+
+}  // namespace auvgrav::io

@@ -1,0 +1,702 @@
+// The onboard node (onboard_node.hpp): live loop, recording, checkpoints, resume, the dock-tie
+// recalibration, and the replay of a recording through the same causal path.
+#include "auvgrav/io/onboard/onboard_node.hpp"
+
+#include "auvgrav/io/formats/csv_reader.hpp"
+#include "auvgrav/io/mission/mission_processing.hpp"
+#include "auvgrav/io/recording/recording.hpp"
+#include "auvgrav/io/formats/track_writers.hpp"
+#include "auvgrav/models/conventions.hpp"
+#include "auvgrav/models/time.hpp"
+#include "onboard_support.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+
+namespace auvgrav::io {
+
+const char* const kOnboardLatencyNote =
+    "latency_*: triax sample source time stamp -> wall time its epoch was processed; output_latency_*: -> wall "
+    "time of the first gravity output after it. The causal low-pass adds filter_delay_s on top: the output "
+    "that first includes a sample is stamped filter_delay_s before it, so the gravity value *at* a sample's "
+    "time is published filter_delay_s (data time) later.";
+
+namespace {
+
+using onboard::Checkpoint;
+using onboard::LatencyHistogram;
+using onboard::RecordedTail;
+using Log = std::function<void(const std::string&)>;
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// One diagnostic line (printf format, no trailing newline needed) to `log`, or stderr.
+__attribute__((format(printf, 2, 3))) void say(const Log& log, const char* fmt, ...) {
+  char buf[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  const int n = std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  std::string line(buf, n < 0 ? 0 : std::min<std::size_t>(static_cast<std::size_t>(n), sizeof buf - 1));
+  if (!line.empty() && line.back() == '\n') line.pop_back();
+  if (log) {
+    log(line);
+  } else {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+}
+
+// The onboard engine configuration: the process config with the causal filter.
+ProcessConfig causal(ProcessConfig c) {
+  c.engine.filter_mode = engine::FilterMode::kCausal;
+  c.engine.emit_edges = true;
+  return c;
+}
+
+// The tie re-estimation of b0 (nullptr without a ties file).
+std::shared_ptr<LiveTieCalibration> make_ties(const OnboardConfig& o, const ProcessConfig& c) {
+  if (o.ties_file.empty()) return nullptr;
+  std::vector<GravityTie> ties = read_ties(o.ties_file);
+  if (ties.empty())
+    say(o.log, "live: WARNING: '%s' holds no ties: the bench calibration stays provisional", o.ties_file.c_str());
+  return std::make_shared<LiveTieCalibration>(o.calibration, std::move(ties), c,
+                                              mps2_from_mgal(o.tie_b1_change_mgal_per_day));
+}
+
+// Called from the EpochTap: a tie that closed updates the running pipeline (from the next epoch).
+void on_tie_epoch(LiveTieCalibration& tie, engine::Pipeline& pipeline, const engine::EpochTerms& e, const char* who,
+                  const Log& log) {
+  const std::size_t closed_before = tie.closed_count();
+  const std::optional<std::size_t> changed = tie.on_epoch(e);
+  if (changed) pipeline.set_calibration(tie.current(), 0);
+  if (tie.closed_count() == closed_before) return;
+  for (std::size_t i = 0; i < tie.ties().size(); ++i) {
+    const auto& u = tie.ties()[i];
+    if (!u.closed || u.applied_from_t_ns != e.t_ns) continue;  // closed by this epoch
+    say(log, "%s: %stie %zu (%s .. %s, g %.3f +- %.3f mGal): %s", who, u.used ? "" : "WARNING: ", i + 1,
+        models::format_iso8601_utc_ns(u.tie.t_start_ns).c_str(), models::format_iso8601_utc_ns(u.tie.t_end_ns).c_str(),
+        mgal_from_mps2(u.tie.g_mps2), mgal_from_mps2(u.tie.sigma_mps2), u.note.c_str());
+  }
+}
+
+// At the end of the data: the ties whose window had not ended.
+void finish_ties(LiveTieCalibration& tie, const char* who, const Log& log) {
+  tie.finish();
+  for (std::size_t i = 0; i < tie.ties().size(); ++i) {
+    const auto& u = tie.ties()[i];
+    if (u.closed) continue;
+    say(log, "%s: WARNING: tie %zu (%s .. %s): %s", who, i + 1, models::format_iso8601_utc_ns(u.tie.t_start_ns).c_str(),
+        models::format_iso8601_utc_ns(u.tie.t_end_ns).c_str(), u.note.c_str());
+  }
+  if (!tie.updated())
+    say(log,
+        "%s: WARNING: no tie gave a b0: every output used the bench calibration extrapolated "
+        "(flagged calibration provisional)",
+        who);
+}
+
+// summary.json "tie_calibration".
+nlohmann::json tie_summary(const OnboardConfig& o, const LiveTieCalibration& tie) {
+  const auto& p = tie.provisional();
+  const auto b0 = p.parameter(drift::Parameter::kB0), b1 = p.parameter(drift::Parameter::kB1);
+  nlohmann::json ties = nlohmann::json::array();
+  int used = 0;
+  for (std::size_t i = 0; i < tie.ties().size(); ++i) {
+    const auto& u = tie.ties()[i];
+    used += u.used ? 1 : 0;
+    nlohmann::json j = {{"index", i + 1},
+                        {"t_start", models::format_iso8601_utc_ns(u.tie.t_start_ns)},
+                        {"t_end", models::format_iso8601_utc_ns(u.tie.t_end_ns)},
+                        {"g_mgal", mgal_from_mps2(u.tie.g_mps2)},
+                        {"sigma_mgal", mgal_from_mps2(u.tie.sigma_mps2)},
+                        {"closed", u.closed},
+                        {"used", u.used},
+                        {"epochs", u.epochs},
+                        {"bins", u.bins},
+                        {"note", u.note}};
+    if (u.used) {
+      j["t_mean"] = models::format_iso8601_utc_ns(u.t_ns);
+      j["applied_from"] = models::format_iso8601_utc_ns(u.applied_from_t_ns);
+      j["b0_before_mgal"] = mgal_from_mps2(u.b0_before_mps2);
+      j["b0_before_sigma_mgal"] = mgal_from_mps2(u.b0_before_sigma_mps2);
+      j["b0_after_mgal"] = mgal_from_mps2(u.b0_after_mps2);
+      j["b0_after_sigma_mgal"] = mgal_from_mps2(u.b0_after_sigma_mps2);
+    }
+    ties.push_back(j);
+  }
+  return {{"ties_file", o.ties_file},
+          {"b1_change_mgal_per_day", o.tie_b1_change_mgal_per_day},
+          {"assumption",
+           "until a tie closes, the bench calibration is applied with var(b1) += b1_change^2 (a drift-rate change "
+           "between bench and mission), so the extrapolated b0 carries sigma ~ b1_change x days since the bench t0; "
+           "outputs using it are flagged calibration provisional (256). At each tie's end b0 is re-estimated at the "
+           "tie (t0 moved there); b1, c, d and their covariance stay the bench's"},
+          {"provisional_flag", static_cast<unsigned>(engine::kFlagCalibrationProvisional)},
+          {"bench_t0", models::format_iso8601_utc_ns(p.t0_ns())},
+          {"bench_b0_mgal", mgal_from_mps2(b0.value)},
+          {"bench_b0_sigma_mgal", mgal_from_mps2(b0.sigma)},
+          {"provisional_b1_mgal_per_day", mgal_from_mps2(b1.value)},
+          {"provisional_b1_sigma_mgal_per_day", mgal_from_mps2(b1.sigma)},
+          {"updated", tie.updated()},
+          {"ties_used", used},
+          {"ties", ties}};
+}
+
+std::string calibration_source(const drift::CalibrationModel& cal, const LiveTieCalibration* tie) {
+  if (cal.is_none()) return "none";
+  if (!tie) return "given calibration file";
+  return tie->updated() ? "given calibration file, b0 re-estimated onboard at the mission's tie(s)"
+                        : "given calibration file, extrapolated (provisional: no tie used)";
+}
+
+void write_live_summary(const ProcessConfig& cfg, const drift::CalibrationModel& cal, const engine::Pipeline& p,
+                        std::uint64_t outputs, double elapsed, const std::string& out, const std::string& source) {
+  ProcessSummary s;
+  s.config = cfg;
+  s.counters = p.counters();
+  s.calibration = cal;
+  s.calibration_source = source;
+  s.filter_taps = p.filter_taps();
+  s.filter_delay_s = p.filter_delay_s();
+  s.outputs = outputs;
+  s.elapsed_s = elapsed;
+  s.samples_per_s = elapsed > 0 ? static_cast<double>(s.counters.triax_in) / elapsed : 0;
+  s.out_dir = out;
+  write_summary_json(s, (std::filesystem::path(out) / "summary.json").string());
+}
+
+const char* transport_name(DdsConfig::Transport t) {
+  switch (t) {
+    case DdsConfig::Transport::kShm: return "shm";
+    case DdsConfig::Transport::kUdpLoopback: return "udp-loopback";
+    case DdsConfig::Transport::kUdp: return "udp";
+    case DdsConfig::Transport::kDefault: break;
+  }
+  return "default";
+}
+
+LatencySummary latency_summary(const LatencyHistogram& h) {
+  return {h.count(), h.quantile(0.50), h.quantile(0.99), h.max()};
+}
+
+}  // namespace
+
+// --- OnboardNode ------------------------------------------------------------------------------------------
+
+struct OnboardNode::Impl {
+  OnboardConfig o;
+  std::shared_ptr<LiveTieCalibration> tie;
+  std::string fingerprint;
+  std::filesystem::path ckpt_path;
+  std::string rec_dir, rec_abs;
+  std::optional<Checkpoint> ck;
+  // In creation order (destroyed in reverse, as before the node was a class).
+  std::optional<Recorder> recorder;
+  std::optional<TrackWriterSet> writers;
+  std::optional<DdsNode> node;
+  std::optional<InputSubscriber> inputs;
+  std::optional<GravityWriter> gravity;
+  std::optional<StatusWriter> status_writer;
+
+  std::uint64_t outputs = 0;       // outputs of the sequence (replayed ones included)
+  std::uint64_t publish_from = 0;  // outputs before this index were published by the interrupted run
+  std::int64_t last_output_t = 0;
+  std::int64_t last_t[2] = {0, 0};  // last recorded triax, nav t_ns
+  // Latency: from a triax sample's source time stamp (the writer's clock) to the wall time the engine
+  // processed its epoch (EpochTap), and to the wall time of the first gravity output after that
+  // (the output that includes it; its time stamp is filter_delay_s earlier than the newest sample).
+  std::deque<std::pair<std::int64_t, std::int64_t>> pending;  // (t_ns, source_time_ns) of pushed triax
+  LatencyHistogram epoch_latency, output_latency;
+  std::int64_t newest_processed_source_ns = 0;
+  bool output_pending = false;
+  std::optional<engine::Pipeline> pipeline;  // last: its callbacks use everything above
+
+  std::uint64_t checkpoints = 0;
+  double checkpoint_total_s = 0, checkpoint_max_s = 0;
+  std::string health = "ok";
+  bool ran = false;
+
+  mutable std::mutex status_mutex;
+  OnboardStatus snapshot;
+
+  explicit Impl(OnboardConfig config);
+  OnboardSummary run(const StopToken& stop);
+  void write_checkpoint(bool clean, const TrackSetPosition& tracks, std::uint64_t seq_outputs);
+  TrackSetPosition checkpoint();
+  OnboardStatus current_status(OnboardStatus::Phase phase, double elapsed_s) const;
+  void set_status(OnboardStatus s) {
+    std::lock_guard<std::mutex> lock(status_mutex);
+    snapshot = std::move(s);
+  }
+  void set_phase(OnboardStatus::Phase phase, double elapsed_s) { set_status(current_status(phase, elapsed_s)); }
+};
+
+OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
+  o.process = causal(o.process);
+  if (!(o.checkpoint_s > 0)) throw std::invalid_argument("OnboardConfig::checkpoint_s: must be > 0");
+  if (o.out_dir.empty()) throw std::invalid_argument("OnboardConfig::out_dir: empty");
+  o.dds.validate();
+  const ProcessConfig& cfg = o.process;
+  const drift::CalibrationModel& cal = o.calibration;
+  tie = make_ties(o, cfg);
+  fingerprint = onboard::config_fingerprint(cfg, cal, onboard::ties_fingerprint_text(o.ties_file,
+                                                                                      o.tie_b1_change_mgal_per_day));
+  ckpt_path = std::filesystem::path(o.out_dir) / "checkpoint.json";
+  rec_dir = !o.recording_dir.empty() ? o.recording_dir : (std::filesystem::path(o.out_dir) / "recording").string();
+  if (o.resume) {
+    ck = onboard::read_checkpoint(ckpt_path);
+    if (ck->fingerprint != fingerprint) {
+      throw std::runtime_error("--resume: the configuration fingerprint " + fingerprint + " (--config + --calibration) "
+                               "differs from the checkpoint's " + ck->fingerprint + " in '" + ckpt_path.string() +
+                               "': resume with the configuration and calibration of the interrupted run");
+    }
+    if (!o.recording_dir.empty() &&
+        std::filesystem::weakly_canonical(o.recording_dir) != std::filesystem::weakly_canonical(ck->recording))
+      throw std::runtime_error("--resume: --record '" + o.recording_dir + "' is not the checkpoint's recording '" +
+                               ck->recording + "'");
+    rec_dir = ck->recording;
+  } else if (std::filesystem::exists(ckpt_path)) {
+    throw std::runtime_error("'" + o.out_dir + "' holds the checkpoint of an earlier run (" + ckpt_path.string() +
+                             "): pass --resume to continue it, or use another --out");
+  }
+  o.recording_dir = rec_dir;
+  std::filesystem::create_directories(o.out_dir);
+  RecorderOptions ropt;
+  ropt.append = o.resume;
+  ropt.synchronous_full = o.sync_full;
+  recorder.emplace(rec_dir, ropt);
+  if (ck) {
+    const auto at = recorder->stats_at_open();
+    if (at.triax < ck->triax || at.nav < ck->nav || at.last_id < ck->last_id) {
+      throw std::runtime_error("--resume: the recording " + recorder->db_path() + " holds " + std::to_string(at.triax) +
+                               " triax / " + std::to_string(at.nav) + " nav samples (last id " +
+                               std::to_string(at.last_id) + "), fewer than the checkpoint's " +
+                               std::to_string(ck->triax) + " / " + std::to_string(ck->nav) + " (id " +
+                               std::to_string(ck->last_id) + "): lost or replaced");
+    }
+  }
+  TrackWriterOptions topt;
+  topt.append = o.resume;
+  if (ck) topt.cut_to = ck->tracks;
+  writers.emplace(o.out_dir, topt);
+  rec_abs = std::filesystem::absolute(rec_dir).lexically_normal().string();
+  node.emplace(o.dds);
+  InputSubscriber::Options sopt;
+  sopt.durable = o.durable_inputs;
+  inputs.emplace(*node, sopt);
+  gravity.emplace(*node);
+  status_writer.emplace(*node);
+  const auto on_epoch = [this](const engine::EpochTerms& e) {
+    if (tie) on_tie_epoch(*tie, *pipeline, e, "live", o.log);
+    while (!pending.empty() && pending.front().first != e.t_sensor_ns) pending.pop_front();  // rejected ones
+    if (pending.empty()) return;
+    const std::int64_t now = wall_ns();
+    epoch_latency.add(seconds_from_ns(now - pending.front().second));
+    newest_processed_source_ns = pending.front().second;
+    output_pending = true;
+    pending.pop_front();
+  };
+  pipeline.emplace(
+      cfg.engine, cal,
+      [this](const engine::TrackPoint& p) {
+        writers->write(p);  // skips the points the (resumed) files hold
+        if (outputs >= publish_from) {
+          gravity->publish(p);
+          const std::int64_t now = wall_ns();
+          recorder->record(p, now);
+          if (output_pending) output_latency.add(seconds_from_ns(now - newest_processed_source_ns));
+          if (o.on_output) o.on_output(p);
+        }
+        output_pending = false;
+        last_output_t = p.t_ns;
+        ++outputs;
+      },
+      on_epoch);
+  if (tie) pipeline->set_calibration(tie->provisional(), engine::kFlagCalibrationProvisional);
+  snapshot = current_status(OnboardStatus::Phase::kReady, 0);
+}
+
+OnboardStatus OnboardNode::Impl::current_status(OnboardStatus::Phase phase, double elapsed_s) const {
+  OnboardStatus s;
+  s.phase = phase;
+  s.triax_received = inputs->triax_stats().received;
+  s.nav_received = inputs->nav_stats().received;
+  s.outputs = outputs;
+  s.counters = pipeline->counters();
+  s.last_output_t_ns = last_output_t;
+  s.triax_publishers = inputs->triax_publishers();
+  s.nav_publishers = inputs->nav_publishers();
+  s.health = health;
+  s.checkpoints = checkpoints;
+  s.elapsed_s = elapsed_s;
+  return s;
+}
+
+void OnboardNode::Impl::write_checkpoint(bool clean, const TrackSetPosition& tracks, std::uint64_t seq_outputs) {
+  const RecordingStats rs = recorder->stats();
+  nlohmann::json j = {
+      {"format", onboard::kCheckpointFormat},
+      {"version", onboard::kCheckpointVersion},
+      {"recording", rec_abs},
+      {"config_fingerprint", fingerprint},
+      {"inputs_recorded", {{"triax", rs.triax}, {"nav", rs.nav}}},
+      {"last_t_ns", {{"triax", last_t[0]}, {"nav", last_t[1]}}},
+      {"recording_last_id", rs.last_id},
+      {"outputs", seq_outputs},
+      {"last_output_t_ns", last_output_t},
+      {"tracks", {{"csv", onboard::position_json(tracks.csv)}, {"geojson", onboard::position_json(tracks.geojson)},
+                  {"m77t", onboard::position_json(tracks.m77t)}}},
+      {"clean", clean},
+      {"written_utc", models::format_iso8601_utc_ns(wall_ns())},
+      {"note", "auvgrav live --resume reads this; tracks: file sizes and points up to the last checkpoint "
+               "(cut back to them on resume); clean: written after a clean stop, whose filter-tail outputs "
+               "(after these positions) are replaced on resume"}};
+  onboard::write_atomically(ckpt_path, j.dump(2) + "\n");
+}
+
+// A checkpoint: the recording committed first, then the track files flushed (so everything the
+// checkpoint counts is on disk before it is written).
+TrackSetPosition OnboardNode::Impl::checkpoint() {
+  const auto t0 = std::chrono::steady_clock::now();
+  recorder->flush();
+  const TrackSetPosition tracks = writers->flush(o.sync_full);
+  write_checkpoint(false, tracks, outputs);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++checkpoints;
+  checkpoint_total_s += dt;
+  checkpoint_max_s = std::max(checkpoint_max_s, dt);
+  return tracks;
+}
+
+OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
+  if (ran) throw std::logic_error("OnboardNode::run: called twice");
+  ran = true;
+  engine::Pipeline& pl = *pipeline;
+  InputSubscriber& in_sub = *inputs;
+  // Resume: rebuild the engine state from the recording (outputs already written are skipped by the
+  // writers, already published ones are not published again).
+  RecordedTail tail(onboard::kRecordedTailWindow);
+  std::uint64_t replayed = 0, replay_outputs = 0;
+  double replay_s = 0;
+  if (ck) {
+    set_phase(OnboardStatus::Phase::kReplaying, 0);
+    const auto t0 = std::chrono::steady_clock::now();
+    RecordingReader reader(recorder->db_path(), RecordingReader::Order::kRecorded);
+    const std::uint64_t after = reader.count_after(kRosTopicGravity, ck->last_id);
+    publish_from = ck->outputs + (ck->clean ? 0 : after);
+    RecordedMessage m;
+    while (reader.next(m)) {
+      if (const auto* t = std::get_if<TriaxSample>(&m.sample)) {
+        tail.add(*t);
+        last_t[0] = t->t_ns;
+        pl.push_triax(*t);
+        ++replayed;
+      } else if (const auto* n = std::get_if<NavSample>(&m.sample)) {
+        tail.add(*n);
+        last_t[1] = n->t_ns;
+        pl.push_nav(*n);
+        ++replayed;
+      }
+    }
+    replay_outputs = outputs;
+    replay_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (publish_from > outputs) {
+      say(o.log, "live: WARNING: the interrupted run published %llu outputs, the replay gives %llu",
+          static_cast<unsigned long long>(publish_from), static_cast<unsigned long long>(outputs));
+    }
+    say(o.log,
+        "live: resumed %s: %llu inputs replayed in %.2f s, %llu outputs (%llu already in the track files; "
+        "%llu bytes cut back to the checkpoint, %llu bytes of partial tail dropped)",
+        rec_abs.c_str(), static_cast<unsigned long long>(replayed), replay_s, static_cast<unsigned long long>(outputs),
+        static_cast<unsigned long long>(ck->tracks.csv.points),
+        static_cast<unsigned long long>(writers->csv_repair().cut_bytes + writers->geojson_repair().cut_bytes +
+                                        writers->mgd77t_repair().cut_bytes),
+        static_cast<unsigned long long>(writers->csv_repair().dropped_bytes +
+                                        writers->geojson_repair().dropped_bytes +
+                                        writers->mgd77t_repair().dropped_bytes));
+  }
+  TrackSetPosition last_tracks = checkpoint();
+  const auto start = std::chrono::steady_clock::now();
+  auto last_rx = start, last_status = start, last_checkpoint = start, last_snapshot = start;
+  const auto checkpoint_every = std::chrono::duration<double>(o.checkpoint_s);
+  bool had_data = false;
+  std::uint64_t backlog_duplicates[2] = {0, 0};
+  std::uint64_t triax_unrecovered = 0, nav_unrecovered_estimate = 0;
+  bool first_new[2] = {ck.has_value(), ck.has_value()};
+  say(o.log, "live: listening on domain %d (%s), recording to %s", o.dds.domain_id, transport_name(o.dds.transport),
+      rec_dir.c_str());
+  set_phase(OnboardStatus::Phase::kListening, 0);
+  Input in;
+  while (!stop.stop_requested()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (in_sub.poll(in, std::chrono::milliseconds(100))) {
+      // Record first: nothing received is lost, whatever processing makes of it.
+      if (in.is_triax()) {
+        const auto& s = std::get<TriaxSample>(in.sample);
+        if (ck && tail.holds(s)) {
+          ++backlog_duplicates[0];  // re-sent from the publisher's history, already recorded
+        } else {
+          if (first_new[0]) {  // the first sample after the restart: was anything lost in the outage?
+            first_new[0] = false;
+            if (tail.have_triax()) triax_unrecovered = static_cast<std::uint32_t>(s.seq - tail.last_seq() - 1u);
+            if (triax_unrecovered > 0x7fffffffu) triax_unrecovered = 0;  // seq went back: a new publisher
+          }
+          recorder->record(s, in.receive_time_ns);
+          last_t[0] = s.t_ns;
+          pending.emplace_back(s.t_ns, in.source_time_ns);
+          if (pending.size() > 1000000) pending.pop_front();  // bounded (a long navigation outage)
+          pl.push_triax(s);
+        }
+      } else {
+        const auto& s = std::get<NavSample>(in.sample);
+        if (ck && tail.holds(s)) {
+          ++backlog_duplicates[1];
+        } else {
+          if (first_new[1]) {
+            first_new[1] = false;
+            if (tail.have_nav() && tail.nav_dt_ns() > 0 && s.t_ns > tail.nav_last_t()) {
+              const double gaps = std::round(static_cast<double>(s.t_ns - tail.nav_last_t()) /
+                                             static_cast<double>(tail.nav_dt_ns()));
+              nav_unrecovered_estimate = gaps > 1 ? static_cast<std::uint64_t>(gaps - 1) : 0;
+            }
+          }
+          recorder->record(s, in.receive_time_ns);
+          last_t[1] = s.t_ns;
+          pl.push_nav(s);
+        }
+      }
+      had_data = true;
+      last_rx = now;
+    }
+    for (const auto& ev : in_sub.take_match_events()) {
+      const char* topic = ev.topic == InputTopic::kTriax ? "triax" : "nav";
+      say(o.log, "live: %s publisher %s (now %d)", topic, ev.change > 0 ? "appeared" : "left", ev.current_count);
+      if (ev.topic == InputTopic::kTriax && ev.current_count > 1) {
+        health = "warning: " + std::to_string(ev.current_count) + " triax publishers on the topic";
+        say(o.log, "live: WARNING: %d triax publishers on one topic: samples may interleave", ev.current_count);
+      }
+    }
+    if (now - last_status >= std::chrono::seconds(1)) {
+      EngineStatusMsg st;
+      st.t_ns = wall_ns();
+      st.set_counters(pl.counters());
+      st.lag_s = last_output_t ? seconds_from_ns(st.t_ns - last_output_t) : 0.0;
+      st.health = health;
+      const drift::CalibrationModel& now_cal = tie ? tie->current() : o.calibration;
+      st.drift_b0_mps2 = now_cal.parameter(drift::Parameter::kB0).value;
+      st.drift_b1_mps2_per_day = now_cal.parameter(drift::Parameter::kB1).value;
+      st.thermal_c_mps2_per_K = now_cal.parameter(drift::Parameter::kC).value;
+      st.thermal_d_mps2_per_Kps = now_cal.parameter(drift::Parameter::kD).value;
+      st.triax_publishers = static_cast<std::uint32_t>(in_sub.triax_publishers());
+      st.nav_publishers = static_cast<std::uint32_t>(in_sub.nav_publishers());
+      status_writer->publish(st);
+      recorder->record(st, st.t_ns);
+      last_status = now;
+      if (o.on_status) o.on_status(current_status(OnboardStatus::Phase::kListening,
+                                                  std::chrono::duration<double>(now - start).count()));
+    }
+    if (now - last_checkpoint >= checkpoint_every) {
+      last_tracks = checkpoint();
+      last_checkpoint = now;
+    }
+    if (now - last_snapshot >= std::chrono::milliseconds(100)) {
+      set_phase(OnboardStatus::Phase::kListening, std::chrono::duration<double>(now - start).count());
+      last_snapshot = now;
+    }
+    const double idle = std::chrono::duration<double>(now - last_rx).count();
+    if (o.idle_exit_s > 0 && had_data && idle > o.idle_exit_s && in_sub.triax_publishers() == 0 &&
+        in_sub.nav_publishers() == 0)
+      break;
+    if (o.idle_exit_s > 0 && !had_data && idle > o.wait_for_publishers_s + o.idle_exit_s) {
+      std::string why;
+      for (const auto& st : {in_sub.triax_stats(), in_sub.nav_stats()}) {
+        if (st.incompatible_writers > 0 && why.empty()) {
+          why = "; " + std::to_string(st.incompatible_writers) + " writer(s) offered an incompatible " +
+                st.incompatible_policy + " QoS" +
+                (st.incompatible_policy == "DURABILITY" ? " (VOLATILE writers need --volatile-inputs)" : "");
+        }
+      }
+      throw std::runtime_error("no input arrived within " + std::to_string(o.wait_for_publishers_s + o.idle_exit_s) +
+                               " s on domain " + std::to_string(o.dds.domain_id) + why);
+    }
+    if (o.max_duration_s > 0 && std::chrono::duration<double>(now - start).count() > o.max_duration_s) break;
+  }
+  set_phase(OnboardStatus::Phase::kFinishing, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  // Clean stop: a checkpoint of the sequence so far, then the filter's tail (edge outputs) so that the
+  // files are complete; a later --resume cuts the tail off again and continues the sequence.
+  last_tracks = checkpoint();
+  const std::uint64_t seq_outputs = outputs;
+  pl.finish();
+  if (tie) finish_ties(*tie, "live", o.log);
+  gravity->wait_for_acknowledgments(std::chrono::milliseconds(2000));
+  recorder->close();
+  writers->close();
+  write_checkpoint(true, last_tracks, seq_outputs);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_live_summary(o.process, tie ? tie->current() : o.calibration, pl, outputs, elapsed, o.out_dir,
+                     calibration_source(o.calibration, tie.get()));
+  if (tie) onboard::add_summary_field(o.out_dir, "tie_calibration", tie_summary(o, *tie));
+
+  OnboardSummary s;
+  s.out_dir = o.out_dir;
+  s.recording_dir = rec_dir;
+  s.triax = in_sub.triax_stats();
+  s.nav = in_sub.nav_stats();
+  s.counters = pl.counters();
+  s.outputs = outputs;
+  s.filter_delay_s = pl.filter_delay_s();
+  s.latency = latency_summary(epoch_latency);
+  s.output_latency = latency_summary(output_latency);
+  s.elapsed_s = elapsed;
+  s.checkpoints = checkpoints;
+  s.checkpoint_mean_s = checkpoints ? checkpoint_total_s / static_cast<double>(checkpoints) : 0.0;
+  s.checkpoint_max_s = checkpoint_max_s;
+  s.ties = tie;
+  nlohmann::json resume_json = nullptr;
+  if (ck) {
+    ResumeSummary r;
+    r.replayed_inputs = replayed;
+    r.replayed_outputs = replay_outputs;
+    r.replay_s = replay_s;
+    r.outputs_already_published = publish_from;
+    r.track_points_kept = ck->tracks.csv.points;
+    r.track_bytes_cut =
+        writers->csv_repair().cut_bytes + writers->geojson_repair().cut_bytes + writers->mgd77t_repair().cut_bytes;
+    r.track_bytes_dropped = writers->csv_repair().dropped_bytes + writers->geojson_repair().dropped_bytes +
+                            writers->mgd77t_repair().dropped_bytes;
+    r.triax_backlog_duplicates = backlog_duplicates[0];
+    r.nav_backlog_duplicates = backlog_duplicates[1];
+    r.triax_unrecovered = triax_unrecovered;
+    r.nav_unrecovered_estimate = nav_unrecovered_estimate;
+    resume_json = {{"replayed_inputs", r.replayed_inputs},
+                   {"replayed_outputs", r.replayed_outputs},
+                   {"replay_s", r.replay_s},
+                   {"outputs_already_published", r.outputs_already_published},
+                   {"track_points_kept", r.track_points_kept},
+                   {"track_bytes_cut", r.track_bytes_cut},
+                   {"track_bytes_dropped", r.track_bytes_dropped},
+                   {"triax_backlog_duplicates", r.triax_backlog_duplicates},
+                   {"nav_backlog_duplicates", r.nav_backlog_duplicates},
+                   {"triax_unrecovered", r.triax_unrecovered},
+                   {"nav_unrecovered_estimate", r.nav_unrecovered_estimate}};
+    if (triax_unrecovered > 0 || nav_unrecovered_estimate > 0) {
+      say(o.log,
+          "live: WARNING: the outage was not fully covered by the publishers' history: %llu triax samples "
+          "(by seq) and about %llu nav samples missing",
+          static_cast<unsigned long long>(triax_unrecovered), static_cast<unsigned long long>(nav_unrecovered_estimate));
+    }
+    s.resume = r;
+  }
+  onboard::add_summary_field(
+      o.out_dir, "live",
+      {{"triax_received", s.triax.received},
+       {"nav_received", s.nav.received},
+       {"triax_lost", s.triax.lost},
+       {"nav_lost", s.nav.lost},
+       {"max_triax_publishers", s.triax.max_publishers},
+       {"max_nav_publishers", s.nav.max_publishers},
+       {"triax_incompatible_writers", s.triax.incompatible_writers},
+       {"nav_incompatible_writers", s.nav.incompatible_writers},
+       {"latency_count", s.latency.count},
+       {"latency_p50_s", s.latency.p50_s},
+       {"latency_p99_s", s.latency.p99_s},
+       {"latency_max_s", s.latency.max_s},
+       {"output_latency_count", s.output_latency.count},
+       {"output_latency_p50_s", s.output_latency.p50_s},
+       {"output_latency_p99_s", s.output_latency.p99_s},
+       {"filter_delay_s", s.filter_delay_s},
+       {"latency_note", kOnboardLatencyNote},
+       {"checkpoints", s.checkpoints},
+       {"checkpoint_mean_s", s.checkpoint_mean_s},
+       {"checkpoint_max_s", s.checkpoint_max_s},
+       {"sync", o.sync_full ? "full" : "normal"},
+       {"resume", resume_json}});
+  set_phase(OnboardStatus::Phase::kStopped, elapsed);
+  return s;
+}
+
+OnboardNode::OnboardNode(OnboardConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+OnboardNode::~OnboardNode() = default;
+
+OnboardSummary OnboardNode::run(const StopToken& stop) {
+  try {
+    return impl_->run(stop);
+  } catch (const std::exception& e) {
+    OnboardStatus s = status();
+    s.phase = OnboardStatus::Phase::kFailed;
+    s.error = e.what();
+    impl_->set_status(std::move(s));
+    throw;
+  }
+}
+
+OnboardStatus OnboardNode::status() const {
+  std::lock_guard<std::mutex> lock(impl_->status_mutex);
+  return impl_->snapshot;
+}
+
+const OnboardConfig& OnboardNode::config() const { return impl_->o; }
+
+// --- replay -----------------------------------------------------------------------------------------------
+
+ReplaySummary replay_recording(const OnboardConfig& config, const std::string& recording_dir) {
+  const ProcessConfig cfg = causal(config.process);
+  const drift::CalibrationModel& cal = config.calibration;
+  const std::shared_ptr<LiveTieCalibration> tie = make_ties(config, cfg);
+  std::filesystem::create_directories(config.out_dir);
+  TrackWriterSet writers(config.out_dir);
+  std::uint64_t outputs = 0;
+  engine::Pipeline* pipeline_ptr = nullptr;
+  engine::Pipeline pipeline(
+      cfg.engine, cal,
+      [&](const engine::TrackPoint& p) {
+        writers.write(p);
+        ++outputs;
+      },
+      [&](const engine::EpochTerms& e) {
+        if (tie) on_tie_epoch(*tie, *pipeline_ptr, e, "replay", config.log);
+      });
+  pipeline_ptr = &pipeline;
+  if (tie) pipeline.set_calibration(tie->provisional(), engine::kFlagCalibrationProvisional);
+  const auto start = std::chrono::steady_clock::now();
+  RecordingReader reader(recording_dir, RecordingReader::Order::kRecorded);
+  RecordedMessage m;
+  std::uint64_t n_in = 0;
+  while (reader.next(m)) {
+    if (const auto* t = std::get_if<TriaxSample>(&m.sample)) {
+      pipeline.push_triax(*t);
+      ++n_in;
+    } else if (const auto* n = std::get_if<NavSample>(&m.sample)) {
+      pipeline.push_nav(*n);
+      ++n_in;
+    }
+  }
+  pipeline.finish();
+  if (tie) finish_ties(*tie, "replay", config.log);
+  writers.close();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_live_summary(cfg, tie ? tie->current() : cal, pipeline, outputs, elapsed, config.out_dir,
+                     calibration_source(cal, tie.get()));
+  if (tie) onboard::add_summary_field(config.out_dir, "tie_calibration", tie_summary(config, *tie));
+  ReplaySummary s;
+  s.out_dir = config.out_dir;
+  s.inputs = n_in;
+  s.outputs = outputs;
+  s.elapsed_s = elapsed;
+  s.ties = tie;
+  return s;
+}
+
+}  // namespace auvgrav::io
