@@ -1,6 +1,7 @@
 #include "auvgrav/io/formats/binary.hpp"
 
 #include "auvgrav/models/time.hpp"
+#include "file_order.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -156,13 +157,8 @@ class BinaryStream {
   void accept(std::int64_t t_ns) {
     if (first_in_file_) {
       first_in_file_ = false;
-      if (have_prev_ && t_ns < prev_last_t_) {
-        throw std::runtime_error(std::string(type_name(type_)) + " files overlap: '" + paths_[file_index_] +
-                                 "' starts at " + models::format_iso8601_utc_ns(t_ns) + " (record " +
-                                 std::to_string(record_no_) + "), before '" + prev_path_ + "' ends at " +
-                                 models::format_iso8601_utc_ns(prev_last_t_) +
-                                 "; give the files in time order without overlap");
-      }
+      detail::check_file_order(type_name(type_), have_prev_, prev_last_t_, prev_path_, t_ns, paths_[file_index_],
+                               "record " + std::to_string(record_no_));
     }
     last_t_ = t_ns;
     ++samples_in_file_;

@@ -2,6 +2,7 @@
 
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
+#include "file_order.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -598,13 +599,8 @@ class CsvStream {
   void note_time(std::int64_t t_ns) {
     if (first_in_file_) {
       first_in_file_ = false;
-      if (have_prev_ && t_ns < prev_last_t_) {
-        throw std::runtime_error(std::string(kind_) + " files overlap: '" + file_->path() + "' starts at " +
-                                 models::format_iso8601_utc_ns(t_ns) + " (line " +
-                                 std::to_string(file_->line_no()) + "), before '" + prev_path_ + "' ends at " +
-                                 models::format_iso8601_utc_ns(prev_last_t_) +
-                                 "; give the files in time order without overlap");
-      }
+      detail::check_file_order(kind_, have_prev_, prev_last_t_, prev_path_, t_ns, file_->path(),
+                               "line " + std::to_string(file_->line_no()));
     }
     last_t_ = t_ns;
     ++samples_in_file_;

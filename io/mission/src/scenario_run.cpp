@@ -1,4 +1,5 @@
 #include "auvgrav/io/mission/scenario_run.hpp"
+#include "csv_table.hpp"
 
 #include "auvgrav/io/formats/calibration_file.hpp"
 #include "auvgrav/io/formats/csv_reader.hpp"
@@ -99,30 +100,14 @@ struct Row {
 };
 template <typename F>
 void scan_csv(const std::string& path, const std::vector<std::string>& cols, F&& f) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> head;
-  {
-    std::string x;
-    for (std::istringstream s(line); std::getline(s, x, ',');) head.push_back(x);
-  }
-  std::vector<std::size_t> idx;
-  for (const auto& c : cols) {
-    auto it = std::find(head.begin(), head.end(), c);
-    if (it == head.end()) throw std::runtime_error("'" + path + "' has no column " + c);
-    idx.push_back(static_cast<std::size_t>(it - head.begin()));
-  }
-  std::vector<std::string> fields;
+  std::vector<std::string> wanted{"time"};
+  wanted.insert(wanted.end(), cols.begin(), cols.end());
+  detail::Table table(path, wanted);
+  std::vector<double> values;
   Row r;
   r.v.resize(cols.size());
-  while (std::getline(in, line)) {
-    fields.clear();
-    std::string x;
-    for (std::istringstream s(line); std::getline(s, x, ',');) fields.push_back(x);
-    r.t_ns = parse_time_field(fields.at(0));
-    for (std::size_t k = 0; k < idx.size(); ++k) r.v[k] = std::stod(fields.at(idx[k]));
+  while (table.next(values, r.t_ns)) {
+    for (std::size_t k = 0; k < cols.size(); ++k) r.v[k] = values[k + 1];
     f(r);
   }
 }
