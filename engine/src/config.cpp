@@ -52,6 +52,8 @@ void EngineConfig::validate() const {
           horizontal_bias_mps2);
   require(std::isfinite(tilt_leak_flag_mps2) && tilt_leak_flag_mps2 > 0, "tilt_leak_flag_mps2", "must be > 0",
           tilt_leak_flag_mps2);
+  require(std::isfinite(calibration_flag_mps2) && calibration_flag_mps2 > 0, "calibration_flag_mps2", "must be > 0",
+          calibration_flag_mps2);
 }
 
 std::string to_string(MotionMode m) { return m == MotionMode::kSisg ? "sisg" : "risg"; }

@@ -50,7 +50,7 @@ using NavVec = std::array<double, kNavChannels>;
 
 // Output-filter channels.
 enum Out : int {
-  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kModelSigma, kDepthNoise, kVelNoise, kOutN
+  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kModelSigma, kDepthNoiseVar, kVelNoise, kOutN
 };
 
 struct NavNode {
@@ -67,6 +67,9 @@ struct NavNode {
   // The navigation noise estimates when the node was formed (NoiseEstimates): carried with the data, so
   // that the sigma of an output does not depend on how triax and nav arrivals interleaved (live).
   double depth_noise_m = 0, velocity_noise_mps = 0;
+  // The depth noise's variance on this grid node as the second differences see it: σ_d² · q, where q
+  // is the node's share of the fixes' interpolation weight squared (GridSample::noise_q).
+  double depth_noise_var_m2 = 0;
 };
 
 // Fixed-capacity ring buffer (no allocation after construction); the capacity is a power of two so that
@@ -172,6 +175,11 @@ struct Pipeline::Impl {
     NavSample s;
     Matrix3d C;  // body_to_enu, computed once per sample
     Vector3d L;  // C · lever
+    // Σ over the fixes assigned to this sample of (column sum of their interpolation weights)²: 1 on an
+    // intact grid; a fix that fills missing nodes carries their weight too, so white depth noise on the
+    // fixes reaches the grid correlated, and its variance through the smooth filter kernels grows as
+    // Σ_j s_j² / n_nodes (30 % missing fixes: ≈ 1.4, σ ≈ 1.2×). See resample.
+    double noise_q = 0;
   };
   std::vector<GridSample> ring;  // sample j of the segment at ring[j % ring.size()]
   std::int64_t seg_count = 0;    // grid samples pushed in this segment
@@ -383,14 +391,20 @@ struct Pipeline::Impl {
   bool grid_have = false;
   std::int64_t grid_next_ns = 0;
 
+  double grid_last_col = 0;  // column sum of the interpolation weights of grid_last (the last fix) so far
+  void assign_noise_q(double col) {
+    if (seg_count > 0) ring[static_cast<std::size_t>((seg_count - 1) % static_cast<std::int64_t>(ring.size()))].noise_q += col * col;
+  }
   void resample(const NavSample& s, bool gap) {
     if (gap || !grid_have) {
       if (gap) {
+        assign_noise_q(grid_last_col);
         flush_nodes();
         restart_chain = true;
       }
       grid_have = true;
       grid_last = s;
+      grid_last_col = 1.0;
       grid_next_ns = s.t_ns + grid_step_ns;
       to_window(s);
       return;
@@ -400,6 +414,16 @@ struct Pipeline::Impl {
     // came out worse, 0.376 against 0.357 mGal RMS.)
     const NavSample& p1 = grid_last;
     const double t2 = seconds_from_ns(s.t_ns - p1.t_ns);
+    // The last fix's column is complete once the nodes up to s are known: assign it before they are
+    // pushed (the grid sample at or before it is not a node yet; a node needs a later sample).
+    double col_s = 0;
+    for (std::int64_t t = grid_next_ns; t <= s.t_ns; t += grid_step_ns) {
+      const double w = seconds_from_ns(t - p1.t_ns) / t2;
+      grid_last_col += 1.0 - w;
+      col_s += w;
+    }
+    assign_noise_q(grid_last_col);
+    grid_last_col = col_s;
     while (grid_next_ns <= s.t_ns) {
       if (grid_next_ns == s.t_ns) {
         to_window(s);
@@ -451,6 +475,7 @@ struct Pipeline::Impl {
     g.s = s;
     g.C = body_to_enu(s);
     g.L = g.C * lever;
+    g.noise_q = 0;
     ++seg_count;
     while (next_centre <= seg_count - 2 && seg_count - 1 - next_centre >= std::min<std::int64_t>(vel_half, next_centre)) {
       make_node(next_centre, static_cast<int>(std::min<std::int64_t>(vel_half, next_centre)));
@@ -554,6 +579,7 @@ struct Pipeline::Impl {
     node.v_north_mps = c.v_north_mps;
     node.ch = x;
     node.depth_noise_m = depth_noise_m();
+    node.depth_noise_var_m2 = node.depth_noise_m * node.depth_noise_m * at(ic).noise_q;
     node.velocity_noise_mps = velocity_noise_mps();
     nodes.push_back(node);
   }
@@ -705,6 +731,7 @@ struct Pipeline::Impl {
     }
     e.tilt_leak_sigma_mps2 = leak(e.up_x, e.up_y);
     e.depth_noise_m = a.depth_noise_m;
+    e.depth_noise_var_m2 = a.depth_noise_var_m2;
     e.velocity_noise_mps = a.velocity_noise_mps;
     e.gamma_surface_mps2 = ch[kGammaCh];
     e.free_water_mps2 = ch[kFwCh];
@@ -756,7 +783,7 @@ struct Pipeline::Impl {
     const double v[kOutN] = {e.g_obs_mps2, e.kinematic_mps2, e.eotvos_mps2, e.gamma_surface_mps2, e.free_water_mps2,
                              e.tide_mps2, e.drift_mps2, e.thermal_mps2, e.lat_deg, e.lon_deg, e.depth_m,
                              std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.up_x, e.up_y,
-                             e.model_sigma_mps2, e.depth_noise_m, e.velocity_noise_mps};
+                             e.model_sigma_mps2, e.depth_noise_var_m2, e.velocity_noise_mps};
     lp->push(t_lp, v, e.flags);
     drain_lowpass();
   }
@@ -795,7 +822,8 @@ struct Pipeline::Impl {
     const double eot_sigma =
         2.0 * kOmegaEarth_radps * std::cos(rad_from_deg(p.lat_deg)) * v[kVelNoise] * std::sqrt(h2);
     // The pressure depth's white noise through its second difference (compute_depth_noise_gain).
-    const double depth_sigma = v[kDepthNoise] * depth_gain / o.weight;
+    // Its variance is averaged over the window: interpolated nodes raise it (GridSample::noise_q).
+    const double depth_sigma = std::sqrt(std::max(0.0, v[kDepthNoiseVar])) * depth_gain / o.weight;
     // The calibration error is slow: its σ averaged over the window stands for the window's σ.
     const double cal_sigma = v[kCalSigma];
     // The horizontal biases are constant: their leak through the window is b·(window's mean up − the
@@ -808,6 +836,7 @@ struct Pipeline::Impl {
     p.flags = o.flags;
     if (p.speed_mps < 0.05) p.flags |= kFlagStatic;
     if (leak_sigma > cfg.tilt_leak_flag_mps2) p.flags |= kFlagTiltLeak;
+    if (cal_sigma > cfg.calibration_flag_mps2) p.flags |= kFlagCalibrationUncertain;
     ++counters.outputs;
     if (p.flags != 0 && p.flags != kFlagStatic) ++counters.outputs_flagged;
     sink(p);
@@ -864,6 +893,11 @@ NoiseEstimates Pipeline::noise_estimates() const {
 double Pipeline::filter_delay_s() const { return impl_->lp ? impl_->lp->delay_s() : 0.0; }
 double Pipeline::filter_length_s() const { return impl_->lp ? impl_->lp->design().length_s() : impl_->cfg.filter_length_s; }
 int Pipeline::filter_taps() const { return impl_->lp ? static_cast<int>(impl_->lp->design().num_taps()) : 0; }
+void Pipeline::set_tilt_reference(double up_x, double up_y) {
+  impl_->cfg.tilt_reference_set = true;
+  impl_->cfg.tilt_reference_up[0] = up_x;
+  impl_->cfg.tilt_reference_up[1] = up_y;
+}
 void Pipeline::set_calibration(const drift::CalibrationModel& calibration, std::uint32_t epoch_flags) {
   impl_->calib = calibration;
   impl_->have_calibration = !calibration.is_none();

@@ -300,3 +300,50 @@ TEST(RoundTrip, DroppedAndJitteredNavFixesLeaveTheTrack) {
     EXPECT_LT(e, 1.1 * e0 + 0.02) << "drop " << drop << " jitter " << jitter;
   }
 }
+
+// Sigma follows the interpolation: a missing fix's grid node is interpolated from its neighbours, so
+// the remaining fixes' depth noise reaches the second differences with more weight each, and the
+// output error grows (≈ 1.2× at 30 % missing). The depth-noise variance carried per grid node
+// (GridSample::noise_q) must raise sigma by the same factor, and sigma must still match the error.
+TEST(RoundTrip, DepthNoiseSigmaFollowsMissingFixes) {
+  Scenario s = quiet();
+  s.motion = Motion{};
+  s.navigation.errors_enabled = true;
+  auto& nv = s.navigation;
+  nv.position_drift_fraction = 0, nv.fix_interval_s = 0, nv.fix_sigma_m = 0;
+  nv.velocity_noise_mps = nv.velocity_bias_mps = 0;
+  nv.heading_noise_deg = nv.heading_bias_deg = nv.pitch_roll_noise_deg = nv.pitch_roll_bias_deg = 0;
+  nv.depth_noise_m = 0.02;
+  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 3 * 3600.0)};
+  auto cfg = config_for(s);
+  cfg.filter_length_s = 300;
+  cfg.sensor_white_mps2_per_rthz = 0;  // sigma = the depth-noise term alone
+  cfg.velocity_noise_mps = 0;
+  cfg.depth_noise_m = 0.02;
+  const auto stats = [&](double drop, double* err_rms, double* sig_rms) {
+    std::size_t n = 0;
+    double ss = 0, s2 = 0;
+    for (const auto& p : run_irregular(s, cfg, drop, 0)) {
+      if ((p.flags & (engine::kFlagFilterEdge | engine::kFlagNavGap)) != 0) continue;
+      ss += std::pow(mgal_from_mps2(p.anomaly_mps2), 2);
+      s2 += std::pow(mgal_from_mps2(p.sigma_mps2), 2);
+      ++n;
+    }
+    ASSERT_GT(n, 800u);
+    *err_rms = std::sqrt(ss / static_cast<double>(n));
+    *sig_rms = std::sqrt(s2 / static_cast<double>(n));
+  };
+  double e0 = 0, s0 = 0, e30 = 0, s30 = 0;
+  stats(0.0, &e0, &s0);
+  stats(0.30, &e30, &s30);
+  std::printf("intact: error %.4f sigma %.4f mGal; 30 %% missing: error %.4f sigma %.4f mGal\n", e0, s0, e30, s30);
+  // Sigma rises with the missing fixes (expected ≈ 1.15–1.2 for 30 % missing at random)...
+  EXPECT_GT(s30 / s0, 1.08);
+  EXPECT_LT(s30 / s0, 1.35);
+  // ...and states the error: RMS error / RMS sigma near 1 in both (about 36 independent filter windows:
+  // ±25 % covers the scatter of an RMS from them).
+  EXPECT_GT(e0 / s0, 0.75);
+  EXPECT_LT(e0 / s0, 1.3);
+  EXPECT_GT(e30 / s30, 0.75);
+  EXPECT_LT(e30 / s30, 1.3);
+}

@@ -176,6 +176,8 @@ const std::vector<PField>& fields() {
             "1σ of the X/Y biases: their leak at the tilt enters sigma"),
         num("noise.tilt_leak_flag_mps2", "m/s2", above(0, 1), AG_REF(engine.tilt_leak_flag_mps2),
             "outputs whose leak σ exceeds this are flagged tilt leak"),
+        num("noise.calibration_flag_mps2", "m/s2", above(0, 1), AG_REF(engine.calibration_flag_mps2),
+            "outputs whose calibration σ (drift/thermal covariance) exceeds this are flagged calibration uncertain"),
         choice("calibration.fit", kFits, AG_CHOICE(calibration.fit, CalibrationPlan::Fit),
                "what the sensor-error model is fitted to"),
         file_path("calibration.prior_file", AG_REF(calibration.prior_file),
@@ -440,6 +442,7 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
         {"depth_noise_m", &noise, "depth_noise_m", &EngineConfig::depth_noise_m},
         {"horizontal_bias_mps2", &noise, "horizontal_bias_mps2", &EngineConfig::horizontal_bias_mps2},
         {"tilt_leak_flag_mps2", &noise, "tilt_leak_flag_mps2", &EngineConfig::tilt_leak_flag_mps2},
+        {"calibration_flag_mps2", &noise, "calibration_flag_mps2", &EngineConfig::calibration_flag_mps2},
     };
     fail_validation(err.what(), field_keys, e, top);
   }

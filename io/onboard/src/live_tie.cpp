@@ -98,6 +98,7 @@ void LiveTieCalibration::close(std::size_t i) {
   const std::vector<drift::CalibrationObservation> obs = collectors_[i]->finish();
   u.epochs = collectors_[i]->epochs_per_tie().front();
   u.bins = static_cast<int>(obs.size());
+  u.up_set = collectors_[i]->mean_up(u.up[0], u.up[1]);
   if (obs.empty()) {
     u.note = std::string("not used: no usable epochs in the tie window (filter windows inside [t_start + ") +
              fmt("%.0f s, t_end - %.0f s]", config_.calibration.tie_margin_s, config_.calibration.tie_margin_s) +

@@ -80,7 +80,12 @@ void on_tie_epoch(LiveTieCalibration& tie, engine::Pipeline& pipeline, const eng
                   const Log& log) {
   const std::size_t closed_before = tie.closed_count();
   const std::optional<std::size_t> changed = tie.on_epoch(e);
-  if (changed) pipeline.set_calibration(tie.current(), 0);
+  if (changed) {
+    pipeline.set_calibration(tie.current(), 0);
+    // b0 is now tied at the tie's tilt: the horizontal biases leak relative to it (as in process).
+    const auto& u = tie.ties()[*changed];
+    if (u.up_set) pipeline.set_tilt_reference(u.up[0], u.up[1]);
+  }
   if (tie.closed_count() == closed_before) return;
   for (std::size_t i = 0; i < tie.ties().size(); ++i) {
     const auto& u = tie.ties()[i];

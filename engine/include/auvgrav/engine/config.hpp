@@ -76,6 +76,9 @@ struct EngineConfig {
   double tilt_reference_up[2] = {0.0, 0.0};
   /// Outputs whose σ_leak exceeds this are flagged kFlagTiltLeak (e.g. pitched descents).
   double tilt_leak_flag_mps2 = 1.0e-5;
+  /// Outputs whose calibration σ (the drift/thermal model's covariance at that time) exceeds this are
+  /// flagged kFlagCalibrationUncertain.
+  double calibration_flag_mps2 = 1.0e-5;
 
   /// Upper bounds of validate() on the durations (s). Times are int64 ns (±9.2e9 s): these keep every
   /// seconds → ns conversion, and its sum with a time stamp of this era, inside that range.

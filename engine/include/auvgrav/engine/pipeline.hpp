@@ -84,6 +84,9 @@ struct EpochTerms {
   double model_sigma_mps2 = 0;
   /// The navigation noise the sigma uses at this epoch (NoiseEstimates, as of the bracketing nav node).
   double depth_noise_m = 0, velocity_noise_mps = 0;
+  /// The depth noise's variance as the grid's second differences see it (m²): depth_noise_m² on an
+  /// intact grid, more where missing fixes were interpolated (the fixes' weights are shared).
+  double depth_noise_var_m2 = 0;
   std::uint32_t flags = 0;
   /// Gravity at the sensor after motion, Eötvös and tide, before the sensor-error model:
   /// the quantity a tie compares with its station value.
@@ -136,6 +139,9 @@ class Pipeline {
   /// filter keep theirs); `epoch_flags` are OR-ed into every epoch's flags until the next call (e.g.
   /// kFlagCalibrationProvisional). May be called from the EpochTap: it then applies from the next epoch.
   void set_calibration(const drift::CalibrationModel& calibration, std::uint32_t epoch_flags = 0);
+  /// Sets the tilt at which b0 was tied (EngineConfig::tilt_reference_up), e.g. when an onboard tie
+  /// closes: the horizontal-bias leak σ of the outputs emitted from now on is relative to it.
+  void set_tilt_reference(double up_x, double up_y);
   /// Output filter: taps, delay (s; 0 in zero-phase mode), and half-wavelength at 1 m/s.
   double filter_delay_s() const;
   double filter_length_s() const;

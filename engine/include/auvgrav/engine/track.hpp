@@ -23,6 +23,10 @@ enum TrackFlag : std::uint32_t {
   /// Calibration provisional: an epoch in the window was corrected with a calibration still to be confirmed
   /// (onboard, the bench calibration extrapolated to the mission before the first tie; io/live_tie.hpp).
   kFlagCalibrationProvisional = 1u << 8,
+  /// Calibration uncertain: the calibration's own 1σ at this output (the drift/thermal model's covariance,
+  /// e.g. b1 known only from its prior, or no tie at all) exceeds calibration_flag_mps2. The value and its
+  /// sigma are still stated; the level is not supported by the data well enough for the mGal goal.
+  kFlagCalibrationUncertain = 1u << 9,
 };
 
 struct TrackPoint {

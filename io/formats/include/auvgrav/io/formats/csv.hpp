@@ -28,7 +28,8 @@
 ///             anomaly; half_wavelength_m = resolution; line_id −1 = none; flags = engine::TrackFlag bits
 ///             (1 nav gap, 2 clipped, 4 filter edge, 8 turn, 16 static, 32 rejected input, 64 no calibration,
 ///             128 tilt leak: the horizontal-bias σ at this tilt exceeds noise.tilt_leak_flag_mps2,
-///             256 calibration provisional: live/replay --ties, an epoch corrected before the first tie, io/live_tie.hpp).
+///             256 calibration provisional: live/replay --ties, an epoch corrected before the first tie, io/live_tie.hpp,
+///             512 calibration uncertain: the calibration's 1σ exceeds noise.calibration_flag_mps2).
 ///             Written by io/track_writers.hpp (kAnomalyHeader), with anomaly.geojson and anomaly.m77t.
 
 #include "auvgrav/models/samples.hpp"

@@ -58,6 +58,8 @@ struct LiveTieUse {
   double b0_before_mps2 = 0, b0_before_sigma_mps2 = 0;  ///< level b0 + b1·(t − t0) + settling at t̄, and its 1σ
   double b0_after_mps2 = 0, b0_after_sigma_mps2 = 0;    ///< the re-estimated b0 at t̄ (the new t0)
   std::int64_t t_ns = 0;      ///< t̄, the bins' mean time (the new t0)
+  bool up_set = false;        ///< the tie's mean up direction (sensor frame) is known: the leak's reference
+  double up[2] = {0, 0};
   std::string note;           ///< what was done, or why not
 };
 
