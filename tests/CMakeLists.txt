@@ -43,6 +43,14 @@ target_compile_definitions(auvgrav_test_cli PUBLIC AUVGRAV_BIN="$<TARGET_FILE:au
 add_dependencies(auvgrav_test_cli auvgrav)
 auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
 auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
+# DDS-Security against live: the intruders and the gravity monitor are this small participant program.
+add_executable(auvgrav_security_peer dds_cli/security_peer.cpp)
+target_link_libraries(auvgrav_security_peer PRIVATE auvgrav::io)
+auvgrav_warnings(auvgrav_security_peer)
+target_compile_definitions(dds_cli_security_live_test PRIVATE
+  AUVGRAV_SECURITY_PEER="$<TARGET_FILE:auvgrav_security_peer>")
+add_dependencies(dds_cli_security_live_test auvgrav_security_peer)
+set_tests_properties(dds_cli_security_live_test PROPERTIES TIMEOUT 240)
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 

@@ -12,6 +12,9 @@ PACKAGES=(
   # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.
   cyclonedds-dev cyclonedds-tools
+  # tools/make-dds-pki.sh (DDS-Security PKI); test-only: faketime runs an intruder whose clock accepts its
+  # expired certificate (tests/dds_cli/security_live_test.cpp)
+  openssl faketime
 )
 
 missing=()

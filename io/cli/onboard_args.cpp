@@ -20,11 +20,40 @@ void add_tie_options(CLI::App& sub, OnboardOpts& o) {
       ->capture_default_str();
 }
 
-void add_dds_options(CLI::App& sub, OnboardOpts& o) {
-  sub.add_option("--domain-id", o.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  sub.add_option("--transport", o.transport, "DDS transport: default (shared memory + UDP), shm, udp-loopback, udp")
+void add_dds_options(CLI::App& sub, DdsOpts& o) {
+  sub.add_option("--domain-id", o.domain_id, "DDS domain id (used even when an XML profile sets another)")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  sub.add_option("--transport", o.transport,
+                 "DDS transport: default (the XML profile's, else shared memory + UDP), shm, udp-loopback, udp")
       ->check(CLI::IsMember({"default", "shm", "udp-loopback", "udp"}))
       ->capture_default_str();
+  sub.add_option("--security", o.security,
+                 "DDS-Security (PKI-DH authentication, signed governance + permissions, AES-GCM): a role folder "
+                 "made by tools/make-dds-pki.sh (identity_ca.pem, cert.pem, key.pem, permissions_ca.pem, "
+                 "governance.p7s, permissions.p7s); replaces an XML profile's dds.sec.* properties")
+      ->check(CLI::ExistingDirectory);
+  sub.add_option("--dds-profile", o.profiles_file,
+                 "Fast DDS XML profiles file (as FASTRTPS_DEFAULT_PROFILES_FILE, loaded after it): the participant "
+                 "starts from its default participant profile; --transport and --security override it")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--dds-participant-profile", o.participant_profile,
+                 "Use this participant profile (profile_name) of the XML profiles instead of the default one");
+}
+
+void add_dds_options(CLI::App& sub, OnboardOpts& o) { add_dds_options(sub, o.dds); }
+
+io::DdsConfig dds_config(const DdsOpts& o, const std::string& participant_name) {
+  io::DdsConfig c;
+  c.domain_id = o.domain_id;
+  c.participant_name = participant_name;
+  if (o.transport == "shm") c.transport = io::DdsConfig::Transport::kShm;
+  else if (o.transport == "udp-loopback") c.transport = io::DdsConfig::Transport::kUdpLoopback;
+  else if (o.transport == "udp") c.transport = io::DdsConfig::Transport::kUdp;
+  if (!o.security.empty()) c.security = io::DdsSecurity::from_dir(o.security);
+  c.profiles_file = o.profiles_file;
+  c.participant_profile = o.participant_profile;
+  return c;
 }
 
 io::OnboardConfig onboard_config(const OnboardOpts& o, const std::string& participant_name) {
@@ -36,11 +65,7 @@ io::OnboardConfig onboard_config(const OnboardOpts& o, const std::string& partic
   c.tie_b1_change_mgal_per_day = o.tie_b1_change_mgal_per_day;
   c.out_dir = o.out;
   c.recording_dir = o.record;
-  c.dds.domain_id = o.domain_id;
-  c.dds.participant_name = participant_name;
-  if (o.transport == "shm") c.dds.transport = io::DdsConfig::Transport::kShm;
-  else if (o.transport == "udp-loopback") c.dds.transport = io::DdsConfig::Transport::kUdpLoopback;
-  else if (o.transport == "udp") c.dds.transport = io::DdsConfig::Transport::kUdp;
+  c.dds = dds_config(o.dds, participant_name);
   c.durable_inputs = !o.volatile_inputs;
   c.resume = o.resume;
   c.checkpoint_s = o.checkpoint_s;

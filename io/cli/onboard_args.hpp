@@ -12,12 +12,26 @@
 
 namespace auvgrav::cli {
 
+/// The DDS options of every command that creates a participant (live, simulate --publish).
+struct DdsOpts {
+  int domain_id = 0;
+  std::string transport = "default";
+  std::string security;             // --security DIR: a role folder of tools/make-dds-pki.sh
+  std::string profiles_file;        // --dds-profile FILE: Fast DDS XML profiles
+  std::string participant_profile;  // --dds-participant-profile NAME
+};
+
+/// --domain-id, --transport, --security, --dds-profile, --dds-participant-profile.
+void add_dds_options(CLI::App& sub, DdsOpts& o);
+/// The participant's configuration from the options (security files from the --security folder, named
+/// in the message when one is missing).
+io::DdsConfig dds_config(const DdsOpts& o, const std::string& participant_name);
+
 struct OnboardOpts {
   std::string config, calibration, out, record;
   std::string ties;  // --ties: the mission's tie file; b0 re-estimated at each tie (io/live_tie.hpp)
   double tie_b1_change_mgal_per_day = io::kDefaultB1ChangeMgalPerDay;
-  int domain_id = 0;
-  std::string transport = "default";
+  DdsOpts dds;
   double idle_exit_s = 0;
   double max_duration_s = 0;
   bool resume = false;
@@ -28,7 +42,7 @@ struct OnboardOpts {
 
 /// --ties, --tie-b1-change-mgal-per-day.
 void add_tie_options(CLI::App& sub, OnboardOpts& o);
-/// --domain-id, --transport.
+/// add_dds_options(sub, o.dds).
 void add_dds_options(CLI::App& sub, OnboardOpts& o);
 
 /// The node's configuration from the options: --config (or the defaults), --calibration (or the config's

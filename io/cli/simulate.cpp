@@ -10,6 +10,7 @@
 #include "auvgrav/scenarios/simulator.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/onboard_args.hpp"
 #include "cli/progress.hpp"
 
 #include <chrono>
@@ -28,9 +29,10 @@ namespace {
 // reliable writers accept them (max; back-pressure from the subscriber's bounded history).
 class PublishingSink final : public scenarios::SimulationSink {
  public:
-  PublishingSink(io::DdsNode& node, const io::WriterOptions& wo, double speedup, scenarios::SimulationSink* also,
-                 double from_s = 0, double until_s = 0)
-      : triax_(node, wo), nav_(node, wo), speedup_(speedup), also_(also), from_s_(from_s), until_s_(until_s) {}
+  /// triax_node and nav_node may be the same participant (one identity) or two (--nav-security).
+  PublishingSink(io::DdsNode& triax_node, io::DdsNode& nav_node, const io::WriterOptions& wo, double speedup,
+                 scenarios::SimulationSink* also, double from_s = 0, double until_s = 0)
+      : triax_(triax_node, wo), nav_(nav_node, wo), speedup_(speedup), also_(also), from_s_(from_s), until_s_(until_s) {}
   bool wait_for_subscriber(std::chrono::milliseconds timeout) {
     return triax_.wait_for_matched(1, timeout) && nav_.wait_for_matched(1, timeout);
   }
@@ -145,8 +147,8 @@ void add_simulate(CLI::App& app, Context& ctx) {
     std::vector<std::string> overrides;
     bool publish = false;
     std::string rate = "realtime";
-    int domain_id = 0;
-    std::string transport = "default";
+    DdsOpts dds;
+    std::string nav_security;
     double wait_s = 60;
     double publish_from_s = 0, publish_until_s = 0;
     std::string nav_outage;
@@ -160,10 +162,12 @@ void add_simulate(CLI::App& app, Context& ctx) {
   sub->add_option("--set", o->overrides, "Override a scenario value, KEY=VALUE (dotted key, YAML value); repeatable");
   sub->add_flag("--publish", o->publish, "Also publish the triax and nav streams over DDS (rt/auvgrav/triax, rt/auvgrav/nav)");
   sub->add_option("--rate", o->rate, "With --publish: realtime, xN (N times faster) or max")->capture_default_str();
-  sub->add_option("--domain-id", o->domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  sub->add_option("--transport", o->transport, "DDS transport: default, shm, udp-loopback, udp")
-      ->check(CLI::IsMember({"default", "shm", "udp-loopback", "udp"}))
-      ->capture_default_str();
+  add_dds_options(*sub, o->dds);
+  sub->add_option("--nav-security", o->nav_security,
+                  "With --publish: publish the navigation from a second participant with this DDS-Security role "
+                  "folder (the nav computer's identity; --security is then the triax sensor's), as on a vehicle "
+                  "where each has its own least-privilege permissions")
+      ->check(CLI::ExistingDirectory);
   sub->add_option("--publish-from-s", o->publish_from_s,
                   "With --publish: publish only samples at least this long after the mission's first sample "
                   "(a publisher restarting mid-mission)")
@@ -183,6 +187,8 @@ void add_simulate(CLI::App& app, Context& ctx) {
   add_json_flag(*sub, ctx.json);
   sub->callback([o, &ctx] {
     if (o->out.empty() && !o->publish) throw UsageError("--out: required (unless --publish)");
+    if (!o->nav_security.empty() && o->dds.security.empty())
+      throw UsageError("--nav-security: needs --security (the triax publisher's role folder)");
     const double speedup = parse_rate(o->rate);
     std::vector<std::string> overrides = o->overrides;
     if (o->seed) overrides.push_back("seed=" + std::to_string(*o->seed));
@@ -206,23 +212,28 @@ void add_simulate(CLI::App& app, Context& ctx) {
     scenarios::SimulationStats st;
     std::uint64_t published = 0, failed = 0, retries = 0, nav_withheld = 0;
     if (o->publish) {
-      io::DdsConfig dc;
-      dc.domain_id = o->domain_id;
-      dc.participant_name = "auvgrav-simulate";
-      if (o->transport == "shm") dc.transport = io::DdsConfig::Transport::kShm;
-      else if (o->transport == "udp-loopback") dc.transport = io::DdsConfig::Transport::kUdpLoopback;
-      else if (o->transport == "udp") dc.transport = io::DdsConfig::Transport::kUdp;
-      io::DdsNode node(dc);
+      io::DdsNode node(dds_config(o->dds, "auvgrav-simulate"));
+      std::optional<io::DdsNode> nav_node;
+      if (!o->nav_security.empty()) {
+        DdsOpts nav = o->dds;
+        nav.security = o->nav_security;
+        nav_node.emplace(dds_config(nav, "auvgrav-simulate-nav"));
+      }
       io::WriterOptions wo;
       wo.backlog_depth = o->backlog_samples;
-      PublishingSink pub(node, wo, speedup, writer ? &*writer : nullptr, o->publish_from_s, o->publish_until_s);
+      PublishingSink pub(node, nav_node ? *nav_node : node, wo, speedup, writer ? &*writer : nullptr,
+                         o->publish_from_s, o->publish_until_s);
       if (!o->nav_outage.empty()) {
         const auto w = parse_number_list(o->nav_outage, 2, "--nav-outage-s");
         pub.set_nav_outage(w[0], w[1]);
       }
       if (!pub.wait_for_subscriber(std::chrono::milliseconds(static_cast<std::int64_t>(o->wait_s * 1000))))
         throw std::runtime_error("no subscriber matched rt/auvgrav/triax and rt/auvgrav/nav on domain " +
-                                 std::to_string(o->domain_id) + " within " + std::to_string(o->wait_s) + " s");
+                                 std::to_string(o->dds.domain_id) + " within " + std::to_string(o->wait_s) + " s" +
+                                 (node.security_enabled()
+                                      ? " (DDS-Security on: a subscriber needs a certificate of the same identity CA "
+                                        "and permissions to subscribe; an unsecured one is not matched)"
+                                      : ""));
       st = sim.run(pub);
       pub.finish();
       published = pub.published();

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -148,6 +149,105 @@ TEST(DdsSecurity, AMissingSecurityFileIsAConfigurationError) {
   c = secured("engine");
   c.security.identity_certificate = (g_pki / "governance.xml").string();
   EXPECT_THROW(DdsNode node(c), std::runtime_error);
+}
+
+// --- Fast DDS XML profiles (DdsConfig::profiles_file / participant_profile) ---------------------------------
+
+/// An XML profiles file with one participant profile named `name` (not the default profile: the XML stays
+/// loaded in this process, and a default profile would change every later participant of these tests)
+/// whose properties turn on security with the files of `set`.
+std::string write_security_profile(const std::string& name, const DdsConfig& set) {
+  const fs::path f = g_pki / (name + ".xml");
+  const auto prop = [](const std::string& k, const std::string& v) {
+    return "<property><name>" + k + "</name><value>" + v + "</value></property>\n";
+  };
+  const auto uri = [](const std::string& p) { return "file://" + fs::absolute(p).string(); };
+  const auto& s = set.security;
+  std::ofstream(f) << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+                      "<dds><profiles xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">\n"
+                      "<participant profile_name=\"" + name + "\"><rtps><propertiesPolicy><properties>\n" +
+                          prop("dds.sec.auth.plugin", "builtin.PKI-DH") +
+                          prop("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(s.identity_ca)) +
+                          prop("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(s.identity_certificate)) +
+                          prop("dds.sec.auth.builtin.PKI-DH.private_key", uri(s.private_key)) +
+                          prop("dds.sec.access.plugin", "builtin.Access-Permissions") +
+                          prop("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(s.permissions_ca)) +
+                          prop("dds.sec.access.builtin.Access-Permissions.governance", uri(s.governance)) +
+                          prop("dds.sec.access.builtin.Access-Permissions.permissions", uri(s.permissions)) +
+                          prop("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC") +
+                          "</properties></propertiesPolicy></rtps></participant>\n</profiles></dds>\n";
+  return f.string();
+}
+
+TEST(DdsProfiles, AnXmlParticipantProfileWithSecurityPropertiesIsHonoured) {
+  DdsConfig c = plain("auvgrav-engine");
+  c.profiles_file = write_security_profile("secure_engine", secured("engine"));
+  c.participant_profile = "secure_engine";
+  DdsNode engine(c);
+  EXPECT_TRUE(engine.security_enabled());
+  DdsNode sensor(secured("sensor"));
+  DdsNode intruder(plain("intruder"));
+  InputSubscriber sub(engine);
+  TriaxWriter writer(sensor);
+  TriaxWriter intruder_writer(intruder);
+  ASSERT_TRUE(writer.wait_for_matched(1, 15s)) << "the profile's security did not authenticate the engine";
+  std::this_thread::sleep_for(2s);
+  EXPECT_EQ(intruder_writer.matched_subscribers(), 0) << "the secured-by-profile engine matched an unsecured writer";
+  EXPECT_EQ(publish_and_count(writer, sub, 20, 10s), 20);
+}
+
+TEST(DdsProfiles, SecurityFilesInTheConfigReplaceTheProfiles) {
+  // The profile says "rogue CA"; DdsConfig::security (what --security sets) says the test CA, and wins.
+  DdsConfig c = secured("engine");
+  c.profiles_file = write_security_profile("rogue_engine", secured("engine", "rogue"));
+  c.participant_profile = "rogue_engine";
+  DdsNode engine(c);
+  EXPECT_TRUE(engine.security_enabled());
+  DdsNode sensor(secured("sensor"));
+  InputSubscriber sub(engine);
+  TriaxWriter writer(sensor);
+  ASSERT_TRUE(writer.wait_for_matched(1, 15s)) << "the profile's rogue identity was used instead of the config's";
+  EXPECT_EQ(publish_and_count(writer, sub, 5, 10s), 5);
+}
+
+TEST(DdsProfiles, AMissingProfileOrAnUnreadableFileIsAConfigurationError) {
+  DdsConfig c = plain("p");
+  c.profiles_file = write_security_profile("some_profile", secured("engine"));
+  c.participant_profile = "no_such_profile";
+  try {
+    DdsNode node(c);
+    FAIL() << "accepted a missing profile";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_profile"), std::string::npos) << e.what();
+  }
+  c = plain("p");
+  c.profiles_file = (g_pki / "ca_cert.pem").string();  // exists, not XML
+  try {
+    DdsNode node(c);
+    FAIL() << "accepted a file that is not XML profiles";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("profiles_file"), std::string::npos) << e.what();
+  }
+  c.profiles_file = (g_pki / "no_such.xml").string();
+  EXPECT_THROW(DdsNode node(c), std::invalid_argument);
+}
+
+TEST(DdsSecurityDir, ARoleFolderGivesTheSixFiles) {
+  const fs::path d = g_pki / "role";
+  fs::create_directories(d);
+  for (const char* f : {"identity_ca.pem", "cert.pem", "key.pem", "permissions_ca.pem", "governance.p7s"})
+    std::ofstream(d / f) << "x";
+  try {
+    (void)DdsSecurity::from_dir(d.string());
+    FAIL() << "accepted a folder without permissions.p7s";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("permissions.p7s"), std::string::npos) << e.what();
+  }
+  std::ofstream(d / "permissions.p7s") << "x";
+  const DdsSecurity s = DdsSecurity::from_dir(d.string());
+  EXPECT_EQ(s.identity_certificate, (d / "cert.pem").string());
+  EXPECT_EQ(s.permissions, (d / "permissions.p7s").string());
+  EXPECT_TRUE(s.enabled());
 }
 
 }  // namespace

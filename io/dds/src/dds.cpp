@@ -6,6 +6,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <condition_variable>
@@ -13,6 +14,8 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -125,6 +128,9 @@ void DdsConfig::validate() const {
     throw std::invalid_argument("dds.domain_id must be in 0..232 (got " + std::to_string(domain_id) + ")");
   }
   if (participant_name.empty()) throw std::invalid_argument("dds.participant_name must not be empty");
+  if (!profiles_file.empty() && !std::ifstream(profiles_file)) {
+    throw std::invalid_argument("dds.profiles_file: cannot read '" + profiles_file + "'");
+  }
   if (!security.enabled()) return;
   const std::pair<const char*, const std::string*> files[] = {
       {"identity_ca", &security.identity_ca}, {"identity_certificate", &security.identity_certificate},
@@ -141,6 +147,26 @@ void DdsConfig::validate() const {
       throw std::invalid_argument(std::string("dds.security.") + name + ": cannot read '" + *path + "'");
     }
   }
+}
+
+DdsSecurity DdsSecurity::from_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw std::invalid_argument("--security: '" + dir + "' is not a folder");
+  DdsSecurity s;
+  const std::pair<const char*, std::string*> files[] = {
+      {"identity_ca.pem", &s.identity_ca},       {"cert.pem", &s.identity_certificate},
+      {"key.pem", &s.private_key},               {"permissions_ca.pem", &s.permissions_ca},
+      {"governance.p7s", &s.governance},         {"permissions.p7s", &s.permissions}};
+  for (const auto& [file, field] : files) {
+    const fs::path f = fs::path(dir) / file;
+    if (!fs::is_regular_file(f)) {
+      throw std::invalid_argument("--security: '" + dir + "' has no " + file +
+                                  " (a role folder of tools/make-dds-pki.sh holds identity_ca.pem, cert.pem, "
+                                  "key.pem, permissions_ca.pem, governance.p7s, permissions.p7s)");
+    }
+    *field = f.string();
+  }
+  return s;
 }
 
 const char* to_string(DdsConfig::Transport t) {
@@ -166,14 +192,41 @@ struct DdsNode::Impl {
   fdds::Subscriber* subscriber = nullptr;
   std::mutex mutex;
   std::map<std::string, fdds::Topic*, std::less<>> topics;
+  bool security_on = false;
+
+  /// The participant QoS to start from (dds.hpp, DdsConfig::profiles_file): Fast DDS's default XML
+  /// files, then config.profiles_file; the named profile, else the XML default profile, else the defaults.
+  fdds::DomainParticipantQos profile_qos(fdds::DomainParticipantFactory& factory) const {
+    log_to_stderr();
+    factory.load_profiles();  // FASTRTPS_DEFAULT_PROFILES_FILE, ./DEFAULT_FASTRTPS_PROFILES.xml (once per process)
+    if (!config.profiles_file.empty() &&
+        factory.load_XML_profiles_file(config.profiles_file) != ReturnCode::RETCODE_OK) {
+      throw std::invalid_argument("dds.profiles_file: Fast DDS cannot parse '" + config.profiles_file +
+                                  "' as XML profiles (its log above says where)");
+    }
+    fdds::DomainParticipantQos qos;
+    if (!config.participant_profile.empty()) {
+      if (factory.get_participant_qos_from_profile(config.participant_profile, qos) != ReturnCode::RETCODE_OK) {
+        throw std::invalid_argument("dds.participant_profile: no participant profile named '" +
+                                    config.participant_profile + "' in the loaded XML profiles");
+      }
+      return qos;
+    }
+    factory.get_default_participant_qos(qos);
+    return qos;
+  }
 
   explicit Impl(const DdsConfig& c) : config(c) {
     config.validate();
-    fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
-    qos.name(config.participant_name);
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    fdds::DomainParticipantQos qos = profile_qos(*factory);  // XML profile, or Fast DDS's defaults
+    if (qos.name().to_string().empty() || qos.name() == fdds::PARTICIPANT_QOS_DEFAULT.name()) {
+      qos.name(config.participant_name);
+    }
     using T = DdsConfig::Transport;
     if (config.transport != T::kDefault) {
       qos.transport().use_builtin_transports = false;
+      qos.transport().user_transports.clear();
       if (config.transport == T::kShm) {
         qos.transport().user_transports.push_back(
             std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
@@ -183,8 +236,10 @@ struct DdsNode::Impl {
         qos.transport().user_transports.push_back(udp);
       }
     }
-    if (config.security.enabled()) {  // toolchain.md §5
-      auto& p = qos.properties().properties();
+    auto& p = qos.properties().properties();
+    if (config.security.enabled()) {  // toolchain.md §5; replaces a profile's dds.sec.* properties
+      p.erase(std::remove_if(p.begin(), p.end(), [](const auto& prop) { return prop.name().rfind("dds.sec.", 0) == 0; }),
+              p.end());
       const auto& s = config.security;
       p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
       p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file_uri(s.identity_ca));
@@ -196,13 +251,16 @@ struct DdsNode::Impl {
       p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(s.permissions));
       p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
     }
-    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    security_on = std::any_of(p.begin(), p.end(), [](const auto& prop) { return prop.name() == "dds.sec.auth.plugin"; });
     disable_intraprocess_delivery();
     participant = factory->create_participant(static_cast<fdds::DomainId_t>(config.domain_id), qos);
     if (participant == nullptr) {
-      throw std::runtime_error("DDS: cannot create the participant '" + config.participant_name + "' on domain " +
+      throw std::runtime_error("DDS: cannot create the participant '" + qos.name().to_string() + "' on domain " +
                                std::to_string(config.domain_id) + " (transport " + to_string(config.transport) +
-                               (config.security.enabled() ? ", security on" : "") + ")");
+                               (security_on ? ", security on: check the certificate's dates and CA, the key, and "
+                                              "the signatures of governance and permissions (Fast DDS's log above)"
+                                            : "") +
+                               ")");
     }
     publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -213,6 +271,19 @@ struct DdsNode::Impl {
   }
 
   ~Impl() { destroy(); }
+
+  /// Fast DDS's default log consumer writes to stdout, where `--json` puts the one JSON object (a
+  /// security handshake refused mid-run broke simulate's JSON); every Fast DDS message goes to stderr
+  /// instead. Set once, before the XML profiles are loaded, so that a profile's own <log> section wins.
+  static void log_to_stderr() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+      auto consumer = std::make_unique<fdds::StdoutErrConsumer>();
+      consumer->stderr_threshold(fdds::Log::Kind::Info);
+      fdds::Log::ClearConsumers();
+      fdds::Log::RegisterConsumer(std::move(consumer));
+    });
+  }
 
   /// Fast DDS 2.9's intraprocess shortcut does not re-send samples that a full KEEP_ALL reader refused
   /// (measured: a 50-sample reader history stalled for good after 150 of 10 000 samples), so the
@@ -256,6 +327,7 @@ struct DdsNode::Impl {
 DdsNode::DdsNode(const DdsConfig& config) : impl_(std::make_shared<Impl>(config)) {}
 DdsNode::~DdsNode() = default;
 const DdsConfig& DdsNode::config() const { return impl_->config; }
+bool DdsNode::security_enabled() const { return impl_->security_on; }
 
 // --- status message ------------------------------------------------------------------------------------
 
@@ -296,7 +368,12 @@ class WriterCore {
                       std::chrono::nanoseconds(qos.reliability().max_blocking_time.nanosec)) {
     fdds::Topic* topic = node_->topic(topic_name, type);
     writer_ = node_->publisher->create_datawriter(topic, qos);
-    if (writer_ == nullptr) throw std::runtime_error("DDS: cannot create a writer on " + std::string(topic_name));
+    if (writer_ == nullptr) {
+      throw std::runtime_error("DDS: cannot create a writer on " + std::string(topic_name) +
+                               (node_->security_on ? " (DDS-Security: do this participant's permissions allow "
+                                                     "publishing it?)"
+                                                   : ""));
+    }
   }
   ~WriterCore() { node_->publisher->delete_datawriter(writer_); }
   WriterCore(const WriterCore&) = delete;
@@ -476,7 +553,12 @@ class ReaderCore : public fdds::DataReaderListener {
       : node_(std::move(node)), waker_(std::move(waker)), on_match_(std::move(on_match)) {
     fdds::Topic* topic = node_->topic(topic_name, type);
     reader_ = node_->subscriber->create_datareader(topic, qos, this, fdds::StatusMask::all());
-    if (reader_ == nullptr) throw std::runtime_error("DDS: cannot create a reader on " + std::string(topic_name));
+    if (reader_ == nullptr) {
+      throw std::runtime_error("DDS: cannot create a reader on " + std::string(topic_name) +
+                               (node_->security_on ? " (DDS-Security: do this participant's permissions allow "
+                                                     "subscribing to it?)"
+                                                   : ""));
+    }
   }
   ~ReaderCore() override {
     reader_->set_listener(nullptr);

@@ -106,7 +106,8 @@ inline constexpr std::size_t kHealthMaxLength = 128;  ///< EngineStatus.health i
 /// DDS-Security (OMG DDS-Security 1.1 builtin plugins: PKI-DH authentication, Access-Permissions
 /// access control, AES-GCM-GMAC cryptography). All six are paths to files (plain paths, not URIs);
 /// all empty = security off, all set = on, anything else is a configuration error.
-/// io/dds/security/make_test_pki.sh makes a test set.
+/// tools/make-dds-pki.sh makes a deployment set with least-privilege permissions (one folder per role,
+/// read by from_dir); io/dds/security/make_test_pki.sh a permissive test set.
 struct DdsSecurity {
   std::string identity_ca;           ///< PEM certificate of the identity CA
   std::string identity_certificate;  ///< PEM certificate of this participant, signed by the identity CA
@@ -115,6 +116,11 @@ struct DdsSecurity {
   std::string governance;            ///< governance document, S/MIME-signed by the permissions CA
   std::string permissions;           ///< permissions document, S/MIME-signed by the permissions CA
   bool enabled() const;
+
+  /// The six files of one folder, as tools/make-dds-pki.sh writes it for a role (`--security DIR`):
+  /// identity_ca.pem, cert.pem, key.pem, permissions_ca.pem, governance.p7s, permissions.p7s.
+  /// @throws std::invalid_argument naming the folder and the first missing file.
+  static DdsSecurity from_dir(const std::string& dir);
 };
 
 struct DdsConfig {
@@ -124,13 +130,27 @@ struct DdsConfig {
     kUdpLoopback,  ///< UDPv4 on 127.0.0.1 only (this host; tests)
     kUdp,          ///< UDPv4 on every interface, no shared memory
   };
-  int domain_id = 0;  ///< 0 … 232
+  int domain_id = 0;  ///< 0 … 232 (always this one: a profile's <domainId> is not used)
+  /// kDefault keeps the participant profile's transports (Fast DDS's builtins when it sets none); the
+  /// others replace them.
   Transport transport = Transport::kDefault;
+  /// Used unless the participant profile names the participant.
   std::string participant_name = "auvgrav";
+  /// Security files; when set, they replace any dds.sec.* properties of the participant profile. When
+  /// empty, a profile's own dds.sec.* properties (Fast DDS XML) still apply.
   DdsSecurity security;
 
+  /// Fast DDS XML profiles (participant QoS). The participant starts from, in this order of precedence:
+  /// the fields above that are set (transport other than kDefault, security), then the XML participant
+  /// profile, then Fast DDS's defaults. The XML comes from FASTRTPS_DEFAULT_PROFILES_FILE and
+  /// ./DEFAULT_FASTRTPS_PROFILES.xml (Fast DDS's own rules), then profiles_file if set. The profile is
+  /// participant_profile (a profile_name) if set, else the one marked is_default_profile="true", else none.
+  /// Only the participant's QoS is taken: the topics' QoS are auvgrav's (above) and are not read from XML.
+  std::string profiles_file;
+  std::string participant_profile;
+
   /// @throws std::invalid_argument naming the field (domain_id range, a partial security set, a
-  ///         security file that cannot be read).
+  ///         security file or profiles file that cannot be read).
   void validate() const;
 };
 
@@ -154,6 +174,8 @@ class DdsNode {
   DdsNode& operator=(const DdsNode&) = delete;
 
   const DdsConfig& config() const;
+  /// True when the participant runs DDS-Security (from DdsConfig::security or the XML profile).
+  bool security_enabled() const;
 
   struct Impl;
   /// Internal (used by the writers, subscribers and tests in io/).
