@@ -77,6 +77,10 @@ fi
 for t in "$not_before" "$not_after"; do
   [ -z "$t" ] || [[ $t =~ ^[0-9]{14}Z$ ]] || die "'$t' is not YYYYMMDDHHMMSSZ"
 done
+case $role in
+  ""|engine|sensor|nav|monitor) ;;
+  *) die "--role: '$role' is not one of engine, sensor, nav, monitor" ;;
+esac
 command -v openssl >/dev/null || die "openssl not found (apt-get install openssl)"
 
 ca=$out/ca

@@ -257,8 +257,13 @@ class SecureLive : public ::testing::Test {
         peer_proc("wrong_ca_monitor", peer(dom, rogue + "/monitor", {"--read-gravity", "--duration-s", "150"}));
     {
       // Its own clock says 7 days ago, inside the certificate's validity: its Fast DDS accepts the certificate.
+      // Under ASan (tools/test.sh --sanitize) a preloaded library before the ASan runtime is refused unless told.
+      const char* asan = std::getenv("ASAN_OPTIONS");
       const std::map<std::string, std::string> env = {
-          {"LD_PRELOAD", kLibFaketime}, {"FAKETIME", "-7d"}, {"FAKETIME_DONT_FAKE_MONOTONIC", "1"}};
+          {"LD_PRELOAD", kLibFaketime},
+          {"FAKETIME", "-7d"},
+          {"FAKETIME_DONT_FAKE_MONOTONIC", "1"},
+          {"ASAN_OPTIONS", std::string(asan ? asan : "") + (asan && *asan ? ":" : "") + "verify_asan_link_order=0"}};
       peers["expired"] = peer_proc("expired", peer(dom, pki + "/expired", {"--publish-triax", "--duration-s", "150"}), env);
       peers["expired_monitor"] =
           peer_proc("expired_monitor", peer(dom, pki + "/expired_monitor", {"--read-gravity", "--duration-s", "150"}), env);

@@ -202,7 +202,7 @@ struct DdsNode::Impl {
     if (!config.profiles_file.empty() &&
         factory.load_XML_profiles_file(config.profiles_file) != ReturnCode::RETCODE_OK) {
       throw std::invalid_argument("dds.profiles_file: Fast DDS cannot parse '" + config.profiles_file +
-                                  "' as XML profiles (its log above says where)");
+                                  "' as XML profiles (its log on stderr says where)");
     }
     fdds::DomainParticipantQos qos;
     if (!config.participant_profile.empty()) {
@@ -258,7 +258,7 @@ struct DdsNode::Impl {
       throw std::runtime_error("DDS: cannot create the participant '" + qos.name().to_string() + "' on domain " +
                                std::to_string(config.domain_id) + " (transport " + to_string(config.transport) +
                                (security_on ? ", security on: check the certificate's dates and CA, the key, and "
-                                              "the signatures of governance and permissions (Fast DDS's log above)"
+                                              "the signatures of governance and permissions (Fast DDS's log on stderr says which)"
                                             : "") +
                                ")");
     }
