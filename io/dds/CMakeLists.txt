@@ -21,9 +21,12 @@ foreach(type ${AUVGRAV_DDS_TYPES})
     COMMENT "fastddsgen ${type}.idl"
     VERBATIM)
   list(APPEND gen_srcs ${AUVGRAV_DDS_GEN_DIR}/${type}.cxx ${AUVGRAV_DDS_GEN_DIR}/${type}PubSubTypes.cxx)
+  list(APPEND gen_hdrs ${AUVGRAV_DDS_GEN_DIR}/${type}.h ${AUVGRAV_DDS_GEN_DIR}/${type}PubSubTypes.h)
 endforeach()
 
-add_library(auvgrav_dds_types STATIC ${gen_srcs})
+# The headers are sources too: the Ninja generator then makes every target that links this one wait for
+# them before compiling (io/recording and io/dds include them; a clean -j 2 build raced without this).
+add_library(auvgrav_dds_types STATIC ${gen_srcs} ${gen_hdrs})
 target_include_directories(auvgrav_dds_types SYSTEM PUBLIC $<BUILD_INTERFACE:${AUVGRAV_DDS_GEN_DIR}>)
 target_include_directories(auvgrav_dds_types PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(auvgrav_dds_types PUBLIC fastrtps fastcdr)
