@@ -79,12 +79,21 @@ std::shared_ptr<LiveTieCalibration> make_ties(const OnboardConfig& o, const Proc
 void on_tie_epoch(LiveTieCalibration& tie, engine::Pipeline& pipeline, const engine::EpochTerms& e, const char* who,
                   const Log& log) {
   const std::size_t closed_before = tie.closed_count();
+  const std::size_t rests_before = tie.rests().size();
   const std::optional<std::size_t> changed = tie.on_epoch(e);
   if (changed) {
     pipeline.set_calibration(tie.current(), 0);
     // b0 is now tied at the tie's tilt: the horizontal biases leak relative to it (as in process).
     const auto& u = tie.ties()[*changed];
     if (u.up_set) pipeline.set_tilt_reference(u.up[0], u.up[1]);
+  }
+  // A static-rest revisit (calibration.fit static / ties+static) updated the drift terms.
+  if (tie.take_rest_update())
+    pipeline.set_calibration(tie.current(), tie.updated() ? 0u : static_cast<std::uint32_t>(engine::kFlagCalibrationProvisional));
+  for (std::size_t i = rests_before; i < tie.rests().size(); ++i) {
+    const auto& r = tie.rests()[i];
+    say(log, "%s: rest %zu (%s .. %s): %s", who, i + 1, models::format_iso8601_utc_ns(r.period.start_ns).c_str(),
+        models::format_iso8601_utc_ns(r.period.end_ns).c_str(), r.note.c_str());
   }
   if (tie.closed_count() == closed_before) return;
   for (std::size_t i = 0; i < tie.ties().size(); ++i) {
