@@ -25,14 +25,16 @@ auvgrav_add_module(io
     formats/src/staged_file.cpp
     mission/src/input_checks.cpp
     formats/src/track_writers.cpp
+    formats/src/netcdf_track.cpp
     mission/src/mission_processing.cpp
+    mission/src/track_metadata.cpp
     onboard/src/live_tie.cpp
     mission/src/evaluation.cpp
     mission/src/scenario_run.cpp
     onboard/src/onboard_support.cpp
     onboard/src/onboard_node.cpp
   PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift
-  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3)
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3 netCDF::netcdf)
 foreach(room ${AUVGRAV_IO_ROOMS})
   target_include_directories(auvgrav_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${room}/include>)
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${room}/include/ DESTINATION include)

@@ -43,6 +43,14 @@ target_compile_definitions(auvgrav_test_cli PUBLIC AUVGRAV_BIN="$<TARGET_FILE:au
 add_dependencies(auvgrav_test_cli auvgrav)
 auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
 auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
+# The field's own tools on `process` outputs (label tools): GMT mgd77, GDAL ogr2ogr, ncdump + xarray
+# (tests/tools/field_tools_test.py; Debian's /usr/bin/python3 for its modules).
+foreach(tool gmt gdal netcdf)
+  add_test(NAME tools_field_${tool}_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/field_tools_test.py $<TARGET_FILE:auvgrav>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tools-out/${tool} ${tool})
+  set_tests_properties(tools_field_${tool}_test PROPERTIES LABELS tools TIMEOUT 300)
+endforeach()
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 

@@ -7,11 +7,14 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libgeographiclib-dev libceres-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
-  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libnetcdf-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.
   cyclonedds-dev cyclonedds-tools
+  # Test-only: the field's own tools read our outputs in tests/tools (GMT mgd77, GDAL ogr2ogr, ncdump,
+  # xarray / netCDF4 from Debian's Python).
+  gmt gdal-bin netcdf-bin python3-xarray python3-netcdf4
 )
 
 missing=()

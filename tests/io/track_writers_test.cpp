@@ -60,6 +60,12 @@ std::vector<std::string> split(const std::string& s, char sep) {
   }
 }
 
+Mgd77tOptions survey(const std::string& id) {
+  Mgd77tOptions o;
+  o.survey_id = id;
+  return o;
+}
+
 double to_double(const std::string& s) {
   double v = std::numeric_limits<double>::quiet_NaN();
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -152,7 +158,7 @@ TEST_F(TrackWritersTest, AnomalyCsvHasEveryTermInMgal) {
 TEST_F(TrackWritersTest, GeoJsonIsValidWithPointsAndOneLineString) {
   const auto pts = track(5);
   {
-    GeoJsonTrackWriter w(path("anomaly.geojson"));
+    GeoJsonTrackWriter w(path("anomaly.geojson"), {}, path("anomaly_track.geojson"));
     for (const auto& p : pts) w.write(p);
     w.close();
   }
@@ -160,7 +166,7 @@ TEST_F(TrackWritersTest, GeoJsonIsValidWithPointsAndOneLineString) {
   const nlohmann::json j = nlohmann::json::parse(f);  // throws (fails the test) if not valid JSON
   EXPECT_EQ(j.at("type"), "FeatureCollection");
   const auto& feats = j.at("features");
-  ASSERT_EQ(feats.size(), pts.size() + 1);
+  ASSERT_EQ(feats.size(), pts.size());  // points only: the line is its own file (one geometry per GIS layer)
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const auto& ft = feats[i];
     EXPECT_EQ(ft.at("type"), "Feature");
@@ -171,6 +177,10 @@ TEST_F(TrackWritersTest, GeoJsonIsValidWithPointsAndOneLineString) {
     EXPECT_EQ(c[1].get<double>(), pts[i].lat_deg);
     const auto& pr = ft.at("properties");
     EXPECT_EQ(pr.at("time"), models::format_iso8601_utc_ns(pts[i].t_ns));
+    // The ISO 8601 basic form of the same instant (a text field for GIS tools).
+    std::string basic = models::format_iso8601_utc_ns(pts[i].t_ns);
+    basic.erase(std::remove_if(basic.begin(), basic.end(), [](char ch) { return ch == '-' || ch == ':'; }), basic.end());
+    EXPECT_EQ(pr.at("time_iso"), basic);
     EXPECT_EQ(pr.at("anomaly_mgal").get<double>(), pts[i].anomaly_mps2 * 1e5);
     EXPECT_EQ(pr.at("eotvos_mgal").get<double>(), pts[i].eotvos_mps2 * 1e5);
     EXPECT_EQ(pr.at("flags").get<int>(), static_cast<int>(pts[i].flags));
@@ -182,7 +192,10 @@ TEST_F(TrackWritersTest, GeoJsonIsValidWithPointsAndOneLineString) {
       EXPECT_TRUE(pr.contains(k)) << k;
     }
   }
-  const auto& line = feats.back();
+  std::ifstream lf(path("anomaly_track.geojson"));
+  const nlohmann::json lj = nlohmann::json::parse(lf);
+  ASSERT_EQ(lj.at("features").size(), 1u);
+  const auto& line = lj.at("features")[0];
   EXPECT_EQ(line.at("geometry").at("type"), "LineString");
   const auto& lc = line.at("geometry").at("coordinates");
   ASSERT_EQ(lc.size(), pts.size());
@@ -197,7 +210,7 @@ TEST_F(TrackWritersTest, GeoJsonIsValidWithPointsAndOneLineString) {
 TEST_F(TrackWritersTest, GeoJsonLongTrackStreamsThroughBuffersAndTempFile) {
   const std::size_t n = 60000;  // line coordinates > 1 MiB: the temporary file is flushed and spliced
   {
-    GeoJsonTrackWriter w(path("long.geojson"));
+    GeoJsonTrackWriter w(path("long.geojson"), {}, path("long_track.geojson"));
     TrackPoint p = known_point();
     for (std::size_t i = 0; i < n; ++i) {
       p.lat_deg = -80.0 + static_cast<double>(i) * 1e-3;
@@ -207,8 +220,10 @@ TEST_F(TrackWritersTest, GeoJsonLongTrackStreamsThroughBuffersAndTempFile) {
   }  // the destructor closes
   std::ifstream f(path("long.geojson"));
   const nlohmann::json j = nlohmann::json::parse(f);
-  ASSERT_EQ(j.at("features").size(), n + 1);
-  const auto& lc = j.at("features").back().at("geometry").at("coordinates");
+  ASSERT_EQ(j.at("features").size(), n);
+  std::ifstream lf(path("long_track.geojson"));
+  const nlohmann::json lj = nlohmann::json::parse(lf);
+  const auto& lc = lj.at("features").back().at("geometry").at("coordinates");
   ASSERT_EQ(lc.size(), n);
   EXPECT_EQ(lc[n - 1][1].get<double>(), -80.0 + static_cast<double>(n - 1) * 1e-3);
   EXPECT_EQ(lc[12345][0].get<double>(), 179.0 + 12345.0 * 1.1e-9);
@@ -216,17 +231,19 @@ TEST_F(TrackWritersTest, GeoJsonLongTrackStreamsThroughBuffersAndTempFile) {
 
 TEST_F(TrackWritersTest, GeoJsonEdgeCasesStayValid) {
   {
-    GeoJsonTrackWriter w(path("empty.geojson"));
+    GeoJsonTrackWriter w(path("empty.geojson"), {}, path("empty_track.geojson"));
     w.close();
   }
   {
     std::ifstream f(path("empty.geojson"));
-    const auto j = nlohmann::json::parse(f);
+    EXPECT_EQ(nlohmann::json::parse(f).at("features").size(), 0u);
+    std::ifstream lf(path("empty_track.geojson"));
+    const auto j = nlohmann::json::parse(lf);
     ASSERT_EQ(j.at("features").size(), 1u);
     EXPECT_TRUE(j.at("features")[0].at("geometry").is_null());  // no LineString of < 2 positions
   }
   {
-    GeoJsonTrackWriter w(path("nan.geojson"));
+    GeoJsonTrackWriter w(path("nan.geojson"), {}, path("nan_track.geojson"));
     TrackPoint a = known_point(), b = known_point(), c = known_point();
     b.lat_deg = std::numeric_limits<double>::quiet_NaN();
     c.sigma_mps2 = std::numeric_limits<double>::infinity();
@@ -238,10 +255,12 @@ TEST_F(TrackWritersTest, GeoJsonEdgeCasesStayValid) {
   std::ifstream f(path("nan.geojson"));
   const auto j = nlohmann::json::parse(f);
   const auto& feats = j.at("features");
-  ASSERT_EQ(feats.size(), 4u);
+  ASSERT_EQ(feats.size(), 3u);
   EXPECT_TRUE(feats[1].at("geometry").is_null());
   EXPECT_TRUE(feats[2].at("properties").at("sigma_mgal").is_null());
-  EXPECT_EQ(feats[3].at("geometry").at("coordinates").size(), 2u);  // the unpositioned point is left out
+  std::ifstream lf(path("nan_track.geojson"));
+  const auto lj = nlohmann::json::parse(lf);
+  EXPECT_EQ(lj.at("features")[0].at("geometry").at("coordinates").size(), 2u);  // the unpositioned point is left out
 }
 
 TEST_F(TrackWritersTest, Mgd77tHeaderMatchesTheNgdcFieldList) {
@@ -261,10 +280,26 @@ TEST_F(TrackWritersTest, Mgd77tHeaderMatchesTheNgdcFieldList) {
   EXPECT_EQ(ours, ids);
 }
 
+TEST_F(TrackWritersTest, Mgd77tHeaderRecordFieldsMatchTheNgdcFieldList) {
+  std::ifstream ref(std::string(AUVGRAV_REFERENCE_DIR) + "/mgd77/mgd77t_format_fields.tsv");
+  ASSERT_TRUE(ref.good());
+  std::vector<std::string> ids;
+  for (std::string l; std::getline(ref, l);) {
+    if (l.empty() || l[0] == '#') continue;
+    const auto f = split(l, '\t');
+    if (f.size() > 3 && f[0] == "header") {
+      EXPECT_EQ(std::stoi(f[1]), static_cast<int>(ids.size()) + 1);
+      ids.push_back(f[3]);
+    }
+  }
+  ASSERT_EQ(ids.size(), 58u);
+  EXPECT_EQ(split(std::string(kMgd77tHeaderFields), '\t'), ids);
+}
+
 TEST_F(TrackWritersTest, Mgd77tRecordsHave26FieldsAndKnownValues) {
   TrackPoint p = known_point();
   {
-    Mgd77tWriter w(path("a.m77t"), Mgd77tOptions{"AUV042"});
+    Mgd77tWriter w(path("a.m77t"), survey("AUV042"));
     w.write(p);
     TrackPoint q = p;  // flagged, unnamed line, lon in 0..360, just before midnight
     q.flags = engine::kFlagNavGap;
@@ -280,10 +315,32 @@ TEST_F(TrackWritersTest, Mgd77tRecordsHave26FieldsAndKnownValues) {
     w.write(r);
     w.close();
   }
-  const auto l = lines(path("a.m77t"));
-  ASSERT_EQ(l.size(), 4u);
-  EXPECT_EQ(l[0], kMgd77tHeader);
-  const auto ids = split(l[0], '\t');
+  const auto all = lines(path("a.m77t"));
+  ASSERT_EQ(all.size(), 5u);
+  EXPECT_EQ(all[0], kMgd77tHeaderFields);
+  // Line 2: the header record (58 fields): survey, format, dates of the first and last point, limits.
+  const auto hids = split(all[0], '\t');
+  const auto h = split(all[1], '\t');
+  ASSERT_EQ(h.size(), 58u) << all[1];
+  const auto hcol = [&](const std::string& id) {
+    const auto it = std::find(hids.begin(), hids.end(), id);
+    EXPECT_NE(it, hids.end()) << id;
+    return h.at(static_cast<std::size_t>(it - hids.begin()));
+  };
+  EXPECT_EQ(hcol("SURVEY_ID"), "AUV042");
+  EXPECT_EQ(hcol("FORMAT_77"), "MGD77T");
+  EXPECT_EQ(hcol("DATE_DEP"), "20260315");
+  EXPECT_EQ(hcol("DATE_ARR"), "20260316");
+  EXPECT_EQ(hcol("LAT_TOP"), "+46");  // 45.12° N
+  EXPECT_EQ(hcol("LAT_BOTTOM"), "+45");
+  EXPECT_EQ(hcol("LON_LEFT"), "-160");  // 200.5° E = 159.5° W
+  EXPECT_EQ(hcol("LON_RIGHT"), "-063");
+  EXPECT_EQ(hcol("PLAT_TYPCO"), "2");
+  EXPECT_EQ(hcol("G_FORMU_CO"), "8");
+  EXPECT_EQ(hcol("DATE_CREAT"), "20260316");  // not given: the last record's date
+  EXPECT_NE(hcol("ADD_DOC").find("CORR_DEPTH"), std::string::npos);
+  const std::vector<std::string> l(all.begin() + 1, all.end());  // l[1..3]: the data records
+  const auto ids = split(std::string(kMgd77tHeader), '\t');
   const auto col = [&ids](const std::vector<std::string>& rec, const std::string& id) {
     const auto it = std::find(ids.begin(), ids.end(), id);
     EXPECT_NE(it, ids.end()) << id;
@@ -311,7 +368,8 @@ TEST_F(TrackWritersTest, Mgd77tRecordsHave26FieldsAndKnownValues) {
   EXPECT_NEAR(to_double(col(a, "GRA_OBS")) - to_double(col(a, "FREEAIR")), p.gamma_surface_mps2 * 1e5, 0.001 + 1e-9);
   EXPECT_EQ(col(a, "GRA_QUALCO"), "1");
   EXPECT_EQ(col(a, "LINEID"), "7");
-  for (const char* nil : {"BAT_TTIME", "CORR_DEPTH", "MAG_TOT", "MAG_SDEPTH", "POINTID"}) EXPECT_EQ(col(a, nil), "") << nil;
+  EXPECT_EQ(col(a, "CORR_DEPTH"), "100.000");  // the vehicle depth
+  for (const char* nil : {"BAT_TTIME", "BAT_TYPCO", "MAG_TOT", "MAG_SDEPTH", "POINTID"}) EXPECT_EQ(col(a, nil), "") << nil;
 
   const auto b = split(l[2], '\t');
   EXPECT_EQ(col(b, "DATE"), "20260316");  // 23:59:59.998 rounds to the next day's 0000.0000
@@ -328,8 +386,12 @@ TEST_F(TrackWritersTest, Mgd77tRecordsHave26FieldsAndKnownValues) {
   EXPECT_EQ(col(c, "GRA_OBS"), "");
   EXPECT_EQ(col(c, "GRA_QUALCO"), "1");
 
-  EXPECT_THROW(Mgd77tWriter(path("x.m77t"), Mgd77tOptions{"A\tB"}), std::invalid_argument);
-  EXPECT_THROW(Mgd77tWriter(path("y.m77t"), Mgd77tOptions{""}), std::invalid_argument);
+  EXPECT_THROW(Mgd77tWriter(path("x.m77t"), survey("A\tB")), std::invalid_argument);
+  EXPECT_THROW(Mgd77tWriter(path("y.m77t"), survey("")), std::invalid_argument);
+  EXPECT_THROW(Mgd77tWriter(path("z.m77t"), survey("TOOLONGID")), std::invalid_argument);
+  Mgd77tOptions bad_date;
+  bad_date.creation_date = "2026-1-1";
+  EXPECT_THROW(Mgd77tWriter(path("w.m77t"), bad_date), std::invalid_argument);
 }
 
 TEST_F(TrackWritersTest, WriterSetWritesAllThreeIntoANewFolder) {
@@ -343,10 +405,13 @@ TEST_F(TrackWritersTest, WriterSetWritesAllThreeIntoANewFolder) {
   EXPECT_EQ(set.points(), 3u);
   EXPECT_EQ(lines(out + "/anomaly.csv").size(), 4u);
   const auto m = lines(out + "/anomaly.m77t");
-  ASSERT_EQ(m.size(), 4u);
-  EXPECT_EQ(m[1].rfind("S1\t0\t20260315\t", 0), 0u) << m[1];
+  ASSERT_EQ(m.size(), 5u);
+  EXPECT_EQ(m[1].rfind("S1\tMGD77T\t", 0), 0u) << m[1];
+  EXPECT_EQ(m[2].rfind("S1\t0\t20260315\t", 0), 0u) << m[2];
   std::ifstream f(out + "/anomaly.geojson");
-  EXPECT_EQ(nlohmann::json::parse(f).at("features").size(), 4u);
+  EXPECT_EQ(nlohmann::json::parse(f).at("features").size(), 3u);
+  std::ifstream lf(out + "/anomaly_track.geojson");
+  EXPECT_EQ(nlohmann::json::parse(lf).at("features").at(0).at("geometry").at("coordinates").size(), 3u);
   std::ofstream(path("a_file")) << "x";
   EXPECT_THROW(TrackWriterSet(path("a_file/x")), std::runtime_error);
 }
@@ -374,7 +439,7 @@ void write_uninterrupted(const std::string& out, const std::vector<TrackPoint>& 
 }
 
 void expect_same_files(const std::string& a, const std::string& b) {
-  for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly.m77t"}) {
+  for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly.m77t", "anomaly_track.geojson"}) {
     EXPECT_EQ(slurp(a + "/" + f), slurp(b + "/" + f)) << f << " differs from the uninterrupted run";
   }
 }
@@ -424,10 +489,11 @@ TEST_F(TrackWritersTest, AppendAfterACrashRepairsTheTailsAndEqualsOneUninterrupt
   }
   expect_same_files(path("ref"), out);
   std::ifstream f(out + "/anomaly.geojson");
-  const auto j = nlohmann::json::parse(f);
-  ASSERT_EQ(j.at("features").size(), 21u);
-  EXPECT_EQ(j["features"][20]["properties"]["points"], 20);
-  EXPECT_EQ(j["features"][20]["geometry"]["coordinates"].size(), 20u);
+  ASSERT_EQ(nlohmann::json::parse(f).at("features").size(), 20u);
+  std::ifstream lf(out + "/anomaly_track.geojson");  // rebuilt from the kept points and the new ones
+  const auto j = nlohmann::json::parse(lf);
+  EXPECT_EQ(j["features"][0]["properties"]["points"], 20);
+  EXPECT_EQ(j["features"][0]["geometry"]["coordinates"].size(), 20u);
 }
 
 // A clean stop wrote the filter tail (4 more points) and closed the GeoJSON after the checkpoint at 8

@@ -3,6 +3,7 @@
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -121,6 +122,21 @@ class OutFile {
     ok = (std::fclose(f_) == 0) && ok;
     f_ = nullptr;
     if (!ok) throw std::runtime_error("write error on '" + path_ + "'");
+  }
+  /// Flushes, then replaces the bytes at `at` (already in the file) with s, through a second descriptor
+  /// (the FILE* may be in append mode, where pwrite would append). The file size does not change.
+  void overwrite(std::uint64_t at, std::string_view s) {
+    flush();
+    if (std::fflush(f_) != 0) throw std::runtime_error("write error on '" + path_ + "': " + std::generic_category().message(errno));
+    if (at + s.size() > bytes_) throw std::logic_error("overwrite past the end of '" + path_ + "'");
+    const int fd = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0) throw std::runtime_error("cannot reopen '" + path_ + "': " + std::generic_category().message(errno));
+    const ssize_t n = ::pwrite(fd, s.data(), s.size(), static_cast<off_t>(at));
+    const int err = errno;
+    ::close(fd);
+    if (n != static_cast<ssize_t>(s.size())) {
+      throw std::runtime_error("write error on '" + path_ + "': " + std::generic_category().message(err));
+    }
   }
   /// Copies everything written to `from` (a temporary file) into this file.
   void append_file(OutFile& from) {
@@ -261,13 +277,14 @@ void check_cut_position(const std::string& path, const TrackAppend& mode, std::u
 /// partial last line. @returns the file to append to, or nullptr when it must be created afresh (missing,
 /// or a crash before its header reached the disk).
 std::unique_ptr<OutFile> open_lines_for_append(const std::string& path, std::string_view header,
-                                               const TrackAppend& mode, TrackRepair& rep) {
+                                               const TrackAppend& mode, TrackRepair& rep,
+                                               std::uint64_t* line2_end = nullptr) {
   std::uint64_t size = 0;
   if (!cut_for_append(path, mode, rep, size)) return nullptr;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw std::runtime_error("cannot open '" + path + "': " + std::generic_category().message(errno));
   std::string head(header.size() + 1, '\0');
-  std::uint64_t newlines = 0, end = 0, at = 0;
+  std::uint64_t newlines = 0, end = 0, at = 0, second_end = 0;
   std::size_t head_n = 0;
   char buf[65536];
   for (;;) {
@@ -278,6 +295,7 @@ std::unique_ptr<OutFile> open_lines_for_append(const std::string& path, std::str
       if (buf[i] == '\n') {
         ++newlines;
         end = at + 1;
+        if (newlines == 2) second_end = end;
       }
     }
   }
@@ -295,6 +313,20 @@ std::unique_ptr<OutFile> open_lines_for_append(const std::string& path, std::str
     return nullptr;
   }
   if (head != expected) throw std::runtime_error("cannot resume '" + path + "': line 1 is not the expected header");
+  if (line2_end) {  // a second header line (the MGD77T header record): the caller checks and keeps it
+    *line2_end = newlines >= 2 ? second_end : 0;
+    if (newlines < 2) {  // line 2 missing or partial: back to line 1 alone
+      check_cut_position(path, mode, expected.size(), 0);
+      rep.dropped_bytes = size - expected.size();
+      if (rep.dropped_bytes > 0) resize(path, expected.size());
+      return OutFile::append(path, expected.size());
+    }
+    rep.points = newlines - 2;
+    rep.dropped_bytes = size - end;
+    check_cut_position(path, mode, end, rep.points);
+    if (rep.dropped_bytes > 0) resize(path, end);
+    return OutFile::append(path, end);
+  }
   rep.points = newlines - 1;
   rep.dropped_bytes = size - end;
   check_cut_position(path, mode, end, rep.points);
@@ -387,8 +419,8 @@ bool ends_with(std::string_view s, std::string_view tail) {
 }
 }  // namespace
 
-GeoJsonTrackWriter::GeoJsonTrackWriter(const std::string& path, const TrackAppend& mode)
-    : path_(path), line_(OutFile::temporary(path)) {
+GeoJsonTrackWriter::GeoJsonTrackWriter(const std::string& path, const TrackAppend& mode, std::string line_path)
+    : path_(path), line_path_(std::move(line_path)), line_(OutFile::temporary(path)) {
   std::uint64_t size = 0;
   if (mode.append && cut_for_append(path, mode, repair_, size)) {
     // One point feature per line, written "<feature>" and ",\n" before the next; close() adds the
@@ -505,6 +537,18 @@ void GeoJsonTrackWriter::write(const engine::TrackPoint& p) {
   }
   o.put(",\"properties\":{\"time\":");
   json_time(o, p.t_ns, cached_day_, date_);
+  {
+    // The same instant in the ISO 8601 basic format: a text field for GIS tools, which turn the extended
+    // form into a date-time (a Shapefile keeps only its date).
+    char ext[32], basic[32];
+    const std::size_t n = format_time(p.t_ns, ext, cached_day_, date_);
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (ext[i] != '-' && ext[i] != ':') basic[m++] = ext[i];
+    o.put(",\"time_iso\":\"");
+    o.put(std::string_view(basic, m));
+    o.put('"');
+  }
   json_key(o, "depth_m");
   json_num(o, p.depth_m);
   json_key(o, "line_id");
@@ -533,30 +577,37 @@ void GeoJsonTrackWriter::close() {
   if (closed_) return;
   closed_ = true;
   OutFile& o = *main_;
-  if (points_ > 0) o.put(",\n");
-  o.put("{\"type\":\"Feature\",\"properties\":{\"name\":\"track\",\"points\":");
-  o.integer(static_cast<std::int64_t>(points_));
-  o.put(",\"time_start\":");
-  if (points_ > 0) {
-    json_time(o, t_first_, cached_day_, date_);
-  } else {
-    o.put("null");
+  o.put("\n]}\n");
+  // The track as a line, in its own file (a GIS layer holds one geometry type).
+  if (!line_path_.empty()) {
+    auto lf = OutFile::create(line_path_);
+    OutFile& l = *lf;
+    l.put("{\"type\":\"FeatureCollection\",\"features\":[\n");
+    l.put("{\"type\":\"Feature\",\"properties\":{\"name\":\"track\",\"points\":");
+    l.integer(static_cast<std::int64_t>(points_));
+    l.put(",\"time_start\":");
+    if (points_ > 0) {
+      json_time(l, t_first_, cached_day_, date_);
+    } else {
+      l.put("null");
+    }
+    l.put(",\"time_end\":");
+    if (points_ > 0) {
+      json_time(l, t_last_, cached_day_, date_);
+    } else {
+      l.put("null");
+    }
+    l.put("},\"geometry\":");
+    if (line_positions_ >= 2) {
+      l.put("{\"type\":\"LineString\",\"coordinates\":[");
+      l.append_file(*line_);
+      l.put("]}");
+    } else {
+      l.put("null");
+    }
+    l.put("}\n]}\n");
+    l.close();
   }
-  o.put(",\"time_end\":");
-  if (points_ > 0) {
-    json_time(o, t_last_, cached_day_, date_);
-  } else {
-    o.put("null");
-  }
-  o.put("},\"geometry\":");
-  if (line_positions_ >= 2) {
-    o.put("{\"type\":\"LineString\",\"coordinates\":[");
-    o.append_file(*line_);
-    o.put("]}");
-  } else {
-    o.put("null");
-  }
-  o.put("}\n]}\n");
   line_->close();
   o.close();
 }
@@ -564,21 +615,161 @@ void GeoJsonTrackWriter::close() {
 // ---------------------------------------------------------------------------------------------------------
 // anomaly.m77t
 
-Mgd77tWriter::Mgd77tWriter(const std::string& path, const Mgd77tOptions& options, const TrackAppend& mode)
-    : path_(path), survey_id_(options.survey_id) {
-  if (survey_id_.empty()) throw std::invalid_argument("mgd77t survey_id must not be empty");
-  for (const char c : survey_id_) {
+namespace {
+void check_mgd77_text(const std::string& value, const char* field, std::size_t max_len) {
+  if (value.size() > max_len) {
+    throw std::invalid_argument("mgd77t " + std::string(field) + " '" + value + "' is longer than " +
+                                std::to_string(max_len) + " characters (what GMT keeps)");
+  }
+  for (const char c : value) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
-      throw std::invalid_argument("mgd77t survey_id '" + survey_id_ + "' holds a TAB or control character");
+      throw std::invalid_argument("mgd77t " + std::string(field) + " '" + value + "' holds a TAB or control character");
     }
   }
-  if (mode.append) out_ = open_lines_for_append(path, kMgd77tHeader, mode, repair_);
+}
+
+constexpr std::string_view kMgd77DefaultDoc =
+    "CORR_DEPTH is the vehicle depth below the sea surface, not the water depth";
+
+std::string mgd77_date(std::int64_t t_ns) {
+  const std::string iso = models::format_iso8601_utc_ns(t_ns);
+  return iso.substr(0, 4) + iso.substr(5, 2) + iso.substr(8, 2);
+}
+
+/// Signed whole degrees, fixed width (e.g. "+46", "-063").
+std::string mgd77_degrees(double v, int digits) {
+  char buf[32];
+  const long d = static_cast<long>(v);
+  std::snprintf(buf, sizeof buf, "%c%0*ld", d < 0 ? '-' : '+', digits, d < 0 ? -d : d);
+  return buf;
+}
+}  // namespace
+
+Mgd77tWriter::Mgd77tWriter(const std::string& path, const Mgd77tOptions& options, const TrackAppend& mode)
+    : path_(path), survey_id_(options.survey_id), options_(options) {
+  if (survey_id_.empty()) throw std::invalid_argument("mgd77t survey_id must not be empty");
+  check_mgd77_text(options.survey_id, "survey_id", 8);
+  check_mgd77_text(options.institution, "institution (INST_SRC)", 39);
+  check_mgd77_text(options.country, "country (COUNTRY)", 18);
+  check_mgd77_text(options.platform, "platform (PLATFORM)", 21);
+  check_mgd77_text(options.chief, "chief (CHIEF)", 32);
+  check_mgd77_text(options.project, "project (PROJECT)", 58);
+  check_mgd77_text(options.funding, "funding (FUNDING)", 20);
+  check_mgd77_text(options.nav_instrument, "nav_instrument (NAV_INSTR)", 40);
+  check_mgd77_text(options.grav_instrument, "grav_instrument (GRAV_INSTR)", 40);
+  check_mgd77_text(options.grav_reference, "grav_reference (GRAV_RFSYS)", 16);
+  check_mgd77_text(options.documentation, "documentation (ADD_DOC)", 78);
+  if (!options.creation_date.empty()) {
+    bool ok = options.creation_date.size() == 8;
+    for (const char c : options.creation_date) ok = ok && c >= '0' && c <= '9';
+    if (!ok) throw std::invalid_argument("mgd77t creation_date '" + options.creation_date + "' is not YYYYMMDD");
+  }
+  if (mode.append) {
+    std::uint64_t line2_end = 0;
+    out_ = open_lines_for_append(path, kMgd77tHeaderFields, mode, repair_, &line2_end);
+    if (out_ && line2_end > 0) {
+      header_at_ = kMgd77tHeaderFields.size() + 1;
+      if (repair_.points == 0) {
+        // A header record without data (written by close()): written again at the first point.
+        resize(path, header_at_);
+        out_ = OutFile::append(path, header_at_);
+        repair_.dropped_bytes += line2_end - header_at_;
+      } else {
+        // Same options, same fixed-width record (the values are rewritten once the points are fed again).
+        std::string line(line2_end - header_at_ - 1, '\0');
+        std::ifstream in(path, std::ios::binary);
+        in.seekg(static_cast<std::streamoff>(header_at_));
+        in.read(line.data(), static_cast<std::streamsize>(line.size()));
+        const std::string prefix = survey_id_ + "\tMGD77T\t";
+        if (!in || line.compare(0, prefix.size(), prefix) != 0) {
+          throw std::runtime_error("cannot resume '" + path + "': line 2 is not the MGD77T header record of survey '" +
+                                   survey_id_ + "'");
+        }
+        any_point_ = true;  // for the record's width
+        if (line.size() != header_record().size()) {
+          throw std::runtime_error("cannot resume '" + path +
+                                   "': line 2 is not the header record these options write (another configuration?)");
+        }
+        any_point_ = false;
+        header_written_ = true;
+      }
+    }
+  }
   if (!out_) {
     out_ = OutFile::create(path);
-    out_->put(kMgd77tHeader);
+    out_->put(kMgd77tHeaderFields);
     out_->put('\n');
   }
+  header_at_ = kMgd77tHeaderFields.size() + 1;
   skip_ = repair_.points;
+}
+
+std::string Mgd77tWriter::header_record() const {
+  const Mgd77tOptions& o = options_;
+  std::string r;
+  r.reserve(512);
+  const auto f = [&r](std::string_view v) {
+    r += v;
+    r += '\t';
+  };
+  const std::string dep = any_point_ ? mgd77_date(t_first_) : std::string();
+  const std::string arr = any_point_ ? mgd77_date(t_last_) : std::string();
+  double top = 90, bottom = -90, left = -180, right = 180;
+  if (any_position_) {
+    top = std::ceil(lat_max_);
+    bottom = std::floor(lat_min_);
+    left = std::floor(lon_min_);
+    right = std::ceil(lon_max_);
+    if (top == bottom) top += 1;  // a track on a whole degree: enclose it
+    if (left == right) right += 1;
+    top = std::min(top, 90.0);
+    right = std::min(right, 180.0);
+  }
+  f(o.survey_id);                 // SURVEY_ID
+  f("MGD77T");                    // FORMAT_77
+  f("");                          // CENTER_ID
+  f("01511");                     // PARAMS_CO
+  f(o.creation_date.empty() ? arr : o.creation_date);  // DATE_CREAT (GMT misreads an empty one)
+  f(o.institution);               // INST_SRC
+  f(o.country);                   // COUNTRY
+  f(o.platform);                  // PLATFORM
+  f("2");                         // PLAT_TYPCO: submersible
+  f("AUV");                       // PLAT_TYP
+  f(o.chief);                     // CHIEF
+  f(o.project);                   // PROJECT
+  f(o.funding);                   // FUNDING
+  f(dep);                         // DATE_DEP
+  f("");                          // PORT_DEP
+  f(arr);                         // DATE_ARR
+  f("");                          // PORT_ARR
+  f(o.nav_instrument);            // NAV_INSTR
+  f("WGS84; navigation interpolated");  // POS_INFO
+  f("");                          // BATH_INSTR
+  f("");                          // BATH_ADD
+  f("");                          // MAG_INSTR
+  f("");                          // MAG_ADD
+  f(o.grav_instrument);           // GRAV_INSTR
+  f("");                          // GRAV_ADD
+  f("");                          // SEIS_INSTR
+  f("");                          // SEIS_FRMTS
+  f(mgd77_degrees(top, 2));       // LAT_TOP
+  f(mgd77_degrees(bottom, 2));    // LAT_BOTTOM
+  f(mgd77_degrees(left, 3));      // LON_LEFT
+  f(mgd77_degrees(right, 3));     // LON_RIGHT
+  for (int i = 0; i < 15; ++i) f("");  // BATH_DRATE … GRAV_SRATE: nil
+  f("8");                         // G_FORMU_CO: other
+  f("WGS84 Somigliana");          // GRAV_FORMU
+  f(o.grav_reference.empty() ? "" : "9");  // G_RFSYS_CO
+  f(o.grav_reference);            // GRAV_RFSYS
+  f("Eotvos,tide,drift,thermal,free-water");  // GRAV_CORR
+  for (int i = 0; i < 6; ++i) f("");   // G_ST_DEP_G … IDS_10DEG: nil
+  r += o.documentation.empty() ? kMgd77DefaultDoc : std::string_view(o.documentation);  // ADD_DOC
+  return r;
+}
+
+void Mgd77tWriter::rewrite_header() {
+  if (!header_written_ || !any_point_) return;
+  out_->overwrite(header_at_, header_record());
 }
 
 Mgd77tWriter::~Mgd77tWriter() {
@@ -591,11 +782,32 @@ Mgd77tWriter::~Mgd77tWriter() {
 void Mgd77tWriter::write(const engine::TrackPoint& p) {
   if (!out_) throw std::logic_error("Mgd77tWriter '" + path_ + "': write after close");
   ++points_;
+  if (!any_point_) t_first_ = p.t_ns;
+  t_last_ = p.t_ns;
+  any_point_ = true;
+  if (std::isfinite(p.lat_deg) && std::isfinite(p.lon_deg)) {
+    double lon = p.lon_deg;
+    if (lon > 180.0 || lon < -180.0) lon = std::remainder(lon, 360.0);
+    if (!any_position_) {
+      lat_min_ = lat_max_ = p.lat_deg;
+      lon_min_ = lon_max_ = lon;
+      any_position_ = true;
+    }
+    lat_min_ = std::min(lat_min_, p.lat_deg);
+    lat_max_ = std::max(lat_max_, p.lat_deg);
+    lon_min_ = std::min(lon_min_, lon);
+    lon_max_ = std::max(lon_max_, lon);
+  }
   if (skip_ > 0) {
     --skip_;
     return;
   }
   OutFile& o = *out_;
+  if (!header_written_) {
+    o.put(header_record());
+    o.put('\n');
+    header_written_ = true;
+  }
   const auto value = [&o](double v, int decimals) {
     o.put('\t');
     if (std::isfinite(v)) o.fixed(v, decimals);
@@ -637,8 +849,10 @@ void Mgd77tWriter::write(const engine::TrackPoint& p) {
   // 7 POS_TYPE, 8 NAV_QUALCO
   o.put("\t3\t");
   if (p.flags & engine::kFlagNavGap) o.put('5');
-  // 9..20 bathymetry and magnetics: nil
-  empty(12);
+  // 9 BAT_TTIME nil, 10 CORR_DEPTH = the vehicle depth, 11..20 bathymetry codes and magnetics: nil
+  o.put('\t');
+  value(p.depth_m, 3);
+  empty(10);
   // 21 GRA_OBS, 22 EOTVOS, 23 FREEAIR (mGal)
   const double faa = mgal_from_mps2(p.anomaly_mps2);
   value(faa + mgal_from_mps2(p.gamma_surface_mps2), 3);
@@ -654,11 +868,19 @@ void Mgd77tWriter::write(const engine::TrackPoint& p) {
 
 TrackFilePosition Mgd77tWriter::flush(bool sync) {
   if (!out_) throw std::logic_error("Mgd77tWriter '" + path_ + "': flush after close");
+  rewrite_header();
   return {out_->flush_to_os(sync), points_ + skip_};
 }
 
 void Mgd77tWriter::close() {
   if (!out_) return;
+  if (!header_written_ && skip_ == 0) {  // no point: the record without dates
+    out_->put(header_record());
+    out_->put('\n');
+    header_written_ = true;
+  } else {
+    rewrite_header();
+  }
   std::unique_ptr<OutFile> o = std::move(out_);
   o->close();
 }
@@ -676,14 +898,19 @@ TrackAppend append_mode(const TrackWriterOptions& o, TrackFilePosition TrackSetP
 }  // namespace
 
 namespace {
-constexpr const char* kTrackNames[3] = {"anomaly.csv", "anomaly.geojson", "anomaly.m77t"};
+constexpr const char* kTrackNames[5] = {"anomaly.csv", "anomaly.geojson", "anomaly.m77t", "anomaly_track.geojson",
+                                        "anomaly.nc"};
 
 std::vector<StagedFile> staged_files(const std::string& out_dir, const TrackWriterOptions& o) {
   if (o.staged && o.append) throw std::invalid_argument("TrackWriterOptions: staged and append exclude each other");
+  if (o.netcdf && o.append) throw std::invalid_argument("TrackWriterOptions: a NetCDF track cannot be appended to");
   std::vector<StagedFile> v;
   if (o.staged) {
-    v.reserve(3);
-    for (const char* name : kTrackNames) v.emplace_back(prepare_dir(out_dir, name));
+    v.reserve(5);
+    for (const char* name : kTrackNames) {
+      if (std::string_view(name) == "anomaly.nc" && !o.netcdf) continue;
+      v.emplace_back(prepare_dir(out_dir, name));
+    }
   }
   return v;
 }
@@ -696,8 +923,11 @@ std::string track_path(const std::vector<StagedFile>& staged, const std::string&
 TrackWriterSet::TrackWriterSet(const std::string& out_dir, const TrackWriterOptions& options)
     : staged_(staged_files(out_dir, options)),
       csv_(track_path(staged_, out_dir, 0), append_mode(options, &TrackSetPosition::csv)),
-      geojson_(track_path(staged_, out_dir, 1), append_mode(options, &TrackSetPosition::geojson)),
-      m77t_(track_path(staged_, out_dir, 2), options.mgd77t, append_mode(options, &TrackSetPosition::m77t)) {}
+      geojson_(track_path(staged_, out_dir, 1), append_mode(options, &TrackSetPosition::geojson),
+               track_path(staged_, out_dir, 3)),
+      m77t_(track_path(staged_, out_dir, 2), options.mgd77t, append_mode(options, &TrackSetPosition::m77t)) {
+  if (options.netcdf) netcdf_ = std::make_unique<NetcdfTrackWriter>(track_path(staged_, out_dir, 4), *options.netcdf);
+}
 
 void TrackWriterSet::commit() {
   close();
@@ -710,6 +940,7 @@ void TrackWriterSet::write(const engine::TrackPoint& p) {
   csv_.write(p);
   geojson_.write(p);
   m77t_.write(p);
+  if (netcdf_) netcdf_->write(p);
   ++points_;
 }
 
@@ -725,6 +956,7 @@ void TrackWriterSet::close() {
   attempt([this] { csv_.close(); });
   attempt([this] { geojson_.close(); });
   attempt([this] { m77t_.close(); });
+  if (netcdf_) attempt([this] { netcdf_->close(); });
   if (first) std::rethrow_exception(first);
 }
 

@@ -4,6 +4,7 @@
 #include "auvgrav/io/formats/binary.hpp"
 #include "auvgrav/io/formats/calibration_file.hpp"
 #include "auvgrav/io/mission/input_checks.hpp"
+#include "auvgrav/io/mission/track_metadata.hpp"
 #include "auvgrav/io/formats/staged_file.hpp"
 #include "auvgrav/io/formats/track_writers.hpp"
 #include "auvgrav/models/conventions.hpp"
@@ -949,6 +950,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   }
   TrackWriterOptions track_options;
   track_options.staged = true;
+  track_options.netcdf = netcdf_track_options(config, sum.calibration, sum.calibration_source, "auvgrav process");
   TrackWriterSet writers(out_dir, track_options);
   std::vector<double> speeds;
   engine::Pipeline pipeline(ec, sum.calibration, [&](const engine::TrackPoint& p) {
