@@ -47,4 +47,12 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
-install(EXPORT auvgravTargets NAMESPACE auvgrav:: DESTINATION lib/cmake/auvgrav)
+# The CMake package (find_package(auvgrav); tests/package builds a consumer against an installed copy).
+include(CMakePackageConfigHelpers)
+install(EXPORT auvgravTargets NAMESPACE auvgrav:: FILE auvgrav-targets.cmake DESTINATION lib/cmake/auvgrav)
+configure_package_config_file(cmake/auvgrav-config.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/auvgrav-config.cmake
+                              INSTALL_DESTINATION lib/cmake/auvgrav)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/auvgrav-config-version.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/auvgrav-config.cmake ${CMAKE_CURRENT_BINARY_DIR}/auvgrav-config-version.cmake
+        DESTINATION lib/cmake/auvgrav)

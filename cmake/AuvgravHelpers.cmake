@@ -38,6 +38,7 @@ function(auvgrav_add_module name)
     target_link_libraries(${target} INTERFACE ${M_PUBLIC_DEPS})
   endif()
   add_library(auvgrav::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})  # installed as auvgrav::${name} too
   install(TARGETS ${target} EXPORT auvgravTargets ARCHIVE DESTINATION lib)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)  # (io/ keeps its headers in rooms: io/CMakeLists.txt)
     install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION include)

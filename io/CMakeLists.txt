@@ -40,6 +40,19 @@ foreach(room ${AUVGRAV_IO_ROOMS})
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${room}/include/ DESTINATION include)
 endforeach()
 target_compile_definitions(auvgrav_io PRIVATE AUVGRAV_VERSION="${PROJECT_VERSION}")
+# The ROS 2 message definitions (the .msg files) that every recording stores in rosbag2's
+# message_definitions table (io/recording/src/recording.cpp), so that ROS 2 tools decode it unaided.
+set(msgdefs "")
+foreach(t TriaxSample NavSolution GravityOutput EngineStatus)
+  set(msg ${CMAKE_CURRENT_SOURCE_DIR}/dds/msg/${t}.msg)
+  file(READ ${msg} text)
+  string(APPEND msgdefs "{\"auvgrav_msgs/msg/${t}\", R\"auvgrav_msg(${text})auvgrav_msg\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${msg})
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/msgdefs/auvgrav_msg_definitions.inc.tmp "${msgdefs}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/msgdefs/auvgrav_msg_definitions.inc.tmp
+               ${CMAKE_CURRENT_BINARY_DIR}/msgdefs/auvgrav_msg_definitions.inc COPYONLY)
+target_include_directories(auvgrav_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/msgdefs)
 
 # The command-line front end: one executable, `auvgrav`, with subcommands (CLI11).
 add_library(auvgrav_cli STATIC

@@ -51,6 +51,11 @@ foreach(tool gmt gdal netcdf)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tools-out/${tool} ${tool})
   set_tests_properties(tools_field_${tool}_test PROPERTIES LABELS tools TIMEOUT 300)
 endforeach()
+# The CMake package: install to a temporary prefix, build and run a consumer with find_package(auvgrav).
+add_test(NAME package_consumer_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/package-consumer)
+set_tests_properties(package_consumer_test PROPERTIES LABELS package TIMEOUT 600)
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 

@@ -11,9 +11,18 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 
+#include "auvgrav/io/formats/binary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <memory>
 #include <optional>
+#include <utility>
 
 namespace auvgrav::cli {
 namespace {
@@ -77,10 +86,82 @@ std::optional<drift::CalibrationModel> prior_from(const std::string& cli_file, c
   return io::read_calibration(f);
 }
 
-io::PassProgress progress_for(Progress& p) {
-  return [&p](std::int64_t t, std::uint64_t n) {
-    if (t != 0) p.update_text(std::to_string(n) + " triax samples, data time " + models::format_iso8601_utc_ns(t).substr(0, 19));
+/// The time of a triax CSV line (its first field: ISO 8601 or Unix seconds), or nullopt.
+std::optional<std::int64_t> line_time(const std::string& line) {
+  const std::string f = line.substr(0, line.find(','));
+  try {
+    return models::parse_iso8601_utc_ns(f);
+  } catch (const std::exception&) {
+  }
+  char* end = nullptr;
+  const double s = std::strtod(f.c_str(), &end);
+  if (end == f.c_str() || *end != '\0' || !std::isfinite(s)) return std::nullopt;
+  return static_cast<std::int64_t>(s * 1e9);
+}
+
+/// First and last time stamp of the triax files (the first data line of the first file, the last line of
+/// the last; for AUVGRAV1 the first and last record), for the progress percentage; nullopt when unknown.
+std::optional<std::pair<std::int64_t, std::int64_t>> triax_time_span(const std::vector<std::string>& files) {
+  if (files.empty()) return std::nullopt;
+  std::optional<std::int64_t> t0, t1;
+  const auto first = files.front(), last = files.back();
+  std::ifstream a(first, std::ios::binary), b(last, std::ios::binary);
+  if (!a || !b) return std::nullopt;
+  if (io::is_binary_file(first) && io::is_binary_file(last)) {
+    const auto rec = [](std::ifstream& in, std::streamoff at) -> std::optional<std::int64_t> {
+      unsigned char x[8];
+      in.seekg(at);
+      if (!in.read(reinterpret_cast<char*>(x), 8)) return std::nullopt;
+      std::uint64_t u = 0;
+      for (int i = 7; i >= 0; --i) u = (u << 8) | x[i];
+      return static_cast<std::int64_t>(u);
+    };
+    const auto size = static_cast<std::streamoff>(std::filesystem::file_size(last));
+    if (size < 16 + 56) return std::nullopt;
+    t0 = rec(a, 16);
+    t1 = rec(b, 16 + (size - 16) / 56 * 56 - 56);
+  } else {
+    std::string l;
+    std::getline(a, l);  // header
+    if (std::getline(a, l)) t0 = line_time(l);
+    b.seekg(0, std::ios::end);
+    const std::streamoff size = b.tellg();
+    const std::streamoff from = size > 4096 ? size - 4096 : 0;
+    b.seekg(from);
+    std::string tail((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+    while (!tail.empty() && (tail.back() == '\n' || tail.back() == '\r')) tail.pop_back();
+    const std::size_t nl = tail.rfind('\n');
+    if (nl != std::string::npos) t1 = line_time(tail.substr(nl + 1));
+  }
+  if (!t0 || !t1 || *t1 <= *t0) return std::nullopt;
+  return std::make_pair(*t0, *t1);
+}
+
+/// Progress of `process` / `fit`: the pass, and the data time reached as a fraction of the triax span.
+io::PassProgress progress_for(Progress& p, const InputOpts& o, int passes) {
+  const auto span = o.record.empty() ? triax_time_span(o.triax) : std::nullopt;
+  auto pass = std::make_shared<int>(1);
+  const auto name = [passes](int k) { return passes == 1 ? "track" : (k == 1 ? "calibration fit" : "track"); };
+  p.set_pass(1, passes, name(1));
+  return [&p, span, pass, passes, name](std::int64_t t, std::uint64_t n) {
+    if (t == 0) {  // the end of a pass
+      *pass = std::min(*pass + 1, passes);
+      p.set_pass(*pass, passes, name(*pass));
+      return;
+    }
+    const std::string detail = std::to_string(n) + " triax samples, data time " + models::format_iso8601_utc_ns(t).substr(0, 19);
+    if (span) {
+      p.update(static_cast<double>(t - span->first) / static_cast<double>(span->second - span->first), detail);
+    } else {
+      p.update_text(detail);
+    }
   };
+}
+
+int passes_of(const io::ProcessConfig& cfg, const InputOpts& o) {
+  using Fit = io::CalibrationPlan::Fit;
+  const auto f = cfg.calibration.fit;
+  return ((f == Fit::kTies && !o.ties.empty()) || f == Fit::kStatic || f == Fit::kTiesStatic) ? 2 : 1;
 }
 
 void report_calibration(Report& r, const drift::CalibrationModel& m) {
@@ -124,7 +205,8 @@ void add_process(CLI::App& app, Context& ctx) {
     else if (*fit == "ties+static") cfg.calibration.fit = Fit::kTiesStatic;
     Progress progress("process");
     const io::ProcessSummary s =
-        io::process_mission(cfg, make_inputs(*o), prior_from(o->calibration, cfg), *out, progress_for(progress));
+        io::process_mission(cfg, make_inputs(*o), prior_from(o->calibration, cfg), *out,
+                            progress_for(progress, *o, passes_of(cfg, *o)));
     progress.finish();
     auto& r = ctx.report;
     r.add("out", *out);
@@ -135,7 +217,8 @@ void add_process(CLI::App& app, Context& ctx) {
     r.add("outputs", static_cast<double>(s.outputs));
     r.add("outputs_flagged", static_cast<double>(s.counters.outputs_flagged));
     r.add("mode", engine::to_string(cfg.engine.mode));
-    r.add("filter", engine::to_string(cfg.engine.filter_kind) + " " + std::to_string(cfg.engine.filter_length_s) + " s");
+    r.add("filter_kind", engine::to_string(cfg.engine.filter_kind));
+    r.add("filter_length_s", cfg.engine.filter_length_s, "s");
     r.add("half_wavelength_m", s.half_wavelength_m, "m");
     r.add("calibration", s.calibration_source);
     r.add("calibration_fit", io::to_string(cfg.calibration.fit));
@@ -193,7 +276,7 @@ void add_fit(CLI::App& app, Context& ctx) {
       throw UsageError("--ties is required for fit " + io::to_string(cfg.calibration.fit) + " (or use --fit static)");
     Progress progress("fit");
     const io::FitReport rep =
-        io::fit_mission_calibration(cfg, make_inputs(*o), prior_from(f->prior, cfg), progress_for(progress));
+        io::fit_mission_calibration(cfg, make_inputs(*o), prior_from(f->prior, cfg), progress_for(progress, *o, 1));
     progress.finish();
     {
       io::StagedFile staged(f->out);  // written whole, then renamed: never a cut calibration under --out

@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <ostream>
 
@@ -26,9 +28,21 @@ std::string format_number(double v) {
 
 void Report::print(std::ostream& out, bool json) const {
   if (json) {
+    // Counts and other whole numbers come out as JSON integers (14417, not 14417.0); a key given twice
+    // (one per warning) gets _2, _3, … so that nothing is overwritten.
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
     for (const auto& f : fields_) {
-      std::visit([&](const auto& v) { j[f.key] = v; }, f.value);
+      std::string key = f.key;
+      for (int n = 2; j.contains(key); ++n) key = f.key + "_" + std::to_string(n);
+      if (const auto* d = std::get_if<double>(&f.value)) {
+        if (std::isfinite(*d) && *d == std::floor(*d) && std::fabs(*d) < 9.0e15) {
+          j[key] = static_cast<std::int64_t>(*d);
+        } else {
+          j[key] = *d;
+        }
+      } else {
+        std::visit([&](const auto& v) { j[key] = v; }, f.value);
+      }
     }
     out << j.dump() << '\n';
     return;

@@ -27,6 +27,6 @@ add_library(auvgrav_dds_types STATIC ${gen_srcs})
 target_include_directories(auvgrav_dds_types SYSTEM PUBLIC $<BUILD_INTERFACE:${AUVGRAV_DDS_GEN_DIR}>)
 target_include_directories(auvgrav_dds_types PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(auvgrav_dds_types PUBLIC fastrtps fastcdr)
-set_target_properties(auvgrav_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(auvgrav_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME dds_types)
 # auvgrav_io links it PRIVATE, but a static library's private dependencies are part of its export.
 install(TARGETS auvgrav_dds_types EXPORT auvgravTargets ARCHIVE DESTINATION lib)

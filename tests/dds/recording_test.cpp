@@ -99,7 +99,7 @@ TEST(Recording, RoundTripReadsBackIdenticalSamplesAndCorrectMetadata) {
   EXPECT_FALSE(fs::exists(bag / "mission_0.db3-wal"));  // closed back to a single-file database
 
   const RecordingMetadata meta = read_recording_metadata(bag.string());
-  EXPECT_EQ(meta.version, 5);
+  EXPECT_EQ(meta.version, 8);
   EXPECT_EQ(meta.storage_identifier, "sqlite3");
   ASSERT_EQ(meta.relative_file_paths.size(), 1u);
   EXPECT_EQ(meta.relative_file_paths[0], "mission_0.db3");
@@ -192,11 +192,17 @@ TEST(Recording, DatabaseHasTheRosbag2SchemaAsSeenBySqliteCli) {
   const std::string cli = "sqlite3 -batch '" + db + "' ";
   EXPECT_EQ(run(cli + "'.tables'").find("messages") != std::string::npos, true);
   const std::string tables = run(cli + "\"SELECT name FROM sqlite_master WHERE type='table' ORDER BY name;\"");
-  EXPECT_EQ(tables, "messages\ntopics\n");
+  EXPECT_EQ(tables, "message_definitions\nmessages\nmetadata\nschema\ntopics\n");  // rosbag2 storage schema 4
+  EXPECT_EQ(run(cli + "\"SELECT schema_version, ros_distro FROM schema;\""), "4|auvgrav\n");
+  EXPECT_EQ(run(cli + "\"SELECT topic_type, encoding FROM message_definitions ORDER BY id;\""),
+            "auvgrav_msgs/msg/TriaxSample|ros2msg\nauvgrav_msgs/msg/NavSolution|ros2msg\n"
+            "auvgrav_msgs/msg/EngineStatus|ros2msg\n");
+  EXPECT_EQ(run(cli + "\"SELECT metadata_version FROM metadata;\""), "8\n");
   EXPECT_EQ(run(cli + "\"SELECT name FROM sqlite_master WHERE type='index';\""), "timestamp_idx\n");
   // Column names and types as rosbag2's SqliteStorage creates them.
   EXPECT_EQ(run(cli + "\"SELECT group_concat(name || ':' || type, ',') FROM pragma_table_info('topics');\""),
-            "id:INTEGER,name:TEXT,type:TEXT,serialization_format:TEXT,offered_qos_profiles:TEXT\n");
+            "id:INTEGER,name:TEXT,type:TEXT,serialization_format:TEXT,offered_qos_profiles:TEXT,"
+            "type_description_hash:TEXT\n");
   EXPECT_EQ(run(cli + "\"SELECT group_concat(name || ':' || type, ',') FROM pragma_table_info('messages');\""),
             "id:INTEGER,topic_id:INTEGER,timestamp:INTEGER,data:BLOB\n");
   EXPECT_EQ(run(cli + "\"SELECT name, type, serialization_format FROM topics ORDER BY id;\""),
@@ -227,6 +233,10 @@ TEST(Recording, DatabaseHasTheRosbag2SchemaAsSeenBySqliteCli) {
   EXPECT_EQ(run(cli + "\"SELECT hex(substr(data, 13, 8)) FROM messages WHERE id = 1;\""),
             le_hex(&s0.ax_mps2, 8) + "\n");
   EXPECT_EQ(run(cli + "\"SELECT hex(substr(data, 53, 4)) FROM messages WHERE id = 1;\""), le_hex(&s0.seq, 4) + "\n");
+  // A reader with Python's sqlite3 alone decodes every message from the definitions stored in the bag.
+  const std::string py = run("/usr/bin/python3 '" + std::string(AUVGRAV_SOURCE_DIR) + "/tests/tools/rosbag2_check.py' '" +
+                             bag.string() + "' 2>&1");
+  EXPECT_EQ(py.rfind("ok: 17 messages decoded", 0), 0u) << py;
 }
 
 // A recorder killed without close(): everything committed is there and intact, the open batch is
@@ -295,8 +305,8 @@ TEST(Recording, UnknownTopicsAreSkippedAndCountedAndBadPayloadsNamed) {
   const std::string cli = "sqlite3 -batch '" + (bag / "f_0.db3").string() + "' ";
   // Another ROS 2 topic in the same bag (as `ros2 bag record -a` would add).
   run(cli +
-      "\"INSERT INTO topics (name, type, serialization_format, offered_qos_profiles) VALUES "
-      "('/chatter', 'std_msgs/msg/String', 'cdr', ''); INSERT INTO messages (topic_id, timestamp, data) "
+      "\"INSERT INTO topics (name, type, serialization_format, offered_qos_profiles, type_description_hash) VALUES "
+      "('/chatter', 'std_msgs/msg/String', 'cdr', '', ''); INSERT INTO messages (topic_id, timestamp, data) "
       "VALUES (2, " +
       std::to_string(kT0) + ", x'000100000600000068656c6c6f00');\"");
   {

@@ -21,4 +21,5 @@ float64 anomaly_mps2        # free-water anomaly at the sensor depth
 float64 sigma_mps2          # 1 sigma of the anomaly
 float64 half_wavelength_m   # resolution
 uint32 flags                # bit 0 nav gap, 1 clipped, 2 filter edge, 3 turn, 4 static,
-                            # 5 rejected input, 6 no calibration
+                            # 5 rejected input, 6 no calibration, 7 tilt leak (128),
+                            # 8 calibration provisional (256) (engine/track.hpp)

@@ -56,6 +56,24 @@ static_assert(sizeof(kTopics) / sizeof(kTopics[0]) == static_cast<std::size_t>(K
 
 const TopicDef& def(Kind k) { return kTopics[static_cast<int>(k)]; }
 
+// rosbag2 storage schema 4 (message definitions and type hashes): the .msg text of each type, stored in
+// message_definitions with encoding "ros2msg" (generated from io/dds/msg/*.msg by io/CMakeLists.txt).
+struct MessageDefinition {
+  std::string_view type;
+  std::string_view msg;
+};
+const MessageDefinition kMessageDefinitions[] = {
+#include "auvgrav_msg_definitions.inc"
+};
+constexpr int kStorageSchemaVersion = 4;
+constexpr int kMetadataVersion = 8;
+
+std::string_view message_definition(std::string_view type) {
+  for (const auto& d : kMessageDefinitions)
+    if (d.type == type) return d.msg;
+  return {};
+}
+
 bool kind_of_type(std::string_view type, Kind& out) {
   for (int i = 0; i < static_cast<int>(Kind::kCount); ++i) {
     if (kTopics[i].type == type) {
@@ -186,6 +204,7 @@ struct Recorder::Impl {
   bool stop = false;
   bool failed = false;
   bool closed = false;
+  bool schema4 = false;  // rosbag2 storage schema 4 tables (schema, metadata, message_definitions, type hashes)
   std::thread flusher;
 
   Impl(const std::string& folder_arg, RecorderOptions o) : options(o) {
@@ -213,10 +232,19 @@ struct Recorder::Impl {
       db = std::make_unique<Db>(db_path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX);
       db->exec("PRAGMA journal_mode=WAL;");
       db->exec(options.synchronous_full ? "PRAGMA synchronous=FULL;" : "PRAGMA synchronous=NORMAL;");
-      // rosbag2_storage_default_plugins SqliteStorage::initialize().
+      // rosbag2_storage_sqlite3 SqliteStorage::initialize(), storage schema 4.
+      db->exec("CREATE TABLE schema(schema_version INTEGER PRIMARY KEY, ros_distro TEXT NOT NULL);");
+      db->exec(("INSERT INTO schema(schema_version, ros_distro) VALUES (" + std::to_string(kStorageSchemaVersion) +
+                ", 'auvgrav');").c_str());
+      db->exec("CREATE TABLE metadata(id INTEGER PRIMARY KEY, metadata_version INTEGER NOT NULL, metadata TEXT NOT NULL);");
       db->exec(
           "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
-          "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL);");
+          "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL, "
+          "type_description_hash TEXT NOT NULL);");
+      db->exec(
+          "CREATE TABLE message_definitions(id INTEGER PRIMARY KEY, topic_type TEXT NOT NULL, encoding TEXT NOT NULL, "
+          "encoded_message_definition TEXT NOT NULL, type_description_hash TEXT NOT NULL);");
+      schema4 = true;
       db->exec(
           "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, "
           "timestamp INTEGER NOT NULL, data BLOB NOT NULL);");
@@ -281,6 +309,11 @@ struct Recorder::Impl {
     }
     db->exec("PRAGMA journal_mode=WAL;");
     db->exec(options.synchronous_full ? "PRAGMA synchronous=FULL;" : "PRAGMA synchronous=NORMAL;");
+    {  // a recording of schema 4 (ours since issue 14) or an older one (no schema table): continued as it is
+      Stmt st(*db, "SELECT COUNT(*) FROM sqlite_master WHERE type='table' AND name IN ('schema','metadata','message_definitions');");
+      st.step();
+      schema4 = sqlite3_column_int(st.get(), 0) == 3;
+    }
     std::map<std::int64_t, int> kind_of_id;
     {
       Stmt st(*db, "SELECT id, name, type FROM topics ORDER BY id;");
@@ -357,9 +390,25 @@ struct Recorder::Impl {
   std::int64_t topic_locked(Kind k) {
     auto& id = topic_id[static_cast<int>(k)];
     if (id != 0) return id;
-    Stmt st(*db,
-            "INSERT INTO topics (name, type, serialization_format, offered_qos_profiles) VALUES (?, ?, 'cdr', ?);");
     const TopicDef& d = def(k);
+    if (schema4) {  // the type's definition, once per type (rosbag2 writes it with the first topic of the type)
+      Stmt have(*db, "SELECT COUNT(*) FROM message_definitions WHERE topic_type = ?;");
+      sqlite3_bind_text(have.get(), 1, d.type.data(), static_cast<int>(d.type.size()), SQLITE_TRANSIENT);
+      have.step();
+      if (sqlite3_column_int(have.get(), 0) == 0) {
+        const std::string_view msg = message_definition(d.type);
+        Stmt md(*db,
+                "INSERT INTO message_definitions (topic_type, encoding, encoded_message_definition, "
+                "type_description_hash) VALUES (?, 'ros2msg', ?, '');");
+        sqlite3_bind_text(md.get(), 1, d.type.data(), static_cast<int>(d.type.size()), SQLITE_TRANSIENT);
+        sqlite3_bind_text(md.get(), 2, msg.data(), static_cast<int>(msg.size()), SQLITE_TRANSIENT);
+        md.step();
+      }
+    }
+    Stmt st(*db, schema4 ? "INSERT INTO topics (name, type, serialization_format, offered_qos_profiles, "
+                           "type_description_hash) VALUES (?, ?, 'cdr', ?, '');"
+                         : "INSERT INTO topics (name, type, serialization_format, offered_qos_profiles) "
+                           "VALUES (?, ?, 'cdr', ?);");
     sqlite3_bind_text(st.get(), 1, d.name.data(), static_cast<int>(d.name.size()), SQLITE_TRANSIENT);
     sqlite3_bind_text(st.get(), 2, d.type.data(), static_cast<int>(d.type.size()), SQLITE_TRANSIENT);
     sqlite3_bind_text(st.get(), 3, d.qos_yaml, -1, SQLITE_STATIC);
@@ -420,6 +469,13 @@ struct Recorder::Impl {
     commit_locked();
     insert.reset();
     const std::string metadata = metadata_yaml_locked();
+    if (schema4) {  // rosbag2 keeps the bag's metadata in the database too (one row: the last close)
+      db->exec("DELETE FROM metadata;");
+      Stmt st(*db, "INSERT INTO metadata (metadata_version, metadata) VALUES (?, ?);");
+      sqlite3_bind_int(st.get(), 1, kMetadataVersion);
+      sqlite3_bind_text(st.get(), 2, metadata.data(), static_cast<int>(metadata.size()), SQLITE_TRANSIENT);
+      st.step();
+    }
     db->exec("PRAGMA journal_mode=DELETE;");  // checkpoints the WAL: one self-contained .db3
     db->close();
     const fs::path final_path = fs::path(folder) / "metadata.yaml";
@@ -455,14 +511,15 @@ struct Recorder::Impl {
              << "        name: " << st.text(0) << "\n"
              << "        type: " << st.text(1) << "\n"
              << "        serialization_format: " << st.text(2) << "\n"
-             << "        offered_qos_profiles: " << yaml_quote(st.text(3)) << "\n"
-             << "      message_count: " << count << "\n";
+             << "        offered_qos_profiles: " << yaml_quote(st.text(3)) << "\n";
+      if (schema4) topics << "        type_description_hash: \"\"\n";
+      topics << "      message_count: " << count << "\n";
     }
     if (total == 0) t_min = t_max = 0;
     const std::string file = name + "_0.db3";
     std::ostringstream y;
     y << "rosbag2_bagfile_information:\n"
-      << "  version: 5\n"
+      << "  version: " << (schema4 ? kMetadataVersion : 5) << "\n"
       << "  storage_identifier: sqlite3\n"
       << "  duration:\n    nanoseconds: " << (t_max - t_min) << "\n"
       << "  starting_time:\n    nanoseconds_since_epoch: " << t_min << "\n"
@@ -476,6 +533,7 @@ struct Recorder::Impl {
       << "      starting_time:\n        nanoseconds_since_epoch: " << t_min << "\n"
       << "      duration:\n        nanoseconds: " << (t_max - t_min) << "\n"
       << "      message_count: " << total << "\n";
+    if (schema4) y << "  custom_data:\n    auvgrav_bag_time: receive\n  ros_distro: auvgrav\n";
     return y.str();
   }
 };

@@ -1,27 +1,45 @@
 #pragma once
 /// @file recording.hpp
 /// Recording of everything the live engine received (and what it published), in the rosbag2 SQLite3
-/// layout, so `ros2 bag info/play` and any SQLite tool can read it and reprocessing starts from exactly
-/// what the vehicle saw. No SQLite, Fast DDS or generated type appears here.
+/// layout of the current rosbag2 storage plugin (storage schema 4, metadata version 8), so that ROS 2
+/// tools read it without help: the message definitions are in the bag, so `ros2 bag info`, the `rosbags`
+/// library or any reader that decodes from the stored definitions needs no auvgrav package; `ros2 bag play`
+/// republishes the messages, and a ROS 2 node that subscribes to them needs the auvgrav_msgs package
+/// built (io/dds/msg/README.md). Any SQLite tool reads it too, and reprocessing starts from exactly what
+/// the vehicle saw. No SQLite, Fast DDS or generated type appears here.
 ///
 /// Layout: a folder NAME/ with
-///   * NAME_0.db3 — SQLite3, the rosbag2 default-plugin schema:
+///   * NAME_0.db3 — SQLite3, rosbag2_storage_sqlite3's schema 4:
+///       CREATE TABLE schema(schema_version INTEGER PRIMARY KEY, ros_distro TEXT NOT NULL);  -- (4, 'auvgrav')
+///       CREATE TABLE metadata(id INTEGER PRIMARY KEY, metadata_version INTEGER NOT NULL, metadata TEXT NOT NULL);
 ///       CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL,
-///                           serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL);
+///                           serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL,
+///                           type_description_hash TEXT NOT NULL);
+///       CREATE TABLE message_definitions(id INTEGER PRIMARY KEY, topic_type TEXT NOT NULL,
+///                           encoding TEXT NOT NULL, encoded_message_definition TEXT NOT NULL,
+///                           type_description_hash TEXT NOT NULL);
 ///       CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL,
 ///                             timestamp INTEGER NOT NULL, data BLOB NOT NULL);
 ///       CREATE INDEX timestamp_idx ON messages (timestamp ASC);
 ///     topics.name is the ROS 2 name (kRosTopic*: "/auvgrav/triax", the DDS topic without "rt"),
 ///     topics.type the ROS 2 type ("auvgrav_msgs/msg/TriaxSample"), serialization_format "cdr",
 ///     offered_qos_profiles the writer QoS in rosbag2's YAML form (dds.hpp documents the QoS).
-///     messages.timestamp: the receive time, UTC ns (as rosbag2 records); messages.data: the CDR payload
-///     exactly as on the wire, 4-byte encapsulation header (00 01 00 00, CDR little endian) + body,
-///     produced by the fastddsgen PubSubTypes. messages.id is the order of record() calls.
-///   * metadata.yaml — rosbag2_bagfile_information, version 5: storage_identifier sqlite3,
-///     relative_file_paths, files, duration, starting_time, message_count, topics_with_message_count,
-///     compression_format/mode "" — written by close(). A recording whose process died has no
-///     metadata.yaml (as with rosbag2; `ros2 bag reindex` or RecordingReader, which reads the .db3,
-///     still work).
+///     message_definitions: one row per type, encoding "ros2msg", the text of io/dds/msg/<Type>.msg (built
+///     in). type_description_hash is "" in both tables: the RIHS01 hash is not computed (readers that
+///     need it, e.g. to match a live graph, fall back to the type name).
+///     metadata: one row, version 8, the metadata.yaml text below, written by close().
+///     messages.timestamp — the bag time — is the **receive time** of the sample (UTC ns of the engine's
+///     clock, as rosbag2 records), so `ros2 bag play` replays the arrival order and pacing the engine saw;
+///     the source stamp (when the sensor or navigation formed the sample) is the payload's t_ns, and
+///     the engine's output is computed from it. messages.data: the CDR payload exactly as on the wire,
+///     4-byte encapsulation header (00 01 00 00, CDR little endian) + body, produced by the fastddsgen
+///     PubSubTypes. messages.id is the order of record() calls.
+///   * metadata.yaml — rosbag2_bagfile_information, version 8: storage_identifier sqlite3,
+///     relative_file_paths, files, duration, starting_time, message_count, topics_with_message_count (with
+///     type_description_hash), compression_format/mode "", custom_data {auvgrav_bag_time: receive},
+///     ros_distro auvgrav — written by close(). A recording whose process died has no metadata.yaml (as
+///     with rosbag2; `ros2 bag reindex` or RecordingReader, which reads the .db3, still work).
+///   A recording made before schema 4 (no schema table) is read, and continued by --resume, as it is.
 ///
 /// Durability: the database is in WAL mode while recording (synchronous NORMAL, or FULL with
 /// RecorderOptions::synchronous_full). Messages are written
