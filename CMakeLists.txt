@@ -20,7 +20,9 @@ include(AuvgravHelpers)
 # --- third-party, all from Debian 12 (tools/install-deps.sh) ---
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GeographicLib CONFIG QUIET)   # upstream config; Debian 12 ships only a .pc file
+set(AUVGRAV_GEOGRAPHICLIB_PKGCONFIG OFF)      # (for auvgrav-config.cmake: how consumers find it)
 if(NOT TARGET GeographicLib::GeographicLib)
+  set(AUVGRAV_GEOGRAPHICLIB_PKGCONFIG ON)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET GLOBAL geographiclib>=2.0)
   add_library(GeographicLib::GeographicLib ALIAS PkgConfig::GEOGRAPHICLIB)
