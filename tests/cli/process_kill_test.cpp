@@ -78,22 +78,31 @@ std::string incomplete_files(const fs::path& dir) {
       bad += std::string(table) + ": empty or cut inside a line; ";
       continue;
     }
-    const std::size_t fields = count_char(lines[0], sep);
-    for (std::size_t i = 1; i < lines.size(); ++i)
+    // anomaly.csv: a header line, then the points; anomaly.m77t: the header field ids and the header
+    // record (the same count), then the points (26 fields).
+    const bool m77t = std::string(table) == "anomaly.m77t";
+    const std::size_t head = m77t ? 2 : 1;
+    const std::size_t fields = m77t ? 25 : count_char(lines[0], sep);
+    if (m77t && lines.size() >= 2 && count_char(lines[1], sep) != count_char(lines[0], sep))
+      bad += "anomaly.m77t: header record torn; ";
+    for (std::size_t i = head; i < lines.size(); ++i)
       if (count_char(lines[i], sep) != fields) bad += std::string(table) + ": line " + std::to_string(i + 1) + " torn; ";
     // A complete track has at least one point (the run fails otherwise).
-    if (lines.size() < 2) bad += std::string(table) + ": header only; ";
-    if (points >= 0 && static_cast<std::int64_t>(lines.size()) - 1 != points)
-      bad += std::string(table) + ": " + std::to_string(lines.size() - 1) + " points, summary.json says " +
+    if (lines.size() < head + 1) bad += std::string(table) + ": header only; ";
+    if (points >= 0 && static_cast<std::int64_t>(lines.size() - head) != points)
+      bad += std::string(table) + ": " + std::to_string(lines.size() - head) + " points, summary.json says " +
              std::to_string(points) + "; ";
   }
-  for (const char* js : {"anomaly.geojson", "calibration.json"}) {
+  for (const char* js : {"anomaly.geojson", "anomaly_track.geojson", "calibration.json"}) {
     if (!fs::exists(dir / js)) continue;
     try {
       const auto j = nlohmann::json::parse(slurp(dir / js));
       if (std::string(js) == "anomaly.geojson" && points >= 0 &&
-          static_cast<std::int64_t>(j["features"].size()) != points + 1)
+          static_cast<std::int64_t>(j["features"].size()) != points)
         bad += "anomaly.geojson: feature count does not match summary.json; ";
+      if (std::string(js) == "anomaly_track.geojson" && points >= 0 &&
+          j["features"].at(0)["properties"]["points"].get<std::int64_t>() != points)
+        bad += "anomaly_track.geojson: points do not match summary.json; ";
     } catch (const std::exception& ex) {
       bad += std::string(js) + ": " + ex.what() + "; ";
     }
@@ -179,7 +188,7 @@ TEST(CliProcessKill, KilledRunsLeaveOnlyCompleteFilesUnderFinalNames) {
     if (k % 2 == 0) {
       r = run_cli(args(out.string()));
       ASSERT_EQ(r.exit_code, 0) << r.err;
-      for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly.m77t", "calibration.json"})
+      for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly_track.geojson", "anomaly.m77t", "calibration.json"})
         EXPECT_EQ(slurp(out / f), slurp(tmp.path / "ref" / f)) << f << " after the kill at moment " << k;
       for (const auto& e : fs::directory_iterator(out))
         EXPECT_NE(e.path().extension(), ".partial") << e.path() << " left after a complete run";
