@@ -20,7 +20,9 @@ include(AuvgravHelpers)
 # --- third-party, all from Debian 12 (tools/install-deps.sh) ---
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GeographicLib CONFIG QUIET)   # upstream config; Debian 12 ships only a .pc file
+set(AUVGRAV_GEOGRAPHICLIB_PKGCONFIG OFF)      # (for auvgrav-config.cmake: how consumers find it)
 if(NOT TARGET GeographicLib::GeographicLib)
+  set(AUVGRAV_GEOGRAPHICLIB_PKGCONFIG ON)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET GLOBAL geographiclib>=2.0)
   add_library(GeographicLib::GeographicLib ALIAS PkgConfig::GEOGRAPHICLIB)
@@ -32,6 +34,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(netCDF REQUIRED CONFIG)   # netcdf-c (libnetcdf-dev): anomaly.nc (io/formats/netcdf_track.hpp)
 
 # --- modules, in dependency order (each depends only on those above it) ---
 add_subdirectory(models)     # pure physics: Eigen, GeographicLib
@@ -46,4 +49,12 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
-install(EXPORT auvgravTargets NAMESPACE auvgrav:: DESTINATION lib/cmake/auvgrav)
+# The CMake package (find_package(auvgrav); tests/package builds a consumer against an installed copy).
+include(CMakePackageConfigHelpers)
+install(EXPORT auvgravTargets NAMESPACE auvgrav:: FILE auvgrav-targets.cmake DESTINATION lib/cmake/auvgrav)
+configure_package_config_file(cmake/auvgrav-config.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/auvgrav-config.cmake
+                              INSTALL_DESTINATION lib/cmake/auvgrav)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/auvgrav-config-version.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/auvgrav-config.cmake ${CMAKE_CURRENT_BINARY_DIR}/auvgrav-config-version.cmake
+        DESTINATION lib/cmake/auvgrav)

@@ -51,6 +51,19 @@ target_compile_definitions(dds_cli_security_live_test PRIVATE
   AUVGRAV_SECURITY_PEER="$<TARGET_FILE:auvgrav_security_peer>")
 add_dependencies(dds_cli_security_live_test auvgrav_security_peer)
 set_tests_properties(dds_cli_security_live_test PROPERTIES TIMEOUT 240)
+# The field's own tools on `process` outputs (label tools): GMT mgd77, GDAL ogr2ogr, ncdump + xarray
+# (tests/tools/field_tools_test.py; Debian's /usr/bin/python3 for its modules).
+foreach(tool gmt gdal netcdf)
+  add_test(NAME tools_field_${tool}_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/field_tools_test.py $<TARGET_FILE:auvgrav>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tools-out/${tool} ${tool})
+  set_tests_properties(tools_field_${tool}_test PROPERTIES LABELS tools TIMEOUT 300)
+endforeach()
+# The CMake package: install to a temporary prefix, build and run a consumer with find_package(auvgrav).
+add_test(NAME package_consumer_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/package-consumer)
+set_tests_properties(package_consumer_test PROPERTIES LABELS package TIMEOUT 600)
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 
