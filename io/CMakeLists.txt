@@ -7,7 +7,7 @@ add_subdirectory(dds)  # auvgrav_dds_types: fastddsgen-generated DDS types (priv
 # processing, scenario run, evaluation), onboard (the live node as a library). They build into one
 # library, auvgrav::io, because the rooms use each other both ways at the edges (the mission layer
 # reads recordings and formats; the recorder writes the formats' samples); cli/ is the front end.
-set(AUVGRAV_IO_ROOMS formats config recording dds mission onboard)
+set(AUVGRAV_IO_ROOMS formats config recording dds mission onboard report)
 auvgrav_add_module(io
   SOURCES
     config/src/scenario_file.cpp
@@ -31,8 +31,28 @@ auvgrav_add_module(io
     mission/src/scenario_run.cpp
     onboard/src/onboard_support.cpp
     onboard/src/onboard_node.cpp
+    report/src/triax_psd.cpp
+    report/src/decimate.cpp
+    report/src/html_report.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
   PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3)
+# The report's chart and map libraries come from Debian (libjs-chart.js, libjs-leaflet; tools/install-deps.sh)
+# and are inlined, with our report script and style, into a generated source at build time (README, "QC report").
+set(AUVGRAV_CHARTJS /usr/share/javascript/chart.js/chart.min.js CACHE FILEPATH "Chart.js 3 (UMD, minified) for the HTML report")
+set(AUVGRAV_LEAFLET_JS /usr/share/javascript/leaflet/leaflet.min.js CACHE FILEPATH "Leaflet (minified) for the HTML report")
+set(AUVGRAV_LEAFLET_CSS /usr/share/javascript/leaflet/leaflet.css CACHE FILEPATH "Leaflet's style sheet")
+set(report_assets ${AUVGRAV_CHARTJS} ${AUVGRAV_LEAFLET_JS} ${AUVGRAV_LEAFLET_CSS}
+  ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.js ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.css)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp -DCHARTJS=${AUVGRAV_CHARTJS}
+          -DLEAFLET_JS=${AUVGRAV_LEAFLET_JS} -DLEAFLET_CSS=${AUVGRAV_LEAFLET_CSS}
+          -DREPORT_JS=${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.js
+          -DREPORT_CSS=${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.css
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed-report-assets.cmake
+  DEPENDS ${report_assets} ${PROJECT_SOURCE_DIR}/cmake/embed-report-assets.cmake
+  COMMENT "Vendoring the report's Chart.js and Leaflet")
+target_include_directories(auvgrav_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/report/src)
 foreach(room ${AUVGRAV_IO_ROOMS})
   target_include_directories(auvgrav_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${room}/include>)
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${room}/include/ DESTINATION include)
@@ -58,6 +78,8 @@ add_library(auvgrav_cli STATIC
   cli/bench.cpp
   cli/convert.cpp
   cli/config.cpp
+  cli/psd.cpp
+  cli/qc_report.cpp
 )
 target_include_directories(auvgrav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auvgrav_cli PUBLIC auvgrav::io auvgrav::models auvgrav::engine auvgrav::scenarios

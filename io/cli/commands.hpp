@@ -43,6 +43,10 @@ void add_scenario(CLI::App& app, Context& ctx);  // scenario.cpp
 // `auvgrav config keys` — the key reference, from the schema.
 void add_config(CLI::App& app, Context& ctx);  // config.cpp
 
+// `auvgrav psd` — Welch PSD of the gravity vector or an axis; `auvgrav report` — the HTML QC report.
+void add_psd(CLI::App& app, Context& ctx);     // psd.cpp
+void add_report(CLI::App& app, Context& ctx);  // qc_report.cpp
+
 // `auvgrav bench` — throughput per stage.
 void add_bench(CLI::App& app, Context& ctx);  // bench.cpp
 

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   add_replay(app, ctx);
   add_bench(app, ctx);
   add_config(app, ctx);
+  add_psd(app, ctx);
+  add_report(app, ctx);
 
   try {
     app.parse(argc, argv);
