@@ -97,3 +97,6 @@ auvgrav_stress(clock_offset_500ms 11 navigation.time_offset_s=0.5)
 auvgrav_stress(unseen_seed 44)
 auvgrav_stress(multi_day_4_7d 12345 plan.2.lawnmower.lines=100)
 auvgrav_stress(dvl_noise_5x 519 navigation.velocity_noise_mps=0.05)
+
+# The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
+add_subdirectory(report)

@@ -75,6 +75,7 @@
       status.charts++;
     });
   }
+  function logTicks(v) { var e = Math.log10(v); return Math.abs(e - Math.round(e)) < 1e-6 ? '1e' + Math.round(e) : ''; }
   function axis(title, extra) { return Object.assign({ type: 'linear', title: { display: true, text: title } }, extra || {}); }
   var C = { anomaly: '#1f5fa8', band: 'rgba(31,95,168,0.18)', flag: '#c0392b', x: '#e07b00', y: '#2e8b57', z: '#7b3fb3', v: '#1f5fa8', rest: '#111', floor: '#b3261e' };
   var timeTitle = 'hours since ' + D.meta.t0;
@@ -145,6 +146,11 @@
     'Anomaly with its ±1σ band (the track\'s own sigma_mgal) against time and along-track distance; red: flagged outputs. Resolution (half-wavelength, speed × filter length / 2): ' +
     fmt(T.half_wavelength_m, 0) + ' m, drawn as the black bar on the distance plot.');
   var F = D.flagged;
+  var pad = 0.05 * ((T.y_hi - T.y_lo) || 1);
+  var yRange = (T.y_lo !== null && T.y_hi !== null) ? { min: T.y_lo - pad, max: T.y_hi + pad } : {};
+  var beyond = 0;
+  for (var bi = 0; bi < F.anomaly.length; bi++) if (F.anomaly[bi] !== null && (F.anomaly[bi] < yRange.min || F.anomaly[bi] > yRange.max)) beyond++;
+  if (beyond) ps.appendChild(el('p', { class: 'note', text: 'The y axis spans the unflagged outputs and their band: ' + beyond + ' flagged output(s) (e.g. filter edges) lie beyond it.' }));
   chart(ps, 'tall', {
     type: 'line',
     data: { datasets: [
@@ -152,12 +158,11 @@
       line('+1σ', xy(T.t_h, T.hi), 'rgba(0,0,0,0)', { fill: '-1', backgroundColor: C.band }),
       line('anomaly, mGal', xy(T.t_h, T.anomaly), C.anomaly),
       line('flagged (' + F.total + ')', xy(F.t_h, F.anomaly), C.flag, { showLine: false, pointRadius: 2.5, pointStyle: 'triangle' })] },
-    options: { parsing: false, scales: { x: axis(timeTitle), y: axis('anomaly, mGal') },
+    options: { parsing: false, scales: { x: axis(timeTitle), y: axis('anomaly, mGal', yRange) },
       plugins: { legend: { labels: { filter: function (i) { return i.text.charAt(0) !== '−' && i.text.charAt(0) !== '+'; } } },
         tooltip: { callbacks: { title: tooltipTime.callbacks.title, afterLabel: function (c) { return c.datasetIndex === 3 ? flagText(F.flags[c.dataIndex]) : ''; } } } } }
   });
-  var ymin = Infinity;
-  T.lo.forEach(function (v) { if (v !== null && v < ymin) ymin = v; });
+  var ymin = T.y_lo;
   var d0 = T.dist_km.length ? T.dist_km[0] : 0;
   var hwKm = (T.half_wavelength_m || 0) / 1000;
   chart(ps, 'tall', {
@@ -168,7 +173,7 @@
       line('anomaly, mGal', xy(T.dist_km, T.anomaly), C.anomaly),
       line('flagged', xy(F.dist_km, F.anomaly), C.flag, { showLine: false, pointRadius: 2.5, pointStyle: 'triangle' }),
       line('half-wavelength ' + fmt(T.half_wavelength_m, 0) + ' m', [{ x: d0, y: ymin }, { x: d0 + hwKm, y: ymin }], '#000', { borderWidth: 5 })] },
-    options: { parsing: false, scales: { x: axis('along-track distance, km'), y: axis('anomaly, mGal') },
+    options: { parsing: false, scales: { x: axis('along-track distance, km'), y: axis('anomaly, mGal', yRange) },
       plugins: { legend: { labels: { filter: function (i) { return i.text.charAt(0) !== '−' && i.text.charAt(0) !== '+'; } } } } }
   });
   var fcRows = [];
@@ -251,8 +256,8 @@
       Math.sqrt(fl).toExponential(2) + ' m/s²/√Hz)', [{ x: floorOf.band_hz[0], y: fl }, { x: floorOf.band_hz[1], y: fl }], C.floor, { borderWidth: 3, borderDash: [6, 4] }));
     var lmin = Math.pow(10, Math.floor(Math.log10(pmin))), lmax = Math.pow(10, Math.ceil(Math.log10(pmax)));
     chart(pss, 'tall', { type: 'line', data: { datasets: ds }, options: { parsing: false, scales: {
-      x: axis('frequency, Hz', { type: 'logarithmic' }),
-      y: axis('PSD, m²/s⁴/Hz', { type: 'logarithmic', min: lmin, max: lmax }),
+      x: axis('frequency, Hz', { type: 'logarithmic', ticks: { callback: logTicks } }),
+      y: axis('PSD, m²/s⁴/Hz', { type: 'logarithmic', min: lmin, max: lmax, ticks: { callback: logTicks } }),
       db: axis('dB re 1 (m/s²)²/Hz', { position: 'right', min: 10 * Math.log10(lmin), max: 10 * Math.log10(lmax), grid: { drawOnChartArea: false } }) } } });
     var rows = [];
     ['x', 'y', 'z', 'v'].forEach(function (a) { if (P.axes[a]) rows.push([a, P.axes[a].floor.toExponential(3), fmt(P.axes[a].floor_db, 1), P.axes[a].rms_mps2.toExponential(3)]); });

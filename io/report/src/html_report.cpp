@@ -309,6 +309,13 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
   for (std::size_t i = 0; i < k.size(); ++i)
     if (!(k.flags[i] & ~static_cast<std::uint32_t>(engine::kFlagStatic))) anom_ok.push_back(k.anom[i]);
   if (anom_ok.empty()) anom_ok = k.anom;
+  // The profile's y range: the unflagged outputs with their band (filter edges can be 1000s of mGal off).
+  double y_lo = kNaN, y_hi = kNaN;
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    if ((k.flags[i] & ~static_cast<std::uint32_t>(engine::kFlagStatic)) && flagged_n < k.size()) continue;
+    if (std::isfinite(lo[i]) && !(lo[i] >= y_lo)) y_lo = lo[i];
+    if (std::isfinite(hi[i]) && !(hi[i] <= y_hi)) y_hi = hi[i];
+  }
   D["track"] = {{"n", k.size()},
                 {"shown", idx.size()},
                 {"t_h", arr(th, idx, 1e-5)},
@@ -321,6 +328,8 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
                 {"anomaly_p02", num_or_null(percentile(anom_ok, 0.02))},
                 {"anomaly_p98", num_or_null(percentile(anom_ok, 0.98))},
                 {"length_km", dist.back()},
+                {"y_lo", num_or_null(y_lo)},
+                {"y_hi", num_or_null(y_hi)},
                 {"flag_counts", fc},
                 {"flagged", flagged_n}};
   // Flagged outputs (any flag but static): all up to max_flag_points, then the first per bucket.

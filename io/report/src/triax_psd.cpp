@@ -104,14 +104,15 @@ TriaxPsdResult triax_psd(const std::vector<std::string>& paths, const TriaxPsdOp
     if (s.t_ns < opt.from_ns || s.t_ns > opt.until_ns) continue;
     head.push_back(s);
   }
-  if (head.size() < 17) {
-    throw std::runtime_error("psd: " + std::to_string(head.size()) + " triax samples in the time window of " +
-                             join(paths) + " (at least 17 are needed to find the sampling interval)");
+  if (head.size() < 3) {
+    throw std::runtime_error("psd: " + std::to_string(head.size()) + " triax sample(s) in the time window of " +
+                             join(paths) + " (at least 3 are needed to find the sampling interval)");
   }
   std::vector<std::int64_t> dts;
   for (std::size_t i = 1; i < head.size(); ++i) dts.push_back(head[i].t_ns - head[i - 1].t_ns);
-  std::nth_element(dts.begin(), dts.begin() + 8, dts.end());
-  const std::int64_t dt0 = dts[8];
+  const auto mid = dts.begin() + static_cast<std::ptrdiff_t>((dts.size() - 1) / 2);
+  std::nth_element(dts.begin(), mid, dts.end());
+  const std::int64_t dt0 = *mid;
   if (dt0 <= 0) throw std::runtime_error("psd: the median interval of the first samples of " + join(paths) + " is not positive");
   r.fs_hz = 1e9 / static_cast<double>(dt0);
 

@@ -6,8 +6,8 @@
 /// averaged. The seed's Fig. 3 is this PSD of the gravity vector (microseismic peak and noise floor).
 ///
 /// Streaming in bounded memory: one engine::WelchAccumulator per axis and per segment length tried
-/// (O(nperseg) each, whatever the file length). The sampling interval is the median of the first 16
-/// intervals; a sample whose interval differs from it by more than half of it (a gap, a repeated or
+/// (O(nperseg) each, whatever the file length). The sampling interval is the median of the first (up to)
+/// 16 intervals (the lower median for an even count); a sample whose interval differs from it by more than half of it (a gap, a repeated or
 /// backward time stamp) or that is flagged clipped ends the current segment of every axis: segments never
 /// span a gap (WelchAccumulator::restart), and the breaks are counted by reason.
 ///
@@ -73,7 +73,7 @@ struct TriaxPsdResult {
 
 /// Reads the triax files (in time order, as `process` takes them) and computes the PSD.
 /// @throws std::invalid_argument for bad options; std::runtime_error naming the files when there are
-/// fewer than 17 samples in the window or no complete segment (with the longest run found).
+/// fewer than 3 samples in the window or no complete segment (with the longest run found).
 TriaxPsdResult triax_psd(const std::vector<std::string>& triax_paths, const TriaxPsdOptions& options = {});
 
 /// "m2/s4/Hz" (density) or "m2/s4" (spectrum).
