@@ -12,6 +12,9 @@ PACKAGES=(
   # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.
   cyclonedds-dev cyclonedds-tools
+  # The HTML QC report (`auvgrav report`): Chart.js and Leaflet, inlined at build time; its browser test
+  # runs headless Chromium through a Python (standard library) DevTools client.
+  libjs-chart.js libjs-leaflet chromium python3
 )
 
 missing=()

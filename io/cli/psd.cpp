@@ -36,7 +36,7 @@ void add_psd(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember({"density", "spectrum"}));
   sub->add_option("--from", o->from, "Use samples from this time on (ISO 8601 UTC or Unix seconds)");
   sub->add_option("--until", o->until, "Use samples up to this time");
-  sub->add_option("--floor-band-hz", o->floor_band, "LO,HI: band of the noise floor (median PSD); default fs/8 … 0.45 fs");
+  sub->add_option("--floor-band-hz", o->floor_band, "LO,HI: band of the noise floor (median PSD); default 0.3 fs … 0.45 fs");
   sub->add_option("--out", o->out, "Write the spectrum: F.csv (one row per bin) or F.json (everything)");
   add_json_flag(*sub, ctx.json);
   sub->callback([o, &ctx] {

@@ -683,43 +683,79 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
   // ---------------------------------------------------------------- crossovers
   {
     fs::path xc;
-    for (const auto& c : {dir / "crossovers.csv", L.track / "crossovers.csv"})
+    std::vector<fs::path> cands;
+    if (!opt.crossovers.empty()) {
+      cands.push_back(fs::is_directory(opt.crossovers) ? fs::path(opt.crossovers) / "crossovers.csv" : fs::path(opt.crossovers));
+    } else {
+      cands = {dir / "crossovers.csv", dir / "crossovers" / "crossovers.csv", L.track / "crossovers.csv"};
+    }
+    for (const auto& c : cands)
       if (fs::exists(c)) { xc = c; break; }
     if (xc.empty()) {
-      miss("crossovers", "no crossovers.csv in the folder (auvgrav crossovers writes it)");
+      if (!opt.crossovers.empty()) throw std::runtime_error("--crossovers: '" + cands.front().string() + "' not found");
+      miss("crossovers", "no crossovers.csv in the folder or its crossovers/ (auvgrav crossovers writes it; or give --crossovers)");
     } else {
       try {
-        // Required columns, then the optional ones if the header has them.
-        std::string header;
-        {
-          std::ifstream in(xc);
-          std::getline(in, header);
-          if (!header.empty() && header.back() == '\r') header.pop_back();
-        }
-        const auto has = [&](const std::string& c) { return ("," + header + ",").find("," + c + ",") != std::string::npos; };
-        std::vector<std::string> cols = {"time_a", "lat_deg", "lon_deg", "coe_mgal"};
-        const bool adj = has("coe_adjusted_mgal");
-        if (adj) cols.push_back("coe_adjusted_mgal");
-        detail::Table xt(xc.string(), cols);
-        std::vector<double> la, lo2, ce, ca, v;
-        std::int64_t tn = 0;
-        while (xt.next(v, tn)) {
-          la.push_back(v[1]);
-          lo2.push_back(v[2]);
-          ce.push_back(v[3]);
-          ca.push_back(adj ? v[4] : kNaN);
+        // Named columns: lat_deg, lon_deg, coe_mgal required; coe_after_mgal (after the adjustment) optional.
+        std::ifstream in(xc);
+        std::string line;
+        if (!std::getline(in, line)) throw std::runtime_error(xc.string() + ": empty");
+        const auto split = [](const std::string& t) {
+          std::vector<std::string> f;
+          std::size_t st = 0;
+          while (true) {
+            const auto c = t.find(',', st);
+            f.push_back(t.substr(st, c == std::string::npos ? std::string::npos : c - st));
+            if (c == std::string::npos) break;
+            st = c + 1;
+          }
+          return f;
+        };
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        const auto head = split(line);
+        const auto col = [&](const std::string& n) -> long {
+          const auto it = std::find(head.begin(), head.end(), n);
+          return it == head.end() ? -1 : static_cast<long>(it - head.begin());
+        };
+        const long ila = col("lat_deg"), ilo = col("lon_deg"), ic = col("coe_mgal");
+        long ia = col("coe_after_mgal");
+        if (ia < 0) ia = col("coe_adjusted_mgal");
+        if (ila < 0 || ilo < 0 || ic < 0)
+          throw std::runtime_error(xc.string() + ": needs the columns lat_deg, lon_deg, coe_mgal (header: " + line + ")");
+        std::vector<double> la, lo2, ce, ca;
+        std::size_t ln = 1;
+        while (std::getline(in, line)) {
+          ++ln;
+          if (!line.empty() && line.back() == '\r') line.pop_back();
+          if (line.empty()) continue;
+          const auto f = split(line);
+          const auto get = [&](long i) {
+            if (i < 0) return kNaN;
+            if (static_cast<std::size_t>(i) >= f.size()) throw std::runtime_error(xc.string() + ":" + std::to_string(ln) + ": too few fields");
+            const std::string& t = f[static_cast<std::size_t>(i)];
+            if (t.empty()) return kNaN;
+            char* end = nullptr;
+            const double v = std::strtod(t.c_str(), &end);
+            if (end == t.c_str() || *end != '\0')
+              throw std::runtime_error(xc.string() + ":" + std::to_string(ln) + ": " + head[static_cast<std::size_t>(i)] + " '" + t + "' is not a number");
+            return v;
+          };
+          la.push_back(get(ila));
+          lo2.push_back(get(ilo));
+          ce.push_back(get(ic));
+          ca.push_back(get(ia));
         }
         std::vector<std::size_t> all(ce.size());
         for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
         const double span = std::max({std::fabs(percentile(ce, 0.01)), std::fabs(percentile(ce, 0.99)), 1e-3});
         json X = {{"file", xc.string()}, {"n", ce.size()}, {"lat", arr(la, all, 1e-7)}, {"lon", arr(lo2, all, 1e-7)},
                   {"coe", arr(ce, all, 1e-4)}, {"hist_before", histogram(ce, -span, span, 30)}};
-        if (adj) {
+        if (ia >= 0) {
           X["coe_adjusted"] = arr(ca, all, 1e-4);
           X["hist_after"] = histogram(ca, -span, span, 30);
         }
-        for (const auto& c : {xc.parent_path() / "crossovers.json"})
-          if (fs::exists(c)) X["summary"] = read_json_file(c);
+        const fs::path xs = xc.parent_path() / "summary.json";
+        if (fs::exists(xs) && fs::weakly_canonical(xc.parent_path()) != fs::weakly_canonical(L.track)) X["summary"] = read_json_file(xs);
         D["crossovers"] = X;
       } catch (const std::exception& e) {
         miss("crossovers", e.what());

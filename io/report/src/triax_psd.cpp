@@ -213,7 +213,7 @@ TriaxPsdResult triax_psd(const std::vector<std::string>& paths, const TriaxPsdOp
     r.floor_lo_hz = opt.floor_lo_hz;
     r.floor_hi_hz = opt.floor_hi_hz;
   } else {
-    r.floor_lo_hz = r.fs_hz / 8.0;
+    r.floor_lo_hz = 0.3 * r.fs_hz;
     r.floor_hi_hz = 0.45 * r.fs_hz;
   }
   const double df = r.fs_hz / static_cast<double>(r.nperseg);

@@ -22,10 +22,11 @@
 /// max_flag_points, then one per bucket. Values are rounded for display (times 0.1 s, mGal 1e-4, …);
 /// the numbers in tables are the files' own.
 ///
-/// Crossovers (expected format; `auvgrav crossovers` writes it): DIR/crossovers.csv with a header naming
-/// at least time_a, time_b (ISO 8601 or Unix s), lat_deg, lon_deg, and coe_mgal (line A − line B before
-/// adjustment); optional coe_adjusted_mgal (after), line_a, line_b. DIR/crossovers.json (any object) is
-/// shown as a table of its scalar fields.
+/// Crossovers (the format `auvgrav crossovers` writes): crossovers.csv in DIR, DIR/crossovers/ or given
+/// with --crossovers, a header naming at least lat_deg, lon_deg and coe_mgal (line 1 − line 2 at the
+/// crossing, before adjustment), optionally coe_after_mgal (after the adjustment; coe_adjusted_mgal is
+/// read too); other columns are ignored. A summary.json beside it (not the track's own) is shown as a
+/// table of its scalar fields.
 
 #include <cstdint>
 #include <string>
@@ -39,6 +40,7 @@ struct HtmlReportOptions {
   std::string truth;               ///< truth.csv; "" = DIR/sim/truth.csv or DIR/truth.csv when present
   std::vector<std::string> triax;  ///< triax files for the PSD; empty = summary.json's inputs, else DIR/sim/triax.csv
   std::vector<std::string> config; ///< configuration files to show; the folder's *.yaml are always shown
+  std::string crossovers;          ///< crossovers.csv or the folder holding it; "" = look in DIR
   std::string title;               ///< "" = the folder name
   std::size_t max_points = 4000;   ///< display points per series (min/max per bucket beyond)
   std::size_t max_flag_points = 2000;

@@ -42,8 +42,9 @@ struct TriaxPsdOptions {
   std::int64_t from_ns = std::numeric_limits<std::int64_t>::min();
   std::int64_t until_ns = std::numeric_limits<std::int64_t>::max();
   /// Band of the noise-floor estimate (the median PSD over it, engine::noise_floor). When lo ≥ hi the
-  /// band is [fs/8, fs/2·0.9]: above the microseismic peak and the sensor IIR's corner at the seed's
-  /// 1-Hz logging rate, below Nyquist.
+  /// band is [0.3 fs, 0.45 fs]: the top of the spectrum, where the record is flat at its noise floor
+  /// (above the microseismic peak and, at the seed's 1-Hz logging with the IIR corner at 0.16 Hz, past
+  /// the filter's roll-off), below Nyquist.
   double floor_lo_hz = 0.0, floor_hi_hz = 0.0;
 };
 
