@@ -4,7 +4,8 @@ add_subdirectory(dds)  # auvgrav_dds_types: fastddsgen-generated DDS types (priv
 # io/ is split into rooms by concern, each with its own include folder (auvgrav/io/<room>/…) and
 # sources: formats (files in and out), config (the schema and the strict YAML readers), recording
 # (rosbag2 recordings), dds (Fast DDS; the generated types stay in dds/ and private), mission (two-pass
-# processing, scenario run, evaluation), onboard (the live node as a library). They build into one
+# processing, scenario run, evaluation), onboard (the live node as a library), report (the HTML QC report
+# and the triax PSD). They build into one
 # library, auvgrav::io, because the rooms use each other both ways at the edges (the mission layer
 # reads recordings and formats; the recorder writes the formats' samples); cli/ is the front end.
 set(AUVGRAV_IO_ROOMS formats config recording dds mission onboard report)

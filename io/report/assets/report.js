@@ -287,7 +287,7 @@
     chart(g2, '', { type: 'bar', data: { labels: centers(E.hist_e_all), datasets: [
       { label: 'all compared', data: E.hist_e_all.counts, backgroundColor: 'rgba(179,38,30,0.35)', barPercentage: 1, categoryPercentage: 1, grouped: false },
       { label: 'unflagged', data: E.hist_e_unflagged.counts, backgroundColor: 'rgba(31,95,168,0.7)', barPercentage: 1, categoryPercentage: 1, grouped: false }] },
-      options: { scales: { x: { title: { display: true, text: 'error, mGal' } }, y: { title: { display: true, text: 'outputs' } } } } });
+      options: { scales: { x: { title: { display: true, text: 'error, mGal (' + (E.hist_e_all.below + E.hist_e_all.above) + ' outputs beyond the range)' } }, y: { title: { display: true, text: 'outputs' } } } } });
     var hz = E.hist_z, w = hz.edges[1] - hz.edges[0], normal = [];
     for (var i = 0; i + 1 < hz.edges.length; i++) { var z = (hz.edges[i] + hz.edges[i + 1]) / 2; normal.push(E.n_z * w * Math.exp(-z * z / 2) / Math.sqrt(2 * Math.PI)); }
     chart(g2, '', { type: 'bar', data: { labels: centers(hz), datasets: [

@@ -633,7 +633,8 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
     for (std::size_t i = 0; i < ee.size(); ++i)
       if (!(ef[i] & kDriftFitExcludedFlags)) e_ok.push_back(ee[i]);
     const auto& st = ev.stats;
-    const double span = std::max({std::fabs(percentile(ee, 0.005)), std::fabs(percentile(ee, 0.995)), 1e-3});
+    const auto& span_of = e_ok.empty() ? ee : e_ok;  // the unflagged errors set the range; beyond: counted
+    const double span = std::max({std::fabs(percentile(span_of, 0.005)), std::fabs(percentile(span_of, 0.995)), 1e-3});
     json E = {{"truth", truth},
               {"n", ee.size()},
               {"t_h", arr(eh, ei, 1e-5)},
