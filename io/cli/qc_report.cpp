@@ -22,6 +22,8 @@ void add_report(CLI::App& app, Context& ctx) {
   sub->add_option("--triax", o->triax, "Triax file(s) for the PSD (default: summary.json's inputs)")->check(CLI::ExistingFile);
   sub->add_option("--config", o->config, "Configuration file(s) to show (the folder's *.yaml are always shown)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--prior", o->prior, "The prior (bench) calibration.json to show (default: DIR/prior/calibration.json)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--crossovers", o->crossovers, "crossovers.csv of auvgrav crossovers, or its folder (default: DIR, DIR/crossovers)")
       ->check(CLI::ExistingPath);
   sub->add_option("--title", o->title, "Title (default: the folder's name)");

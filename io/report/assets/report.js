@@ -30,7 +30,7 @@
     if (d === undefined) d = 4;
     var a = Math.abs(v);
     if (a !== 0 && (a < 1e-3 || a >= 1e7)) return v.toExponential(3);
-    return v.toFixed(d).replace(/\.?0+$/, function (m) { return m.indexOf('.') >= 0 ? '' : m; });
+    return String(parseFloat(v.toFixed(d)));
   }
   function pct(v) { return (v === null || v === undefined) ? '—' : (100 * v).toFixed(1) + ' %'; }
   function kvTable(rows) {
@@ -205,6 +205,13 @@
       ['observations', fmt(K.n_observations, 0)], ['down-weighted', fmt(K.n_downweighted, 0)]]));
     if (K.file_data_used) cal.appendChild(el('p', { class: 'note', text: 'Data used: ' + K.file_data_used }));
     if (K.warnings && K.warnings.length) cal.appendChild(el('ul', { class: 'warn' }, K.warnings.map(function (w) { return el('li', { text: w }); })));
+    if (K.prior) {
+      cal.appendChild(el('h3', { text: 'Prior (bench) calibration' }));
+      cal.appendChild(el('p', { class: 'note', text: K.prior.file + ', t0 ' + K.prior.t0 + ', residual RMS ' + fmt(K.prior.residual_rms_mgal, 4) + ' mGal. ' + (K.prior.data_used || '') }));
+      cal.appendChild(table(['parameter', 'value', '1σ', 'estimated'], K.prior.parameters.map(function (p) {
+        return [p.name, fmt(p.value, 5), fmt(p.sigma, 5), p.estimated ? 'yes' : 'no'];
+      })));
+    }
     var tr = (K.tie_residuals || []).filter(function (t) { return t.n > 0; });
     if (tr.length) {
       cal.appendChild(el('h3', { text: 'Tie residuals' }));

@@ -424,6 +424,21 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
     } else {
       miss("calibration", "summary.json has no calibration");
     }
+    // The prior (bench) calibration: --prior, else scenario run's prior/calibration.json.
+    fs::path prior = opt.prior;
+    if (prior.empty())
+      for (const auto& c : {dir / "prior" / "calibration.json", dir / "all" / "prior" / "calibration.json"})
+        if (fs::exists(c)) { prior = c; break; }
+    if (!prior.empty()) {
+      const json pj = read_json_file(prior);
+      json pp = json::array();
+      if (pj.contains("parameters") && pj["parameters"].is_object())
+        for (const auto& [name, e] : pj["parameters"].items())
+          pp.push_back({{"name", name}, {"value", e.value("value", kNaN)}, {"sigma", e.value("sigma", kNaN)},
+                        {"estimated", e.value("estimated", false)}});
+      cal["prior"] = {{"file", prior.string()}, {"t0", pj.value("t0", std::string())}, {"parameters", pp},
+                      {"residual_rms_mgal", pj.value("residual_rms_mgal", kNaN)}, {"data_used", pj.value("data_used", std::string())}};
+    }
     if (fs::exists(L.track / "calibration.json")) {
       const json cj = read_json_file(L.track / "calibration.json");
       for (const char* key : {"t0", "data_used", "n_downweighted", "covariance_parameters", "covariance_mgal2", "model"})

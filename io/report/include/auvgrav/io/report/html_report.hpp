@@ -40,6 +40,7 @@ struct HtmlReportOptions {
   std::string truth;               ///< truth.csv; "" = DIR/sim/truth.csv or DIR/truth.csv when present
   std::vector<std::string> triax;  ///< triax files for the PSD; empty = summary.json's inputs, else DIR/sim/triax.csv
   std::vector<std::string> config; ///< configuration files to show; the folder's *.yaml are always shown
+  std::string prior;               ///< the prior (bench) calibration.json; "" = DIR/prior/calibration.json if there
   std::string crossovers;          ///< crossovers.csv or the folder holding it; "" = look in DIR
   std::string title;               ///< "" = the folder name
   std::size_t max_points = 4000;   ///< display points per series (min/max per bucket beyond)
