@@ -18,6 +18,9 @@ PACKAGES=(
   # Test-only: the field's own tools read our outputs in tests/tools (GMT mgd77, GDAL ogr2ogr, ncdump,
   # xarray / netCDF4 from Debian's Python).
   gmt gdal-bin netcdf-bin python3-xarray python3-netcdf4
+  # The HTML QC report (`auvgrav report`): Chart.js and Leaflet, inlined at build time; its browser test
+  # runs headless Chromium through a Python (standard library) DevTools client.
+  libjs-chart.js libjs-leaflet chromium python3
 )
 
 missing=()
