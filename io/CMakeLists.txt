@@ -18,6 +18,7 @@ auvgrav_add_module(io
     formats/src/csv_writer.cpp
     formats/src/mission_files.cpp
     dds/src/dds.cpp
+    dds/src/dds_test_faults.cpp
     recording/src/recording.cpp
     recording/src/recording_sources.cpp
     formats/src/csv_reader.cpp

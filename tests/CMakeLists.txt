@@ -51,6 +51,12 @@ target_compile_definitions(dds_cli_security_live_test PRIVATE
   AUVGRAV_SECURITY_PEER="$<TARGET_FILE:auvgrav_security_peer>")
 add_dependencies(dds_cli_security_live_test auvgrav_security_peer)
 set_tests_properties(dds_cli_security_live_test PROPERTIES TIMEOUT 240)
+# Issue #11 loss: the network-namespace partition is its own ctest test, reported as skipped (not passed)
+# where `ip netns` is unavailable (not root, or a container without the permission).
+set_tests_properties(dds_cli_live_loss_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-*NetworkNamespaces*")
+add_test(NAME dds_cli_live_loss_netns_test COMMAND dds_cli_live_loss_test --gtest_filter=*NetworkNamespaces*)
+set_tests_properties(dds_cli_live_loss_netns_test PROPERTIES LABELS dds TIMEOUT 120
+                     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 

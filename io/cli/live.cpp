@@ -25,8 +25,16 @@ void report_live(Report& report, const io::OnboardSummary& s) {
   report.add("recording", s.recording_dir);
   report.add("triax_received", static_cast<double>(s.triax.received));
   report.add("nav_received", static_cast<double>(s.nav.received));
-  report.add("triax_lost", static_cast<double>(s.triax.lost));
-  report.add("nav_lost", static_cast<double>(s.nav.lost));
+  report.add("triax_lost", static_cast<double>(s.triax_loss.missing));
+  report.add("nav_lost", static_cast<double>(s.nav_loss.missing));
+  report.add("triax_lost_fraction", s.triax_loss.missing_fraction);
+  report.add("nav_lost_fraction", s.nav_loss.missing_fraction);
+  report.add("triax_duplicates", static_cast<double>(s.triax_loss.duplicates));
+  report.add("nav_duplicates", static_cast<double>(s.nav_loss.duplicates));
+  report.add("triax_gap_events", static_cast<double>(s.triax_loss.gap_events));
+  report.add("nav_gap_events", static_cast<double>(s.nav_loss.gap_events));
+  report.add("triax_dds_sample_lost", static_cast<double>(s.triax.lost));
+  report.add("nav_dds_sample_lost", static_cast<double>(s.nav.lost));
   report.add("max_triax_publishers", static_cast<double>(s.triax.max_publishers));
   report.add("triax_incompatible_writers", static_cast<double>(s.triax.incompatible_writers));
   report.add("nav_incompatible_writers", static_cast<double>(s.nav.incompatible_writers));
@@ -93,12 +101,33 @@ void add_live(CLI::App& app, Context& ctx) {
                   "against a process crash only")
       ->check(CLI::IsMember({"full", "normal"}))
       ->capture_default_str();
+  // Loss and the exit code (README, "Loss accounting"): every lost sample is counted and warned about; a
+  // run that lost more than this fraction of either input stream exits 1 (its files are complete and the
+  // outputs at the gaps flagged, but the track is not what the vehicle measured).
+  auto max_lost = std::make_shared<double>(0.05);
+  sub->add_option("--max-lost-fraction", *max_lost,
+                  "Exit 1 when more than this fraction of the triax or nav samples never arrived (0..1; the "
+                  "files are still written, the loss counted and warned about)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   add_json_flag(*sub, ctx.json);
-  sub->callback([o, &ctx] {
+  sub->callback([o, max_lost, &ctx] {
     io::OnboardNode node(onboard_config(*o, "auvgrav-live"));
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    report_live(ctx.report, node.run(g_stop));
+    const io::OnboardSummary s = node.run(g_stop);
+    report_live(ctx.report, s);
+    for (const auto* l : {&s.triax_loss, &s.nav_loss}) {
+      if (l->missing_fraction > *max_lost) {
+        std::fprintf(stderr,
+                     "auvgrav live: ERROR: %.3g %% of the %s samples never arrived (%llu of %llu; "
+                     "--max-lost-fraction %.3g): exit 1\n",
+                     100 * l->missing_fraction, l == &s.triax_loss ? "triax" : "nav",
+                     static_cast<unsigned long long>(l->missing),
+                     static_cast<unsigned long long>(l->missing + l->recorded), *max_lost);
+        ctx.exit_code = 1;
+      }
+    }
   });
 }
 

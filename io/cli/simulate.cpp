@@ -63,6 +63,11 @@ class PublishingSink final : public scenarios::SimulationSink {
     nav_.wait_for_acknowledgments(std::chrono::milliseconds(10000));
   }
   std::uint64_t published() const { return triax_.stats().published + nav_.stats().published; }
+  /// Published while no subscriber was matched (WriterStats::unmatched), per stream.
+  std::uint64_t triax_unmatched() const { return triax_.stats().unmatched; }
+  std::uint64_t triax_published() const { return triax_.stats().published; }
+  std::uint64_t nav_published() const { return nav_.stats().published; }
+  std::uint64_t nav_unmatched() const { return nav_.stats().unmatched; }
   std::uint64_t failed() const { return failed_; }
   std::uint64_t retries() const { return retries_; }
   std::uint64_t nav_withheld() const { return nav_withheld_; }
@@ -210,7 +215,8 @@ void add_simulate(CLI::App& app, Context& ctx) {
       writer.emplace(o->out, [&](double fr) { progress.update(fr); });
     }
     scenarios::SimulationStats st;
-    std::uint64_t published = 0, failed = 0, retries = 0, nav_withheld = 0;
+    std::uint64_t published = 0, failed = 0, retries = 0, nav_withheld = 0, triax_unmatched = 0, nav_unmatched = 0;
+    std::uint64_t triax_published = 0, nav_published = 0;
     if (o->publish) {
       io::DdsNode node(dds_config(o->dds, "auvgrav-simulate"));
       std::optional<io::DdsNode> nav_node;
@@ -240,6 +246,18 @@ void add_simulate(CLI::App& app, Context& ctx) {
       failed = pub.failed();
       retries = pub.retries();
       nav_withheld = pub.nav_withheld();
+      triax_unmatched = pub.triax_unmatched();
+      triax_published = pub.triax_published();
+      nav_published = pub.nav_published();
+      nav_unmatched = pub.nav_unmatched();
+      if (triax_unmatched + nav_unmatched > 0) {
+        std::fprintf(stderr,
+                     "auvgrav simulate: WARNING: %llu triax and %llu nav samples were published while no "
+                     "subscriber was matched (a partition or a subscriber restart): only the last "
+                     "--backlog-samples %d of each stream can reach a subscriber that (re)joins\n",
+                     static_cast<unsigned long long>(triax_unmatched), static_cast<unsigned long long>(nav_unmatched),
+                     o->backlog_samples);
+      }
     } else {
       st = sim.run(*writer);
     }
@@ -262,6 +280,10 @@ void add_simulate(CLI::App& app, Context& ctx) {
       ctx.report.add("publish_retries", static_cast<double>(retries));
       ctx.report.add("publish_failed", static_cast<double>(failed));
       ctx.report.add("nav_withheld", static_cast<double>(nav_withheld));
+      ctx.report.add("triax_published", static_cast<double>(triax_published));
+      ctx.report.add("nav_published", static_cast<double>(nav_published));
+      ctx.report.add("triax_published_unmatched", static_cast<double>(triax_unmatched));
+      ctx.report.add("nav_published_unmatched", static_cast<double>(nav_unmatched));
       if (failed > 0) ctx.exit_code = 1;
     }
     ctx.report.add("elapsed_s", elapsed, "s");

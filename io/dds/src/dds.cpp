@@ -17,6 +17,7 @@
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -36,6 +37,7 @@
 
 #include "auvgrav/engine/pipeline.hpp"
 #include "convert.hpp"
+#include "dds_test_faults.hpp"
 
 namespace fdds = eprosima::fastdds::dds;  // not `dds`: Fast DDS 2.9 declares a global ::dds namespace
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
@@ -252,6 +254,7 @@ struct DdsNode::Impl {
       p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
     }
     security_on = std::any_of(p.begin(), p.end(), [](const auto& prop) { return prop.name() == "dds.sec.auth.plugin"; });
+    detail::apply_test_faults(qos, config.transport == T::kUdpLoopback);  // TEST ONLY (dds_test_faults.hpp)
     disable_intraprocess_delivery();
     participant = factory->create_participant(static_cast<fdds::DomainId_t>(config.domain_id), qos);
     if (participant == nullptr) {
@@ -359,7 +362,7 @@ bool EngineStatusMsg::operator==(const EngineStatusMsg& o) const {
 
 namespace detail {
 
-class WriterCore {
+class WriterCore : public fdds::DataWriterListener {
  public:
   WriterCore(std::shared_ptr<DdsNode::Impl> node, std::string_view topic_name, fdds::TopicDataType* type,
              const fdds::DataWriterQos& qos)
@@ -367,7 +370,7 @@ class WriterCore {
         max_blocking_(std::chrono::seconds(qos.reliability().max_blocking_time.seconds) +
                       std::chrono::nanoseconds(qos.reliability().max_blocking_time.nanosec)) {
     fdds::Topic* topic = node_->topic(topic_name, type);
-    writer_ = node_->publisher->create_datawriter(topic, qos);
+    writer_ = node_->publisher->create_datawriter(topic, qos, this, fdds::StatusMask::publication_matched());
     if (writer_ == nullptr) {
       throw std::runtime_error("DDS: cannot create a writer on " + std::string(topic_name) +
                                (node_->security_on ? " (DDS-Security: do this participant's permissions allow "
@@ -375,7 +378,14 @@ class WriterCore {
                                                    : ""));
     }
   }
-  ~WriterCore() { node_->publisher->delete_datawriter(writer_); }
+  ~WriterCore() override {
+    writer_->set_listener(nullptr);
+    node_->publisher->delete_datawriter(writer_);
+  }
+  // DDS thread: the readers matched now (WriterStats::unmatched counts the samples written while 0).
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& st) override {
+    matched_now_.store(st.current_count, std::memory_order_relaxed);
+  }
   WriterCore(const WriterCore&) = delete;
   WriterCore& operator=(const WriterCore&) = delete;
 
@@ -390,6 +400,7 @@ class WriterCore {
       ok = writer_->write(msg);
     }
     (ok ? published_ : failed_).fetch_add(1, std::memory_order_relaxed);
+    if (ok && matched_now_.load(std::memory_order_relaxed) == 0) unmatched_.fetch_add(1, std::memory_order_relaxed);
     return ok;
   }
   int matched() const {
@@ -400,13 +411,14 @@ class WriterCore {
   bool wait_for_acks(std::chrono::milliseconds timeout) const {
     return writer_->wait_for_acknowledgments(to_duration(timeout)) == ReturnCode::RETCODE_OK;
   }
-  WriterStats stats() const { return {published_.load(), failed_.load()}; }
+  WriterStats stats() const { return {published_.load(), failed_.load(), unmatched_.load()}; }
 
  private:
   std::shared_ptr<DdsNode::Impl> node_;
   std::chrono::nanoseconds max_blocking_;  ///< the QoS's reliability.max_blocking_time
   fdds::DataWriter* writer_ = nullptr;
-  std::atomic<std::uint64_t> published_{0}, failed_{0};
+  std::atomic<std::uint64_t> published_{0}, failed_{0}, unmatched_{0};
+  std::atomic<int> matched_now_{0};
 };
 
 }  // namespace detail

@@ -30,11 +30,19 @@ const char* const kOnboardLatencyNote =
     "that first includes a sample is stamped filter_delay_s before it, so the gravity value *at* a sample's "
     "time is published filter_delay_s (data time) later.";
 
+const char* const kOnboardLossNote =
+    "triax_lost: samples that never arrived, from the gaps of the triax seq (exact); nav_lost: from the gaps of "
+    "the nav time stamps against the nominal interval (the median of the last 15; exact for a regular stream, "
+    "and it cannot tell a sample lost on the way from one the navigation never produced). Both cover the "
+    "whole recording (a resumed run's replayed part included). Samples re-sent from the publishers' history "
+    "(after a restart or a rediscovery) that the recording already holds are dropped (duplicates). "
+    "dds_sample_lost is Fast DDS's SAMPLE_LOST count, for information: after a restart it includes history "
+    "the recording already holds.";
+
 namespace {
 
 using onboard::Checkpoint;
 using onboard::LatencyHistogram;
-using onboard::RecordedTail;
 using Log = std::function<void(const std::string&)>;
 
 std::int64_t wall_ns() {
@@ -206,6 +214,7 @@ struct OnboardNode::Impl {
   std::string fingerprint;
   std::filesystem::path ckpt_path;
   std::string rec_dir, rec_abs;
+  std::string rec_rel;  // checkpoint.json "recording": relative to OUT, empty when outside
   std::optional<Checkpoint> ck;
   // In creation order (destroyed in reverse, as before the node was a class).
   std::optional<Recorder> recorder;
@@ -228,9 +237,23 @@ struct OnboardNode::Impl {
   bool output_pending = false;
   std::optional<engine::Pipeline> pipeline;  // last: its callbacks use everything above
 
+  // Loss accounting per input topic (0 triax, 1 nav): onboard_support.hpp, StreamTracker.
+  onboard::StreamTracker track[2] = {{onboard::kRecordedTailWindow, true}, {onboard::kRecordedTailWindow, false}};
+  std::uint64_t duplicates[2] = {0, 0};            // re-sent samples already recorded (dropped)
+  std::uint64_t missing_in_recording[2] = {0, 0};  // resume: holes the replayed recording already had
+  bool health_loss = false;
+  static constexpr std::uint64_t kLoggedGaps = 20;  // gap warnings per topic; the rest only counted
+
   std::uint64_t checkpoints = 0;
   double checkpoint_total_s = 0, checkpoint_max_s = 0;
   std::string health = "ok";
+  /// health as published: the publisher warning, and the loss so far.
+  std::string health_text() const {
+    if (!health_loss) return health;
+    std::string loss = "lost " + std::to_string(track[0].missing()) + " triax (by seq), ~" +
+                       std::to_string(track[1].missing()) + " nav";
+    return health == "ok" ? "warning: " + loss : health + "; " + loss;
+  }
   bool ran = false;
 
   mutable std::mutex status_mutex;
@@ -267,11 +290,27 @@ OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
                                "differs from the checkpoint's " + ck->fingerprint + " in '" + ckpt_path.string() +
                                "': resume with the configuration and calibration of the interrupted run");
     }
-    if (!o.recording_dir.empty() &&
-        std::filesystem::weakly_canonical(o.recording_dir) != std::filesystem::weakly_canonical(ck->recording))
-      throw std::runtime_error("--resume: --record '" + o.recording_dir + "' is not the checkpoint's recording '" +
-                               ck->recording + "'");
-    rec_dir = ck->recording;
+    // The checkpoint names its recording relative to OUT (read_checkpoint refused anything else), so a
+    // copied or moved OUT resumes its own copy; a recording outside OUT must be given again (--record).
+    if (ck->recording.empty()) {
+      if (o.recording_dir.empty()) {
+        throw std::runtime_error("--resume: '" + ckpt_path.string() + "': the interrupted run recorded outside '" +
+                                 o.out_dir + "' (field 'recording' is null): pass its --record again");
+      }
+    } else {
+      const std::filesystem::path own = std::filesystem::path(o.out_dir) / ck->recording;
+      if (!o.recording_dir.empty() &&
+          std::filesystem::weakly_canonical(o.recording_dir) != std::filesystem::weakly_canonical(own)) {
+        throw std::runtime_error("--resume: --record '" + o.recording_dir + "' is not the checkpoint's recording '" +
+                                 own.string() + "'");
+      }
+      std::error_code ec;
+      if (!std::filesystem::is_directory(own, ec)) {
+        throw std::runtime_error("--resume: cannot resume: the checkpoint's recording '" + own.string() +
+                                 "' (field 'recording' of '" + ckpt_path.string() + "') is not a folder");
+      }
+      rec_dir = own.string();
+    }
   } else if (std::filesystem::exists(ckpt_path)) {
     throw std::runtime_error("'" + o.out_dir + "' holds the checkpoint of an earlier run (" + ckpt_path.string() +
                              "): pass --resume to continue it, or use another --out");
@@ -291,12 +330,20 @@ OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
                                std::to_string(ck->triax) + " / " + std::to_string(ck->nav) + " (id " +
                                std::to_string(ck->last_id) + "): lost or replaced");
     }
+    if (ck->last_id > 0 && at.start_ns != ck->recording_start_ns) {
+      throw std::runtime_error("--resume: the recording " + recorder->db_path() + " starts at " +
+                               models::format_iso8601_utc_ns(at.start_ns) + ", the checkpoint's (field "
+                               "'recording_start_ns' of '" + ckpt_path.string() + "') at " +
+                               models::format_iso8601_utc_ns(ck->recording_start_ns) +
+                               ": not the interrupted run's recording");
+    }
   }
   TrackWriterOptions topt;
   topt.append = o.resume;
   if (ck) topt.cut_to = ck->tracks;
   writers.emplace(o.out_dir, topt);
   rec_abs = std::filesystem::absolute(rec_dir).lexically_normal().string();
+  rec_rel = onboard::recording_relative_to_out(o.out_dir, rec_dir);
   node.emplace(o.dds);
   InputSubscriber::Options sopt;
   sopt.durable = o.durable_inputs;
@@ -343,7 +390,11 @@ OnboardStatus OnboardNode::Impl::current_status(OnboardStatus::Phase phase, doub
   s.last_output_t_ns = last_output_t;
   s.triax_publishers = inputs->triax_publishers();
   s.nav_publishers = inputs->nav_publishers();
-  s.health = health;
+  s.health = health_text();
+  s.triax_lost = track[0].missing();
+  s.nav_lost = track[1].missing();
+  s.triax_duplicates = duplicates[0];
+  s.nav_duplicates = duplicates[1];
   s.checkpoints = checkpoints;
   s.elapsed_s = elapsed_s;
   return s;
@@ -354,7 +405,8 @@ void OnboardNode::Impl::write_checkpoint(bool clean, const TrackSetPosition& tra
   nlohmann::json j = {
       {"format", onboard::kCheckpointFormat},
       {"version", onboard::kCheckpointVersion},
-      {"recording", rec_abs},
+      {"recording", rec_rel.empty() ? nlohmann::json(nullptr) : nlohmann::json(rec_rel)},
+      {"recording_start_ns", rs.last_id > 0 ? rs.start_ns : 0},
       {"config_fingerprint", fingerprint},
       {"inputs_recorded", {{"triax", rs.triax}, {"nav", rs.nav}}},
       {"last_t_ns", {{"triax", last_t[0]}, {"nav", last_t[1]}}},
@@ -392,7 +444,6 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   InputSubscriber& in_sub = *inputs;
   // Resume: rebuild the engine state from the recording (outputs already written are skipped by the
   // writers, already published ones are not published again).
-  RecordedTail tail(onboard::kRecordedTailWindow);
   std::uint64_t replayed = 0, replay_outputs = 0;
   double replay_s = 0;
   if (ck) {
@@ -404,18 +455,25 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
     RecordedMessage m;
     while (reader.next(m)) {
       if (const auto* t = std::get_if<TriaxSample>(&m.sample)) {
-        tail.add(*t);
+        track[0].add(t->t_ns, t->seq);
         last_t[0] = t->t_ns;
         pl.push_triax(*t);
         ++replayed;
       } else if (const auto* n = std::get_if<NavSample>(&m.sample)) {
-        tail.add(*n);
+        track[1].add(n->t_ns, 0);
         last_t[1] = n->t_ns;
         pl.push_nav(*n);
         ++replayed;
       }
     }
     replay_outputs = outputs;
+    missing_in_recording[0] = track[0].missing();
+    missing_in_recording[1] = track[1].missing();
+    if (last_t[0] < ck->last_t_triax_ns || last_t[1] < ck->last_t_nav_ns) {
+      throw std::runtime_error("--resume: the recording " + recorder->db_path() + " ends before the checkpoint's "
+                               "last_t_ns (triax " + models::format_iso8601_utc_ns(ck->last_t_triax_ns) + ", nav " +
+                               models::format_iso8601_utc_ns(ck->last_t_nav_ns) + "): not the interrupted run's recording");
+    }
     replay_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (publish_from > outputs) {
       say(o.log, "live: WARNING: the interrupted run published %llu outputs, the replay gives %llu",
@@ -437,27 +495,43 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   auto last_rx = start, last_status = start, last_checkpoint = start, last_snapshot = start;
   const auto checkpoint_every = std::chrono::duration<double>(o.checkpoint_s);
   bool had_data = false;
-  std::uint64_t backlog_duplicates[2] = {0, 0};
-  std::uint64_t triax_unrecovered = 0, nav_unrecovered_estimate = 0;
+  std::uint64_t boundary_duplicates[2] = {0, 0};  // resume: re-sent samples before the first new one
+  std::uint64_t boundary_missing[2] = {0, 0};     // resume: missing at the first new sample (the outage)
   bool first_new[2] = {ck.has_value(), ck.has_value()};
   say(o.log, "live: listening on domain %d (%s), recording to %s", o.dds.domain_id, transport_name(o.dds.transport),
       rec_dir.c_str());
   set_phase(OnboardStatus::Phase::kListening, 0);
   Input in;
+  // A sample that is not a re-sent duplicate: counts the hole before it (steady state, after a rediscovery
+  // or across a restart alike), warns, and is recorded before it is processed (nothing received is lost).
+  const auto on_new = [&](int k, std::int64_t t_ns, std::uint32_t seq) {
+    const std::uint64_t missing = track[k].add(t_ns, seq);
+    if (first_new[k]) {
+      first_new[k] = false;
+      boundary_missing[k] = missing;
+    }
+    if (missing > 0) {
+      health_loss = true;
+      if (track[k].gap_events() <= kLoggedGaps) {
+        say(o.log, "live: WARNING: %llu %s sample(s) missing before %s (%s)%s",
+            static_cast<unsigned long long>(missing), k == 0 ? "triax" : "nav",
+            models::format_iso8601_utc_ns(t_ns).c_str(),
+            k == 0 ? ("by seq, now " + std::to_string(seq)).c_str() : "estimated from the nav interval",
+            track[k].gap_events() == kLoggedGaps ? "; further gaps are counted, not logged" : "");
+      }
+    }
+  };
   while (!stop.stop_requested()) {
     const auto now = std::chrono::steady_clock::now();
     if (in_sub.poll(in, std::chrono::milliseconds(100))) {
       // Record first: nothing received is lost, whatever processing makes of it.
       if (in.is_triax()) {
         const auto& s = std::get<TriaxSample>(in.sample);
-        if (ck && tail.holds(s)) {
-          ++backlog_duplicates[0];  // re-sent from the publisher's history, already recorded
+        if (track[0].holds(s.t_ns, s.seq)) {
+          ++duplicates[0];  // re-sent from the publisher's history, already recorded
+          if (first_new[0]) ++boundary_duplicates[0];
         } else {
-          if (first_new[0]) {  // the first sample after the restart: was anything lost in the outage?
-            first_new[0] = false;
-            if (tail.have_triax()) triax_unrecovered = static_cast<std::uint32_t>(s.seq - tail.last_seq() - 1u);
-            if (triax_unrecovered > 0x7fffffffu) triax_unrecovered = 0;  // seq went back: a new publisher
-          }
+          on_new(0, s.t_ns, s.seq);
           recorder->record(s, in.receive_time_ns);
           last_t[0] = s.t_ns;
           pending.emplace_back(s.t_ns, in.source_time_ns);
@@ -466,17 +540,11 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
         }
       } else {
         const auto& s = std::get<NavSample>(in.sample);
-        if (ck && tail.holds(s)) {
-          ++backlog_duplicates[1];
+        if (track[1].holds(s.t_ns, 0)) {
+          ++duplicates[1];
+          if (first_new[1]) ++boundary_duplicates[1];
         } else {
-          if (first_new[1]) {
-            first_new[1] = false;
-            if (tail.have_nav() && tail.nav_dt_ns() > 0 && s.t_ns > tail.nav_last_t()) {
-              const double gaps = std::round(static_cast<double>(s.t_ns - tail.nav_last_t()) /
-                                             static_cast<double>(tail.nav_dt_ns()));
-              nav_unrecovered_estimate = gaps > 1 ? static_cast<std::uint64_t>(gaps - 1) : 0;
-            }
-          }
+          on_new(1, s.t_ns, 0);
           recorder->record(s, in.receive_time_ns);
           last_t[1] = s.t_ns;
           pl.push_nav(s);
@@ -498,7 +566,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
       st.t_ns = wall_ns();
       st.set_counters(pl.counters());
       st.lag_s = last_output_t ? seconds_from_ns(st.t_ns - last_output_t) : 0.0;
-      st.health = health;
+      st.health = health_text();
       const drift::CalibrationModel& now_cal = tie ? tie->current() : o.calibration;
       st.drift_b0_mps2 = now_cal.parameter(drift::Parameter::kB0).value;
       st.drift_b1_mps2_per_day = now_cal.parameter(drift::Parameter::kB1).value;
@@ -569,6 +637,40 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   s.checkpoint_mean_s = checkpoints ? checkpoint_total_s / static_cast<double>(checkpoints) : 0.0;
   s.checkpoint_max_s = checkpoint_max_s;
   s.ties = tie;
+  for (int k = 0; k < 2; ++k) {
+    LossSummary& l = k == 0 ? s.triax_loss : s.nav_loss;
+    l.recorded = k == 0 ? recorder->stats().triax : recorder->stats().nav;
+    l.missing = track[k].missing();
+    l.missing_before_resume = missing_in_recording[k];
+    l.gap_events = track[k].gap_events();
+    l.duplicates = duplicates[k];
+    l.seq_restarts = track[k].seq_restarts();
+    l.out_of_order = track[k].out_of_order();
+    l.dds_sample_lost = (k == 0 ? s.triax : s.nav).lost;
+    l.missing_fraction = l.missing + l.recorded > 0
+                             ? static_cast<double>(l.missing) / static_cast<double>(l.missing + l.recorded)
+                             : 0.0;
+  }
+  if (s.triax_loss.missing > 0 || s.nav_loss.missing > 0) {
+    say(o.log,
+        "live: WARNING: samples LOST (never received): %llu triax by seq (%.3g %% of the stream), about %llu nav "
+        "from its interval (%.3g %%); the outputs around each gap are flagged by the engine (triax/nav gap). "
+        "Counted over the whole recording%s.",
+        static_cast<unsigned long long>(s.triax_loss.missing), 100 * s.triax_loss.missing_fraction,
+        static_cast<unsigned long long>(s.nav_loss.missing), 100 * s.nav_loss.missing_fraction,
+        ck ? ", the resumed part included" : "");
+  }
+  const auto loss_json = [](const LossSummary& l) {
+    return nlohmann::json{{"recorded", l.recorded},
+                          {"missing", l.missing},
+                          {"missing_fraction", l.missing_fraction},
+                          {"missing_before_resume", l.missing_before_resume},
+                          {"gap_events", l.gap_events},
+                          {"duplicates_dropped", l.duplicates},
+                          {"seq_restarts", l.seq_restarts},
+                          {"out_of_order", l.out_of_order},
+                          {"dds_sample_lost", l.dds_sample_lost}};
+  };
   nlohmann::json resume_json = nullptr;
   if (ck) {
     ResumeSummary r;
@@ -581,10 +683,10 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
         writers->csv_repair().cut_bytes + writers->geojson_repair().cut_bytes + writers->mgd77t_repair().cut_bytes;
     r.track_bytes_dropped = writers->csv_repair().dropped_bytes + writers->geojson_repair().dropped_bytes +
                             writers->mgd77t_repair().dropped_bytes;
-    r.triax_backlog_duplicates = backlog_duplicates[0];
-    r.nav_backlog_duplicates = backlog_duplicates[1];
-    r.triax_unrecovered = triax_unrecovered;
-    r.nav_unrecovered_estimate = nav_unrecovered_estimate;
+    r.triax_backlog_duplicates = boundary_duplicates[0];
+    r.nav_backlog_duplicates = boundary_duplicates[1];
+    r.triax_unrecovered = boundary_missing[0];
+    r.nav_unrecovered_estimate = boundary_missing[1];
     resume_json = {{"replayed_inputs", r.replayed_inputs},
                    {"replayed_outputs", r.replayed_outputs},
                    {"replay_s", r.replay_s},
@@ -596,11 +698,11 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
                    {"nav_backlog_duplicates", r.nav_backlog_duplicates},
                    {"triax_unrecovered", r.triax_unrecovered},
                    {"nav_unrecovered_estimate", r.nav_unrecovered_estimate}};
-    if (triax_unrecovered > 0 || nav_unrecovered_estimate > 0) {
+    if (r.triax_unrecovered > 0 || r.nav_unrecovered_estimate > 0) {
       say(o.log,
           "live: WARNING: the outage was not fully covered by the publishers' history: %llu triax samples "
           "(by seq) and about %llu nav samples missing",
-          static_cast<unsigned long long>(triax_unrecovered), static_cast<unsigned long long>(nav_unrecovered_estimate));
+          static_cast<unsigned long long>(r.triax_unrecovered), static_cast<unsigned long long>(r.nav_unrecovered_estimate));
     }
     s.resume = r;
   }
@@ -608,8 +710,13 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
       o.out_dir, "live",
       {{"triax_received", s.triax.received},
        {"nav_received", s.nav.received},
-       {"triax_lost", s.triax.lost},
-       {"nav_lost", s.nav.lost},
+       {"triax_lost", s.triax_loss.missing},
+       {"nav_lost", s.nav_loss.missing},
+       {"triax_duplicates", s.triax_loss.duplicates},
+       {"nav_duplicates", s.nav_loss.duplicates},
+       {"loss_note", kOnboardLossNote},
+       {"triax_loss", loss_json(s.triax_loss)},
+       {"nav_loss", loss_json(s.nav_loss)},
        {"max_triax_publishers", s.triax.max_publishers},
        {"max_nav_publishers", s.nav.max_publishers},
        {"triax_incompatible_writers", s.triax.incompatible_writers},

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -76,6 +77,60 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   }
 }
 
+namespace {
+
+// A checked view of checkpoint.json: each accessor names the file and the dotted field when it fails.
+class Fields {
+ public:
+  Fields(const std::filesystem::path& path, const nlohmann::json& root) : path_(path.string()), root_(root) {}
+  [[noreturn]] void fail(const std::string& field, const std::string& why) const {
+    throw std::runtime_error("--resume: '" + path_ + "': field '" + field + "': " + why);
+  }
+  const nlohmann::json& at(const std::string& field) const {
+    const nlohmann::json* j = &root_;
+    std::string seen;
+    std::size_t from = 0;
+    for (;;) {
+      const std::size_t dot = field.find('.', from);
+      const std::string key = field.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+      if (!j->is_object()) fail(seen, "must be an object (got " + std::string(j->type_name()) + ")");
+      seen += (seen.empty() ? "" : ".") + key;
+      if (!j->contains(key)) {
+        throw std::runtime_error("--resume: '" + path_ + "': no key '" + seen + "' (field missing)");
+      }
+      j = &j->at(key);
+      if (dot == std::string::npos) return *j;
+      from = dot + 1;
+    }
+  }
+  std::string text(const std::string& field) const {
+    const auto& j = at(field);
+    if (!j.is_string()) fail(field, "must be a string (got " + std::string(j.type_name()) + " " + j.dump() + ")");
+    return j.get<std::string>();
+  }
+  bool boolean(const std::string& field) const {
+    const auto& j = at(field);
+    if (!j.is_boolean()) fail(field, "must be true or false (got " + std::string(j.type_name()) + " " + j.dump() + ")");
+    return j.get<bool>();
+  }
+  /// An integer in [0, INT64_MAX] (a count, an id, a byte offset or a UTC ns time stamp).
+  std::uint64_t count(const std::string& field) const {
+    const auto& j = at(field);
+    if (!j.is_number_unsigned() ||
+        j.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+      fail(field, "must be an integer >= 0 (got " + j.dump() + ")");
+    }
+    return j.get<std::uint64_t>();
+  }
+  std::int64_t ns(const std::string& field) const { return static_cast<std::int64_t>(count(field)); }
+
+ private:
+  std::string path_;
+  const nlohmann::json& root_;
+};
+
+}  // namespace
+
 Checkpoint read_checkpoint(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("--resume: no checkpoint '" + path.string() + "' (nothing to resume)");
@@ -85,32 +140,71 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   } catch (const std::exception& e) {
     throw std::runtime_error("--resume: '" + path.string() + "' is not valid JSON: " + e.what());
   }
-  const auto need = [&](const nlohmann::json& o, const char* key) -> const nlohmann::json& {
-    if (!o.is_object() || !o.contains(key)) throw std::runtime_error("--resume: '" + path.string() + "': no key '" + key + "'");
-    return o.at(key);
-  };
-  try {
-    if (need(j, "format").get<std::string>() != kCheckpointFormat || need(j, "version").get<int>() != kCheckpointVersion)
-      throw std::runtime_error("--resume: '" + path.string() + "': not a version " + std::to_string(kCheckpointVersion) +
-                               " " + kCheckpointFormat);
-    Checkpoint c;
-    c.recording = need(j, "recording").get<std::string>();
-    c.fingerprint = need(j, "config_fingerprint").get<std::string>();
-    c.triax = need(need(j, "inputs_recorded"), "triax").get<std::uint64_t>();
-    c.nav = need(need(j, "inputs_recorded"), "nav").get<std::uint64_t>();
-    c.last_id = need(j, "recording_last_id").get<std::int64_t>();
-    c.outputs = need(j, "outputs").get<std::uint64_t>();
-    const auto& w = need(j, "tracks");
-    const auto pos = [&](const char* k) {
-      const auto& o = need(w, k);
-      return TrackFilePosition{need(o, "bytes").get<std::uint64_t>(), need(o, "points").get<std::uint64_t>()};
-    };
-    c.tracks = {pos("csv"), pos("geojson"), pos("m77t")};
-    c.clean = need(j, "clean").get<bool>();
-    return c;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("--resume: '" + path.string() + "': " + e.what());
+  if (!j.is_object()) throw std::runtime_error("--resume: '" + path.string() + "': not a JSON object");
+  const Fields f(path, j);
+  if (f.text("format") != kCheckpointFormat) f.fail("format", std::string("must be \"") + kCheckpointFormat + "\"");
+  if (f.count("version") != static_cast<std::uint64_t>(kCheckpointVersion)) {
+    f.fail("version", "must be " + std::to_string(kCheckpointVersion) + " (a checkpoint of another auvgrav version)");
   }
+  Checkpoint c;
+  const auto& rec = f.at("recording");
+  if (rec.is_string()) {
+    c.recording = rec.get<std::string>();
+    const std::filesystem::path r(c.recording);
+    if (c.recording.empty()) f.fail("recording", "empty");
+    if (r.is_absolute() || r.has_root_name() || r.has_root_directory()) {
+      f.fail("recording", "'" + c.recording + "' is an absolute path: it must be relative to the output folder");
+    }
+    for (const auto& part : r) {
+      if (part == "..") f.fail("recording", "'" + c.recording + "' leaves the output folder ('..')");
+    }
+  } else if (!rec.is_null()) {
+    f.fail("recording", "must be a path relative to the output folder, or null (got " + rec.dump() + ")");
+  }
+  c.fingerprint = f.text("config_fingerprint");
+  if (c.fingerprint.size() != 16 || c.fingerprint.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    f.fail("config_fingerprint", "must be 16 lower-case hex digits (got \"" + c.fingerprint + "\")");
+  }
+  c.triax = f.count("inputs_recorded.triax");
+  c.nav = f.count("inputs_recorded.nav");
+  c.last_id = f.ns("recording_last_id");
+  if (c.last_id > 0 && static_cast<std::uint64_t>(c.last_id) < c.triax + c.nav) {
+    f.fail("recording_last_id", std::to_string(c.last_id) + " is less than the inputs recorded (" +
+                                    std::to_string(c.triax + c.nav) + ")");
+  }
+  c.recording_start_ns = f.ns("recording_start_ns");
+  if ((c.last_id == 0) != (c.recording_start_ns == 0)) {
+    f.fail("recording_start_ns", "must be 0 exactly when recording_last_id is 0");
+  }
+  c.last_t_triax_ns = f.ns("last_t_ns.triax");
+  c.last_t_nav_ns = f.ns("last_t_ns.nav");
+  if ((c.triax == 0) != (c.last_t_triax_ns == 0)) f.fail("last_t_ns.triax", "must be 0 exactly when no triax is recorded");
+  if ((c.nav == 0) != (c.last_t_nav_ns == 0)) f.fail("last_t_ns.nav", "must be 0 exactly when no nav is recorded");
+  c.outputs = f.count("outputs");
+  c.last_output_t_ns = f.ns("last_output_t_ns");
+  const auto pos = [&](const std::string& k) {
+    const TrackFilePosition p{f.count("tracks." + k + ".bytes"), f.count("tracks." + k + ".points")};
+    if (p.points > c.outputs) {
+      f.fail("tracks." + k + ".points", std::to_string(p.points) + " is more than the outputs (" +
+                                            std::to_string(c.outputs) + ")");
+    }
+    if (p.points > 0 && p.bytes == 0) f.fail("tracks." + k + ".bytes", "0 with points in the file");
+    return p;
+  };
+  c.tracks = {pos("csv"), pos("geojson"), pos("m77t")};
+  c.clean = f.boolean("clean");
+  return c;
+}
+
+std::string recording_relative_to_out(const std::filesystem::path& out_dir, const std::filesystem::path& recording) {
+  const auto out = std::filesystem::weakly_canonical(std::filesystem::absolute(out_dir));
+  const auto rec = std::filesystem::weakly_canonical(std::filesystem::absolute(recording));
+  const auto rel = rec.lexically_relative(out);
+  if (rel.empty() || rel == ".") return "";
+  for (const auto& part : rel) {
+    if (part == "..") return "";
+  }
+  return rel.generic_string();
 }
 
 }  // namespace auvgrav::io::onboard

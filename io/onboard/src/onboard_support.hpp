@@ -13,10 +13,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <deque>
 #include <filesystem>
 #include <string>
-#include <unordered_map>
+#include <vector>
 
 namespace auvgrav::io::onboard {
 
@@ -60,7 +59,7 @@ void add_summary_field(const std::string& out, const std::string& key, const nlo
 // --- checkpoint -------------------------------------------------------------------------------------------
 
 inline constexpr const char* kCheckpointFormat = "auvgrav-live-checkpoint";
-inline constexpr int kCheckpointVersion = 1;
+inline constexpr int kCheckpointVersion = 2;  // 2: recording relative to OUT, recording_start_ns
 
 // FNV-1a 64 of the effective configuration and calibration as written by their writers (so comments
 // and key order in the YAML do not matter, every value does), plus `extra` (the ties).
@@ -74,11 +73,20 @@ inline nlohmann::json position_json(const TrackFilePosition& p) { return {{"byte
 // Writes `text` to `path` atomically: path.tmp, fsync, rename, fsync of the folder.
 void write_atomically(const std::filesystem::path& path, const std::string& text);
 
-// What --resume needs from OUT/checkpoint.json (every key checked, named when missing or wrong).
+// What --resume needs from OUT/checkpoint.json. The file is untrusted input (it may come from a copied,
+// moved or edited folder): every field is checked for presence, type and range, and a failure names the
+// file and the field. The recording is named relative to OUT ("recording"; null when the run recorded
+// outside OUT with --record, which resume must then be given again), never by an absolute path, and never
+// with a ".." component; recording_start_ns (the smallest message time stamp, Recorder::stats) ties the
+// checkpoint to that very recording.
 struct Checkpoint {
-  std::string recording, fingerprint;
+  std::string recording;            ///< relative to OUT; empty: recorded outside OUT (--record needed)
+  std::string fingerprint;
   std::uint64_t triax = 0, nav = 0;
   std::int64_t last_id = 0;
+  std::int64_t recording_start_ns = 0;  ///< 0 with last_id 0 (nothing recorded yet)
+  std::int64_t last_t_triax_ns = 0, last_t_nav_ns = 0;
+  std::int64_t last_output_t_ns = 0;
   std::uint64_t outputs = 0;
   TrackSetPosition tracks;
   bool clean = false;
@@ -86,51 +94,112 @@ struct Checkpoint {
 
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
-// The samples the recording holds at its end (a bounded window per topic), so that the publishers'
-// durable history re-sent to a restarted engine is not recorded twice: triax by (t_ns, seq), nav by t_ns.
+// checkpoint.json's "recording": `recording` relative to `out_dir` when it is inside it (no ".."), else
+// empty (recorded elsewhere).
+std::string recording_relative_to_out(const std::filesystem::path& out_dir, const std::filesystem::path& recording);
+
+// One input topic's stream as recorded: a bounded window of the recorded samples' (t_ns, seq), so that
+// the publishers' durable history re-sent to the engine (after a restart, or after a rediscovery that
+// followed a lease expiry) is not recorded twice, and the count of the samples that never arrived.
+//   * triax (by_seq): a duplicate is a sample whose (t_ns, seq) the window holds; a hole is a jump of the
+//     seq (wrapping uint32) by more than 1 between consecutive new samples — exact. A seq that goes back
+//     while t_ns goes on is a publisher that restarted (counted in seq_restarts, not as loss).
+//   * nav (no seq on the wire): a duplicate is a t_ns the window holds; a hole is an interval of more than
+//     1.5 nominal intervals (the median of the last 15), counted as round(interval / nominal) - 1 — exact
+//     for a regular stream, an estimate when the navigation itself skips or jitters.
 // The window must be at least the publishers' kept history (WriterOptions::backlog_depth, simulate
-// --backlog-samples): 100 000 samples per topic (a few MB).
+// --backlog-samples): kRecordedTailWindow = 100 000 samples per topic, 1.6 MB each, allocated once.
+// Samples are kept in the window only when they advance t_ns (the window stays sorted by t_ns, searched by
+// bisection); an older sample that the window does not hold is new (recorded, left to the engine).
 inline constexpr std::size_t kRecordedTailWindow = 100000;
-class RecordedTail {
+class StreamTracker {
  public:
-  explicit RecordedTail(std::size_t window) : window_(window) {}
-  void add(const TriaxSample& s) {
-    push(triax_, triax_order_, s.t_ns, s.seq);
-    last_seq_ = s.seq;
-    have_triax_ = true;
+  StreamTracker(std::size_t window, bool by_seq) : ring_(std::max<std::size_t>(window, 1)), by_seq_(by_seq) {}
+
+  /// Already recorded (a re-sent sample)?
+  bool holds(std::int64_t t_ns, std::uint32_t seq) const {
+    if (size_ == 0 || t_ns > newest().t_ns || t_ns < at(0).t_ns) return false;
+    std::size_t lo = 0, hi = size_;  // first entry with t >= t_ns
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (at(mid).t_ns < t_ns) lo = mid + 1; else hi = mid;
+    }
+    return lo < size_ && at(lo).t_ns == t_ns && (!by_seq_ || at(lo).seq == seq);
   }
-  void add(const NavSample& s) {
-    if (have_nav_ && s.t_ns > nav_last_t_) nav_dt_ns_ = s.t_ns - nav_last_t_;
-    nav_last_t_ = s.t_ns;
-    have_nav_ = true;
-    push(nav_, nav_order_, s.t_ns, 0);
+
+  /// A new sample (not held) recorded: returns how many samples are missing just before it.
+  std::uint64_t add(std::int64_t t_ns, std::uint32_t seq) {
+    if (size_ > 0 && t_ns <= newest().t_ns) {  // out of order (another writer): recorded, not tracked
+      ++out_of_order_;
+      return 0;
+    }
+    std::uint64_t missing = 0;
+    if (size_ > 0) {
+      const Entry& last = newest();
+      if (by_seq_) {
+        const std::uint32_t step = seq - last.seq;  // wraps
+        if (step == 0 || step > 0x7fffffffu) {
+          ++seq_restarts_;
+        } else {
+          missing = step - 1u;
+        }
+      } else {
+        const std::int64_t interval = t_ns - last.t_ns;
+        const std::int64_t nominal = nominal_interval();
+        if (nominal > 0 && 2 * interval > 3 * nominal) {
+          const double n = std::round(static_cast<double>(interval) / static_cast<double>(nominal));
+          missing = n > 1 ? static_cast<std::uint64_t>(n - 1) : 0;
+        }
+        intervals_[interval_next_ % kIntervals] = interval;
+        ++interval_next_;
+      }
+    }
+    push({t_ns, seq});
+    missing_ += missing;
+    if (missing > 0) ++gap_events_;
+    return missing;
   }
-  bool holds(const TriaxSample& s) const {
-    const auto it = triax_.find(s.t_ns);
-    return it != triax_.end() && it->second == s.seq;
+
+  bool empty() const { return size_ == 0; }
+  std::int64_t last_t_ns() const { return size_ ? newest().t_ns : 0; }
+  std::uint32_t last_seq() const { return size_ ? newest().seq : 0; }
+  std::uint64_t missing() const { return missing_; }
+  std::uint64_t gap_events() const { return gap_events_; }
+  std::uint64_t seq_restarts() const { return seq_restarts_; }
+  std::uint64_t out_of_order() const { return out_of_order_; }
+  /// The nav stream's nominal interval (median of the last intervals), ns; 0 before the first interval.
+  std::int64_t nominal_interval() const {
+    const std::size_t n = std::min<std::size_t>(interval_next_, kIntervals);
+    if (n == 0) return 0;
+    std::array<std::int64_t, kIntervals> v{};
+    std::copy(intervals_.begin(), intervals_.begin() + static_cast<std::ptrdiff_t>(n), v.begin());
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.begin() + static_cast<std::ptrdiff_t>(n));
+    return v[n / 2];
   }
-  bool holds(const NavSample& s) const { return nav_.count(s.t_ns) > 0; }
-  bool have_triax() const { return have_triax_; }
-  bool have_nav() const { return have_nav_; }
-  std::uint32_t last_seq() const { return last_seq_; }
-  std::int64_t nav_last_t() const { return nav_last_t_; }
-  std::int64_t nav_dt_ns() const { return nav_dt_ns_; }
 
  private:
-  void push(std::unordered_map<std::int64_t, std::uint32_t>& map, std::deque<std::int64_t>& order, std::int64_t t,
-            std::uint32_t seq) {
-    if (map.insert_or_assign(t, seq).second) order.push_back(t);
-    if (order.size() > window_) {
-      map.erase(order.front());
-      order.pop_front();
+  struct Entry {
+    std::int64_t t_ns = 0;
+    std::uint32_t seq = 0;
+  };
+  static constexpr std::size_t kIntervals = 15;
+  const Entry& at(std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }  // 0 = oldest
+  const Entry& newest() const { return at(size_ - 1); }
+  void push(Entry e) {
+    if (size_ < ring_.size()) {
+      ring_[(head_ + size_) % ring_.size()] = e;
+      ++size_;
+    } else {
+      ring_[head_] = e;
+      head_ = (head_ + 1) % ring_.size();
     }
   }
-  std::size_t window_;
-  std::unordered_map<std::int64_t, std::uint32_t> triax_, nav_;
-  std::deque<std::int64_t> triax_order_, nav_order_;
-  std::uint32_t last_seq_ = 0;
-  bool have_triax_ = false, have_nav_ = false;
-  std::int64_t nav_last_t_ = 0, nav_dt_ns_ = 0;
+  std::vector<Entry> ring_;
+  std::size_t head_ = 0, size_ = 0;
+  bool by_seq_;
+  std::array<std::int64_t, kIntervals> intervals_{};
+  std::size_t interval_next_ = 0;
+  std::uint64_t missing_ = 0, gap_events_ = 0, seq_restarts_ = 0, out_of_order_ = 0;
 };
 
 }  // namespace auvgrav::io::onboard

@@ -286,6 +286,12 @@ struct Recorder::Impl {
       Stmt st(*db, "SELECT id, name, type FROM topics ORDER BY id;");
       while (st.step()) {
         Kind k;
+        for (const TopicDef& d : kTopics) {
+          if (d.name == st.text(1) && d.type != st.text(2)) {
+            throw std::runtime_error("recorder: cannot resume " + db_path + ": topic '" + st.text(1) + "' has type '" +
+                                     st.text(2) + "', expected '" + std::string(d.type) + "'");
+          }
+        }
         if (!kind_of_type(st.text(2), k)) continue;  // a topic we do not write: kept as it is
         if (st.text(1) != def(k).name) {
           throw std::runtime_error("recorder: cannot resume " + db_path + ": topic '" + st.text(1) + "' has type " +
@@ -594,8 +600,17 @@ struct RecordingReader::Impl {
       Stmt st(*db, "SELECT id, name, type FROM topics ORDER BY id;");
       while (st.step()) {
         Kind k;
-        const int kind = kind_of_type(st.text(2), k) ? static_cast<int>(k) : -1;
-        topics[sqlite3_column_int64(st.get(), 0)] = {st.text(1), kind};
+        const std::string name = st.text(1), type = st.text(2);
+        const int kind = kind_of_type(type, k) ? static_cast<int>(k) : -1;
+        // One of our topic names with another type would be skipped without a word (its messages
+        // counted as "other"): a recording whose /auvgrav/triax is not TriaxSample is refused instead.
+        for (const TopicDef& d : kTopics) {
+          if (d.name == name && d.type != type) {
+            throw std::runtime_error("recording: " + db_path + ": topic '" + name + "' has type '" + type +
+                                     "', expected '" + std::string(d.type) + "'");
+          }
+        }
+        topics[sqlite3_column_int64(st.get(), 0)] = {name, kind};
       }
     }
     query = std::make_unique<Stmt>(*db, order == Order::kTimestamp

@@ -218,6 +218,10 @@ struct WriterOptions {
 struct WriterStats {
   std::uint64_t published = 0;  ///< accepted by DDS
   std::uint64_t failed = 0;     ///< publish() returned false (back-pressure timeout or error)
+  /// Accepted while no reader was matched (included in published): kept only in the writer's
+  /// TRANSIENT_LOCAL history, so a reader (re)joining later receives them only while that history still
+  /// holds them (a partition longer than the lease unmatches the reader; the subscriber counts the rest).
+  std::uint64_t unmatched = 0;
 };
 
 namespace detail {

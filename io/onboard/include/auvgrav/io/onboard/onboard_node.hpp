@@ -17,7 +17,9 @@
 /// the causal pipeline (the engine state is rebuilt, not serialised; gravity is not published again for
 /// outputs already published) and continues live. Samples the publishers' durable history re-sends that
 /// the recording already holds are dropped by (t_ns, seq) / t_ns and counted; a hole that could not be
-/// recovered is counted too (triax by seq, nav estimated from its interval).
+/// recovered is counted too (triax by seq, nav estimated from its interval) — in steady state as well, e.g.
+/// after a partition longer than the lease, when the rediscovered writers re-send their history
+/// (OnboardSummary::triax_loss / nav_loss, OnboardStatus::triax_lost / nav_lost, the health string).
 ///
 /// replay_recording() feeds a recording's inputs, in the order the node consumed them, through the same
 /// causal path: the track it writes is the node's, bit for bit.
@@ -76,6 +78,8 @@ struct OnboardStatus {
   std::int64_t last_output_t_ns = 0;                   ///< time of the newest output, UTC ns (0: none yet)
   int triax_publishers = 0, nav_publishers = 0;        ///< writers matched now
   std::string health = "ok";                           ///< as published on rt/auvgrav/status
+  std::uint64_t triax_lost = 0, nav_lost = 0;          ///< missing so far (LossSummary::missing)
+  std::uint64_t triax_duplicates = 0, nav_duplicates = 0;  ///< re-sent samples dropped so far
   std::uint64_t checkpoints = 0;                       ///< checkpoints written so far
   double elapsed_s = 0;                                ///< since listening started, s
   std::string error;                                   ///< kFailed: the exception's message
@@ -132,10 +136,29 @@ struct ResumeSummary {
   std::uint64_t nav_unrecovered_estimate = 0;  ///< from the nav interval
 };
 
+/// The loss accounting of one input topic (summary.json "live.triax_loss" / "live.nav_loss";
+/// kOnboardLossNote says what each figure means). Samples are counted in steady state, across a
+/// rediscovery after a lease expiry and across a restart (--resume) alike.
+struct LossSummary {
+  std::uint64_t recorded = 0;               ///< samples in the recording (the resumed part included)
+  std::uint64_t missing = 0;                ///< never received: triax by seq (exact), nav from its interval
+  double missing_fraction = 0;              ///< missing / (missing + recorded)
+  std::uint64_t missing_before_resume = 0;  ///< of missing: holes the replayed recording already had
+  std::uint64_t gap_events = 0;             ///< holes (each of one or more samples)
+  std::uint64_t duplicates = 0;             ///< re-sent from a publisher's history, already recorded: dropped
+  std::uint64_t seq_restarts = 0;           ///< triax: the seq went back (a publisher restarted), not counted
+  std::uint64_t out_of_order = 0;           ///< older than the newest recorded and not held: recorded as is
+  std::uint64_t dds_sample_lost = 0;        ///< Fast DDS SAMPLE_LOST (information only, see the note)
+};
+
+/// What the loss figures mean (summary.json "live.loss_note").
+extern const char* const kOnboardLossNote;
+
 /// run()'s result; summary.json holds the same (keys "live", "tie_calibration").
 struct OnboardSummary {
   std::string out_dir, recording_dir;
   TopicStats triax, nav;  ///< the subscriber's counters
+  LossSummary triax_loss, nav_loss;
   engine::RunCounters counters;
   std::uint64_t outputs = 0;
   double filter_delay_s = 0;
