@@ -324,6 +324,42 @@ TEST(Recording, UnknownTopicsAreSkippedAndCountedAndBadPayloadsNamed) {
   }
 }
 
+// Issue #11 finding 9: one of our topic names under another type was skipped without a word (its
+// messages counted as "other"), so a replay silently had no triax. It is refused, naming topic and type —
+// by the reader (replay, process --record) and by the recorder's append (live --resume).
+TEST(Recording, AKnownTopicWithAnotherTypeIsRefusedNamingTopicAndType) {
+  TempDir dir("wrongtype");
+  const fs::path bag = dir / "w";
+  {
+    Recorder rec(bag.string());
+    rec.record(test::make_triax(1), kT0 + 1);
+    rec.record(test::make_nav(2), kT0 + 2);
+  }
+  const std::string cli = "sqlite3 -batch '" + (bag / "w_0.db3").string() + "' ";
+  ASSERT_EQ(run(cli + "\"UPDATE topics SET type = 'std_msgs/msg/String' WHERE name = '/auvgrav/triax';\""), "");
+  ASSERT_EQ(run(cli + "\"SELECT type FROM topics WHERE name = '/auvgrav/triax';\""), "std_msgs/msg/String\n");
+  for (const auto order : {RecordingReader::Order::kRecorded, RecordingReader::Order::kTimestamp}) {
+    try {
+      RecordingReader reader(bag.string(), order);
+      FAIL() << "a /auvgrav/triax typed std_msgs/msg/String was read";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("topic '/auvgrav/triax'"), std::string::npos) << what;
+      EXPECT_NE(what.find("'std_msgs/msg/String'"), std::string::npos) << what;
+      EXPECT_NE(what.find("expected 'auvgrav_msgs/msg/TriaxSample'"), std::string::npos) << what;
+    }
+  }
+  fs::remove(bag / "metadata.yaml");
+  try {
+    RecorderOptions o;
+    o.append = true;
+    Recorder rec(bag.string(), o);
+    FAIL() << "append to a /auvgrav/triax typed std_msgs/msg/String";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'std_msgs/msg/String'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Recording, RefusesBadFoldersAndOptions) {
   TempDir dir("bad");
   fs::create_directories(dir.path() / "full");

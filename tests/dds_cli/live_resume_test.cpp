@@ -195,11 +195,17 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
     EXPECT_GT(nav_unrecovered, 100u) << r2.err;
     EXPECT_NE(r2.err.find("WARNING: the outage was not fully covered"), std::string::npos) << r2.err;
   }
-  // triax_lost / nav_lost (DDS SAMPLE_LOST) may be a few after a restart: the oldest samples of the
-  // writer's kept history, evicted before the catching-up reader got them — samples the recording already
-  // holds. Whether anything is missing is decided below, on the recording itself.
-  ::testing::Test::RecordProperty("resumed_triax_dds_lost", std::to_string(lj["triax_lost"].get<double>()));
-  ::testing::Test::RecordProperty("resumed_nav_dds_lost", std::to_string(lj["nav_lost"].get<double>()));
+  // Issue #11 finding 9: Fast DDS's SAMPLE_LOST (triax_dds_sample_lost / nav_dds_sample_lost) may be
+  // hundreds after a restart: the oldest samples of the writer's kept history, evicted before the
+  // catching-up reader got them — samples the recording already holds. triax_lost / nav_lost count what
+  // the recording misses (by seq, by the nav interval), so they are the unrecovered hole and nothing more.
+  EXPECT_EQ(lj["triax_lost"].get<std::uint64_t>(), 0u) << r2.err;
+  EXPECT_EQ(lj["nav_lost"].get<std::uint64_t>(), nav_unrecovered) << r2.err;
+  if (covered) {
+    EXPECT_EQ(r2.err.find("samples LOST"), std::string::npos) << r2.err;
+  }
+  ::testing::Test::RecordProperty("resumed_triax_dds_lost", std::to_string(lj["triax_dds_sample_lost"].get<double>()));
+  ::testing::Test::RecordProperty("resumed_nav_dds_lost", std::to_string(lj["nav_dds_sample_lost"].get<double>()));
 
   // The recording: every published sample exactly once, in order per topic.
   const std::string rec = out + "/recording";
@@ -276,7 +282,7 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("no checkpoint"), std::string::npos) << bad.err;
   const std::string ckpt = slurp(fs::path(out) / "checkpoint.json");
-  std::ofstream(fs::path(out) / "checkpoint.json") << "{\"format\": \"auvgrav-live-checkpoint\", \"version\": 1}\n";
+  std::ofstream(fs::path(out) / "checkpoint.json") << "{\"format\": \"auvgrav-live-checkpoint\", \"version\": 2}\n";
   bad = run_cli(live_args(out, dom, {"--resume"}));
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("no key 'recording'"), std::string::npos) << bad.err;
