@@ -180,7 +180,12 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   const CliResult s = sim.wait(200s);
   const CliResult r2 = live2.wait(200s);
   ASSERT_EQ(s.exit_code, 0) << s.err;
-  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  // Not covered: ~1100 of 17 282 nav samples (6 %) never arrive, more than live's --max-lost-fraction
+  // 0.05: the run says so and exits 1 (its files are complete, the gap flagged).
+  ASSERT_EQ(r2.exit_code, covered ? 0 : 1) << r2.err;
+  if (!covered) {
+    EXPECT_NE(r2.err.find("ERROR: "), std::string::npos) << r2.err;
+  }
   const auto sj = s.json(), lj = r2.json();
   const auto n_triax = sj["triax_samples"].get<std::uint64_t>(), n_nav = sj["nav_samples"].get<std::uint64_t>();
   EXPECT_EQ(sj["publish_failed"].get<double>(), 0.0);

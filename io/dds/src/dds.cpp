@@ -623,11 +623,23 @@ class ReaderCore : public fdds::DataReaderListener {
   /// Takes the next valid sample into msg; false when there is none.
   template <class Msg>
   bool take(Msg& msg, std::int64_t& receive_ns, std::int64_t& source_ns) {
+    std::uint64_t writer = 0;
+    return take(msg, receive_ns, source_ns, writer);
+  }
+  template <class Msg>
+  bool take(Msg& msg, std::int64_t& receive_ns, std::int64_t& source_ns, std::uint64_t& writer_id) {
     fdds::SampleInfo info;
     while (reader_->take_next_sample(&msg, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
       receive_ns = to_ns(info.reception_timestamp);
       source_ns = to_ns(info.source_timestamp);
+      // Input::writer_id: FNV-1a 64 of the writer's GUID (the publication handle); never 0.
+      std::uint64_t h = 1469598103934665603ull;
+      for (std::size_t i = 0; i < 16; ++i) {
+        h ^= info.publication_handle.value[i];
+        h *= 1099511628211ull;
+      }
+      writer_id = h == 0 ? 1 : h;
       received_.fetch_add(1, std::memory_order_relaxed);
       return true;
     }
@@ -725,13 +737,13 @@ struct InputSubscriber::Impl {
     for (int attempt = 0; attempt < 2; ++attempt) {
       if ((attempt == 0) == triax_first) {
         auvgrav_msgs::msg::TriaxSample m;
-        if (triax->take(m, out.receive_time_ns, out.source_time_ns)) {
+        if (triax->take(m, out.receive_time_ns, out.source_time_ns, out.writer_id)) {
           out.sample = dds_convert::from_msg(m);
           return true;
         }
       } else {
         auvgrav_msgs::msg::NavSolution m;
-        if (nav->take(m, out.receive_time_ns, out.source_time_ns)) {
+        if (nav->take(m, out.receive_time_ns, out.source_time_ns, out.writer_id)) {
           out.sample = dds_convert::from_msg(m);
           return true;
         }

@@ -455,12 +455,12 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
     RecordedMessage m;
     while (reader.next(m)) {
       if (const auto* t = std::get_if<TriaxSample>(&m.sample)) {
-        track[0].add(t->t_ns, t->seq);
+        track[0].add(t->t_ns, t->seq, 0);
         last_t[0] = t->t_ns;
         pl.push_triax(*t);
         ++replayed;
       } else if (const auto* n = std::get_if<NavSample>(&m.sample)) {
-        track[1].add(n->t_ns, 0);
+        track[1].add(n->t_ns, 0, 0);
         last_t[1] = n->t_ns;
         pl.push_nav(*n);
         ++replayed;
@@ -504,8 +504,8 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   Input in;
   // A sample that is not a re-sent duplicate: counts the hole before it (steady state, after a rediscovery
   // or across a restart alike), warns, and is recorded before it is processed (nothing received is lost).
-  const auto on_new = [&](int k, std::int64_t t_ns, std::uint32_t seq) {
-    const std::uint64_t missing = track[k].add(t_ns, seq);
+  const auto on_new = [&](int k, std::int64_t t_ns, std::uint32_t seq, std::uint64_t writer) {
+    const std::uint64_t missing = track[k].add(t_ns, seq, writer);
     if (first_new[k]) {
       first_new[k] = false;
       boundary_missing[k] = missing;
@@ -527,11 +527,11 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
       // Record first: nothing received is lost, whatever processing makes of it.
       if (in.is_triax()) {
         const auto& s = std::get<TriaxSample>(in.sample);
-        if (track[0].holds(s.t_ns, s.seq)) {
+        if (track[0].holds(s.t_ns, s.seq, in.writer_id)) {
           ++duplicates[0];  // re-sent from the publisher's history, already recorded
           if (first_new[0]) ++boundary_duplicates[0];
         } else {
-          on_new(0, s.t_ns, s.seq);
+          on_new(0, s.t_ns, s.seq, in.writer_id);
           recorder->record(s, in.receive_time_ns);
           last_t[0] = s.t_ns;
           pending.emplace_back(s.t_ns, in.source_time_ns);
@@ -540,11 +540,11 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
         }
       } else {
         const auto& s = std::get<NavSample>(in.sample);
-        if (track[1].holds(s.t_ns, 0)) {
+        if (track[1].holds(s.t_ns, 0, in.writer_id)) {
           ++duplicates[1];
           if (first_new[1]) ++boundary_duplicates[1];
         } else {
-          on_new(1, s.t_ns, 0);
+          on_new(1, s.t_ns, 0, in.writer_id);
           recorder->record(s, in.receive_time_ns);
           last_t[1] = s.t_ns;
           pl.push_nav(s);

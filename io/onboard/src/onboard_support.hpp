@@ -101,14 +101,15 @@ std::string recording_relative_to_out(const std::filesystem::path& out_dir, cons
 // One input topic's stream as recorded: a bounded window of the recorded samples' (t_ns, seq), so that
 // the publishers' durable history re-sent to the engine (after a restart, or after a rediscovery that
 // followed a lease expiry) is not recorded twice, and the count of the samples that never arrived.
-//   * triax (by_seq): a duplicate is a sample whose (t_ns, seq) the window holds; a hole is a jump of the
+//   * triax (by_seq): a duplicate is a sample whose (t_ns, seq) the window holds from the same writer (or
+//     from the replayed recording, writer unknown); a hole is a jump of the
 //     seq (wrapping uint32) by more than 1 between consecutive new samples — exact. A seq that goes back
 //     while t_ns goes on is a publisher that restarted (counted in seq_restarts, not as loss).
 //   * nav (no seq on the wire): a duplicate is a t_ns the window holds; a hole is an interval of more than
 //     1.5 nominal intervals (the median of the last 15), counted as round(interval / nominal) - 1 — exact
 //     for a regular stream, an estimate when the navigation itself skips or jitters.
 // The window must be at least the publishers' kept history (WriterOptions::backlog_depth, simulate
-// --backlog-samples): kRecordedTailWindow = 100 000 samples per topic, 1.6 MB each, allocated once.
+// --backlog-samples): kRecordedTailWindow = 100 000 samples per topic, 2.4 MB each, allocated once.
 // Samples are kept in the window only when they advance t_ns (the window stays sorted by t_ns, searched by
 // bisection); an older sample that the window does not hold is new (recorded, left to the engine).
 inline constexpr std::size_t kRecordedTailWindow = 100000;
@@ -116,19 +117,22 @@ class StreamTracker {
  public:
   StreamTracker(std::size_t window, bool by_seq) : ring_(std::max<std::size_t>(window, 1)), by_seq_(by_seq) {}
 
-  /// Already recorded (a re-sent sample)?
-  bool holds(std::int64_t t_ns, std::uint32_t seq) const {
+  /// Already recorded from this writer (a re-sent sample)? Samples added with writer 0 (replayed from the
+  /// recording, writer unknown) match any writer; a second publisher sending the same samples does not
+  /// match (its samples are recorded, and the engine rejects them as not advancing in time).
+  bool holds(std::int64_t t_ns, std::uint32_t seq, std::uint64_t writer) const {
     if (size_ == 0 || t_ns > newest().t_ns || t_ns < at(0).t_ns) return false;
     std::size_t lo = 0, hi = size_;  // first entry with t >= t_ns
     while (lo < hi) {
       const std::size_t mid = (lo + hi) / 2;
       if (at(mid).t_ns < t_ns) lo = mid + 1; else hi = mid;
     }
-    return lo < size_ && at(lo).t_ns == t_ns && (!by_seq_ || at(lo).seq == seq);
+    return lo < size_ && at(lo).t_ns == t_ns && (!by_seq_ || at(lo).seq == seq) &&
+           (at(lo).writer == 0 || at(lo).writer == writer);
   }
 
   /// A new sample (not held) recorded: returns how many samples are missing just before it.
-  std::uint64_t add(std::int64_t t_ns, std::uint32_t seq) {
+  std::uint64_t add(std::int64_t t_ns, std::uint32_t seq, std::uint64_t writer) {
     if (size_ > 0 && t_ns <= newest().t_ns) {  // out of order (another writer): recorded, not tracked
       ++out_of_order_;
       return 0;
@@ -154,7 +158,7 @@ class StreamTracker {
         ++interval_next_;
       }
     }
-    push({t_ns, seq});
+    push({t_ns, seq, writer});
     missing_ += missing;
     if (missing > 0) ++gap_events_;
     return missing;
@@ -181,6 +185,7 @@ class StreamTracker {
   struct Entry {
     std::int64_t t_ns = 0;
     std::uint32_t seq = 0;
+    std::uint64_t writer = 0;
   };
   static constexpr std::size_t kIntervals = 15;
   const Entry& at(std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }  // 0 = oldest

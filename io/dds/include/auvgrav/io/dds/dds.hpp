@@ -291,6 +291,9 @@ struct Input {
   std::variant<TriaxSample, NavSample> sample;
   std::int64_t receive_time_ns = 0;  ///< as Received
   std::int64_t source_time_ns = 0;
+  /// Which writer sent it (a 64-bit hash of its GUID, never 0): tells a writer re-sending its history
+  /// from another writer publishing the same samples.
+  std::uint64_t writer_id = 0;
   bool is_triax() const { return sample.index() == 0; }
 };
 
