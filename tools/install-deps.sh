@@ -15,6 +15,8 @@ PACKAGES=(
   # tools/make-dds-pki.sh (DDS-Security PKI); test-only: faketime runs an intruder whose clock accepts its
   # expired certificate (tests/dds_cli/security_live_test.cpp)
   openssl faketime
+  # Test-only: `ip netns` for the network-partition test (tests/dds_cli/live_loss_test.cpp).
+  iproute2
 )
 
 missing=()

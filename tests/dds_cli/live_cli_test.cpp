@@ -227,6 +227,10 @@ TEST(LiveFaults, NavigationOutageIsFlaggedNotInvented) {
   const auto s = sim.json(), j = l.json();
   const auto withheld = s["nav_withheld"].get<std::uint64_t>();
   EXPECT_NEAR(static_cast<double>(withheld), 600.0, 2.0);  // 60 s at 10 Hz
+  // Counted, not silent (issue #11): the hole in the nav time stamps is the withheld samples, exactly.
+  EXPECT_EQ(j["nav_lost"].get<std::uint64_t>(), withheld) << l.err;
+  EXPECT_EQ(j["triax_lost"].get<std::uint64_t>(), 0u) << l.err;
+  EXPECT_NE(l.err.find("nav sample(s) missing"), std::string::npos) << l.err;
   EXPECT_EQ(j["nav_received"].get<std::uint64_t>(), s["nav_samples"].get<std::uint64_t>() - withheld);
   EXPECT_EQ(j["triax_received"].get<std::uint64_t>(), s["triax_samples"].get<std::uint64_t>());
   EXPECT_EQ(metadata_count(dir / "live/recording", "/auvgrav/nav"), j["nav_received"].get<std::uint64_t>());
