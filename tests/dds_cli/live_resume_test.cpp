@@ -193,7 +193,12 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   EXPECT_EQ(lj["resumed"].get<double>(), 1.0);
   EXPECT_GT(lj["replayed_inputs"].get<double>(), 4000.0);
   const auto nav_unrecovered = lj["nav_unrecovered_estimate"].get<std::uint64_t>();
-  EXPECT_EQ(lj["triax_unrecovered"].get<double>(), 0.0) << r2.err;  // 150 triax in the outage: covered
+  // ~150 triax in the outage: 300 kept cover it unless the restart takes over 6 s (a loaded machine);
+  // then the hole is counted exactly, like the nav one.
+  const auto triax_unrecovered = lj["triax_unrecovered"].get<std::uint64_t>();
+  if (covered) {
+    EXPECT_EQ(triax_unrecovered, 0u) << r2.err;
+  }
   if (covered) {
     EXPECT_EQ(nav_unrecovered, 0u) << r2.err;
   } else {
@@ -204,7 +209,7 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   // hundreds after a restart: the oldest samples of the writer's kept history, evicted before the
   // catching-up reader got them — samples the recording already holds. triax_lost / nav_lost count what
   // the recording misses (by seq, by the nav interval), so they are the unrecovered hole and nothing more.
-  EXPECT_EQ(lj["triax_lost"].get<std::uint64_t>(), 0u) << r2.err;
+  EXPECT_EQ(lj["triax_lost"].get<std::uint64_t>(), triax_unrecovered) << r2.err;
   EXPECT_EQ(lj["nav_lost"].get<std::uint64_t>(), nav_unrecovered) << r2.err;
   if (covered) {
     EXPECT_EQ(r2.err.find("samples LOST"), std::string::npos) << r2.err;
@@ -217,7 +222,7 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   {
     auvgrav::io::RecordingReader reader(rec, auvgrav::io::RecordingReader::Order::kRecorded);
     const auto st = reader.stats();
-    EXPECT_EQ(st.triax, n_triax);
+    EXPECT_EQ(st.triax + triax_unrecovered, n_triax) << "triax: recorded + counted as unrecovered != published";
     EXPECT_EQ(st.nav + nav_unrecovered, n_nav) << "nav: recorded + counted as unrecovered != published";
     auvgrav::io::RecordedMessage m;
     std::uint32_t next_seq = 0;
@@ -235,7 +240,7 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
         last_nav = n->t_ns;
       }
     }
-    EXPECT_EQ(seq_breaks, 0u) << "triax seq not 0, 1, 2, … in the recording";
+    EXPECT_EQ(seq_breaks, triax_unrecovered > 0 ? 1u : 0u) << "triax seq not 0, 1, 2, … in the recording (but for one counted hole)";
     EXPECT_EQ(next_seq, n_triax);
     EXPECT_EQ(nav_dt, 100'000'000) << "nav at 10 Hz";
     EXPECT_EQ(nav_breaks, covered ? 0u : 1u) << "nav times not evenly spaced in the recording (but for one counted hole)";
@@ -245,7 +250,7 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   // The track: the oracle is one uninterrupted replay of the final recording.
   const auto rp = run_cli({"replay", "--record", rec, "--out", dir / "replay", "--json"});
   ASSERT_EQ(rp.exit_code, 0) << rp.err;
-  EXPECT_EQ(rp.json()["inputs"].get<std::uint64_t>(), n_triax + n_nav - nav_unrecovered);
+  EXPECT_EQ(rp.json()["inputs"].get<std::uint64_t>(), n_triax + n_nav - nav_unrecovered - triax_unrecovered);
   for (const char* f : {"anomaly.csv", "anomaly.geojson", "anomaly.m77t"}) {
     EXPECT_EQ(slurp(fs::path(out) / f), slurp(fs::path(dir / "replay") / f)) << f << ": live (two runs) != replay";
   }
@@ -268,7 +273,7 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   const auto summary = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
   const auto& res = summary["live"]["resume"];
   ASSERT_TRUE(res.is_object());
-  EXPECT_EQ(res["triax_unrecovered"], 0);
+  EXPECT_EQ(res["triax_unrecovered"].get<std::uint64_t>(), triax_unrecovered);
   if (sig == SIGINT) {
     // What the clean stop wrote after its checkpoint (the GeoJSON LineString feature and brackets, and any
     // output pipeline.finish() gave) is cut and written again.
