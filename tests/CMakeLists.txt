@@ -64,6 +64,12 @@ add_test(NAME package_consumer_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/package-consumer)
 set_tests_properties(package_consumer_test PROPERTIES LABELS package TIMEOUT 600)
+# Issue #11 loss: the network-namespace partition is its own ctest test, reported as skipped (not passed)
+# where `ip netns` is unavailable (not root, or a container without the permission).
+set_tests_properties(dds_cli_live_loss_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-*NetworkNamespaces*")
+add_test(NAME dds_cli_live_loss_netns_test COMMAND dds_cli_live_loss_test --gtest_filter=*NetworkNamespaces*)
+set_tests_properties(dds_cli_live_loss_netns_test PROPERTIES LABELS dds TIMEOUT 120
+                     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 

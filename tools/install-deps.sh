@@ -21,6 +21,8 @@ PACKAGES=(
   # The HTML QC report (`auvgrav report`): Chart.js and Leaflet, inlined at build time; its browser test
   # runs headless Chromium through a Python (standard library) DevTools client.
   libjs-chart.js libjs-leaflet chromium python3
+  # Test-only: `ip netns` for the network-partition test (tests/dds_cli/live_loss_test.cpp).
+  iproute2
 )
 
 missing=()
