@@ -39,6 +39,7 @@ add_subdirectory(thermal)    # thermal error model (+ Ceres fits)
 add_subdirectory(drift)      # drift error model (+ Ceres fits)
 add_subdirectory(engine)     # streaming pipeline
 add_subdirectory(scenarios)  # synthetic-mission simulator (uses models only)
+add_subdirectory(crossovers) # crossover detection + line adjustment (Eigen only)
 add_subdirectory(io)         # formats, Fast DDS, command line (the auvgrav executable)
 add_subdirectory(examples)   # embedding the onboard engine (io::OnboardNode), built and run by ctest
 

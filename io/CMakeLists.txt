@@ -25,13 +25,14 @@ auvgrav_add_module(io
     formats/src/staged_file.cpp
     mission/src/input_checks.cpp
     formats/src/track_writers.cpp
+    formats/src/track_readers.cpp
     mission/src/mission_processing.cpp
     onboard/src/live_tie.cpp
     mission/src/evaluation.cpp
     mission/src/scenario_run.cpp
     onboard/src/onboard_support.cpp
     onboard/src/onboard_node.cpp
-  PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift
+  PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift auvgrav::crossovers
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3)
 foreach(room ${AUVGRAV_IO_ROOMS})
   target_include_directories(auvgrav_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${room}/include>)
@@ -58,6 +59,7 @@ add_library(auvgrav_cli STATIC
   cli/bench.cpp
   cli/convert.cpp
   cli/config.cpp
+  cli/crossovers.cpp
 )
 target_include_directories(auvgrav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auvgrav_cli PUBLIC auvgrav::io auvgrav::models auvgrav::engine auvgrav::scenarios

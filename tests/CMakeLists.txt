@@ -30,6 +30,7 @@ set_tests_properties(dds_dds_process_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-
 add_test(NAME dds_dds_process_burst_test COMMAND dds_dds_process_test --gtest_filter=*TenThousandBurst*)
 set_tests_properties(dds_dds_process_burst_test PROPERTIES LABELS dds TIMEOUT 120)
 auvgrav_add_test_dir(engine LIBS auvgrav::engine)
+auvgrav_add_test_dir(crossovers LIBS auvgrav::crossovers)
 # Simulator → engine round trips (the engine recovers known truth).
 auvgrav_add_test_dir(roundtrip LIBS auvgrav::engine auvgrav::scenarios)
 # The Welch test reads scipy_welch_reference.json.

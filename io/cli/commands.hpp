@@ -43,6 +43,9 @@ void add_scenario(CLI::App& app, Context& ctx);  // scenario.cpp
 // `auvgrav config keys` — the key reference, from the schema.
 void add_config(CLI::App& app, Context& ctx);  // config.cpp
 
+// `auvgrav crossovers` — crossover errors and the line adjustment.
+void add_crossovers(CLI::App& app, Context& ctx);  // crossovers.cpp
+
 // `auvgrav bench` — throughput per stage.
 void add_bench(CLI::App& app, Context& ctx);  // bench.cpp
 

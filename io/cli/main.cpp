@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   add_replay(app, ctx);
   add_bench(app, ctx);
   add_config(app, ctx);
+  add_crossovers(app, ctx);
 
   try {
     app.parse(argc, argv);
