@@ -44,6 +44,8 @@ target_compile_definitions(auvgrav_test_cli PUBLIC AUVGRAV_BIN="$<TARGET_FILE:au
 add_dependencies(auvgrav_test_cli auvgrav)
 auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
 auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
+# `auvgrav crossovers` against GMT's x2sys_cross (gmt from Debian, tools/install-deps.sh).
+auvgrav_add_test_dir(gmt LIBS auvgrav_test_cli auvgrav::io LABELS "unit;gmt")
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 

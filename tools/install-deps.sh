@@ -12,6 +12,8 @@ PACKAGES=(
   # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.
   cyclonedds-dev cyclonedds-tools
+  # Test-only: GMT 6 (x2sys_cross, mgd77convert) for the crossover comparison tests/gmt.
+  gmt gmt-dcw gmt-gshhg-low
 )
 
 missing=()

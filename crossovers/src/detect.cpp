@@ -339,8 +339,12 @@ std::vector<Crossing> find_crossings(const std::vector<Track>& tracks, const Det
         if (lon == 180.0) lon = -180.0;
         c.lon_deg = lon;
         c.lat_deg = xlat;
-        if (!evaluate(A.track, A.rec, tpar, c, 0)) continue;
-        if (!evaluate(B.track, B.rec, upar, c, 1)) continue;
+        // External: track 1 is the track given first. Internal: as x2sys_cross -Qi orders them, track 1 is
+        // the segment whose lower end is further south (the earlier one on a tie).
+        const double bmin = std::min(by0, by0 + sy);
+        const int ka = same ? (amin < bmin || (amin == bmin && A.rec < B.rec) ? 0 : 1) : 0;
+        if (!evaluate(A.track, A.rec, tpar, c, ka)) continue;
+        if (!evaluate(B.track, B.rec, upar, c, 1 - ka)) continue;
         c.coe = c.value[0] - c.value[1];
         c.mean = 0.5 * (c.value[0] + c.value[1]);
         out.push_back(c);
@@ -351,7 +355,7 @@ std::vector<Crossing> find_crossings(const std::vector<Track>& tracks, const Det
   std::sort(out.begin(), out.end(), [](const Crossing& x, const Crossing& y) {
     if (x.track[0] != y.track[0]) return x.track[0] < y.track[0];
     if (x.track[1] != y.track[1]) return x.track[1] < y.track[1];
-    return x.node[0] < y.node[0];
+    return std::min(x.node[0], x.node[1]) < std::min(y.node[0], y.node[1]);
   });
   if (stats_out) *stats_out = stats;
   return out;

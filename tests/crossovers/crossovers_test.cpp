@@ -118,7 +118,7 @@ TEST(Crossovers, GridCountsInternalAndExternal) {
   // The connecting legs run along the box's edges: only the 20 grid crossings.
   ASSERT_EQ(xi.size(), 20u);
   std::size_t grid = 0;
-  for (const auto& c : xi) grid += (c.line[0] < 10 && c.line[1] >= 10) ? 1 : 0;
+  for (const auto& c : xi) grid += ((c.line[0] < 10) != (c.line[1] < 10)) ? 1 : 0;
   EXPECT_EQ(grid, 20u);
   // The field is smooth and the same for both: |COE| is the linear interpolation error only (< 0.05 mGal
   // for this field's curvature over 3e-5° records).

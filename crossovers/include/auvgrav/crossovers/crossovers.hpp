@@ -8,7 +8,9 @@
 ///
 /// Conventions (GMT x2sys, Wessel 2010, Computers & Geosciences 36, 348–354):
 ///   - COE = value on track 1 − value on track 2; mean = (value 1 + value 2) / 2. For an external crossing
-///     track 1 is the one given first; for an internal one, the segment earlier in the track.
+///     track 1 is the one given first; for an internal one, the segment whose southern end is further south
+///     (the earlier one on a tie): the order x2sys_cross -Qi reports them in (it visits segments sorted by
+///     their minimum latitude; checked against GMT 6.4 in tests/gmt).
 ///   - Crossings are found between straight segments in (lon, lat) degrees (x2sys_cross -D: no polar
 ///     projection), longitudes taken modulo 360° (a segment across ±180° is unwrapped; two tracks are
 ///     compared with whichever 360° shift makes them overlap).
@@ -87,7 +89,7 @@ struct DetectStats {
   double cell_deg = 0;
 };
 
-/// All crossings, sorted by (track 1, track 2, node on track 1).
+/// All crossings, sorted by (track 1, track 2, the earlier of the two nodes).
 /// @throws std::invalid_argument naming the track and record when arrays differ in length, a latitude
 ///         is outside [−90, 90] or not finite, or times run backwards.
 std::vector<Crossing> find_crossings(const std::vector<Track>& tracks, const DetectOptions& options,
