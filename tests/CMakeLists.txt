@@ -46,6 +46,10 @@ auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
 auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
 # `auvgrav crossovers` against GMT's x2sys_cross (gmt from Debian, tools/install-deps.sh).
 auvgrav_add_test_dir(gmt LIBS auvgrav_test_cli auvgrav::io LABELS "unit;gmt")
+# scenarios/survey_crosslines.yaml twice (a repeat mission), then `auvgrav crossovers` against bounds.
+auvgrav_add_test(scenario_survey_crosslines SOURCES scenario_crosslines/survey_crosslines_test.cpp
+                 LIBS auvgrav_test_cli LABELS scenario TIMEOUT 1200)
+target_compile_definitions(scenario_survey_crosslines PRIVATE AUVGRAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 

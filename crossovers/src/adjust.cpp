@@ -135,12 +135,31 @@ AdjustResult adjust(const std::vector<Track>& tracks, const std::vector<Crossing
   // Datum groups: connected units without a fixed one get Σ b = 0.
   std::map<std::size_t, std::vector<std::size_t>> groups;
   for (std::size_t u = 0; u < nb; ++u) groups[dsu.find(u)].push_back(u);
-  std::vector<std::vector<std::size_t>> free_groups;
+  std::vector<std::uint32_t> track_of(nb);
+  for (const auto& [k, idx] : units) track_of[idx] = k.track;
+  auto is_datum = [&](std::size_t u) {
+    return std::find(opt.datum_tracks.begin(), opt.datum_tracks.end(), track_of[u]) != opt.datum_tracks.end();
+  };
+  std::vector<std::vector<std::size_t>> free_groups;  // all units of the group
+  std::vector<std::vector<std::size_t>> datum_of;     // the units the group's Σ b = 0 runs over
   for (auto& [root, members] : groups) {
     const bool has_fixed = std::any_of(members.begin(), members.end(), [&](std::size_t u) { return fixed[u] != 0; });
-    if (!has_fixed) free_groups.push_back(members);
+    if (has_fixed) continue;
+    free_groups.push_back(members);
+    std::vector<std::size_t> d;
+    for (std::size_t u : members) {
+      if (is_datum(u)) d.push_back(u);
+    }
+    datum_of.push_back(d.empty() ? members : d);
   }
 
+  std::vector<char> drift_fixed(nd, 0);
+  for (std::uint32_t ti : opt.datum_tracks) {
+    if (drift && ti < tracks.size()) {
+      const auto it = missions.find(mission_of(tracks[ti]));
+      if (it != missions.end()) drift_fixed[it->second] = 1;
+    }
+  }
   // Parameter vector x: biases (fixed ones kept, with a hard row) then drifts.
   auto predict = [&](const Row& r, const Eigen::VectorXd& x) {
     double p = x[static_cast<Eigen::Index>(r.u[0])] - x[static_cast<Eigen::Index>(r.u[1])];
@@ -185,10 +204,19 @@ AdjustResult adjust(const std::vector<Track>& tracks, const std::vector<Crossing
       N(iu, iu) = 1.0;
       rhs[iu] = fixed_value[u];
     }
-    for (const auto& g : free_groups) {
+    for (const auto& g : datum_of) {  // the penalty (Σ_datum b)²: it constrains only the group's common offset
       for (std::size_t p : g) {
         for (std::size_t q : g) N(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(q)) += 1.0;
       }
+    }
+    // Missions of datum tracks are the reference in time too: their drift is held at 0.
+    for (std::size_t m = 0; m < nd; ++m) {
+      if (!drift_fixed[m]) continue;
+      const auto im = static_cast<Eigen::Index>(nb + m);
+      N.row(im).setZero();
+      N.col(im).setZero();
+      N(im, im) = 1.0;
+      rhs[im] = 0.0;
     }
     ldlt.compute(N);
     if (ldlt.info() != Eigen::Success) throw std::runtime_error("adjust: the normal equations could not be factored");
@@ -220,8 +248,10 @@ AdjustResult adjust(const std::vector<Track>& tracks, const std::vector<Crossing
 
   // Covariance: N⁻¹ with the datum penalty's contribution removed (constrained covariance), scaled by σ0².
   Eigen::MatrixXd C = ldlt.solve(Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n)));
-  for (const auto& g : free_groups) {
-    const double k2 = static_cast<double>(g.size()) * static_cast<double>(g.size());
+  // (N + g gᵀ)⁻¹ = C_constrained + n nᵀ / (gᵀn)², n = the group's all-ones null vector, gᵀn = datum units.
+  for (std::size_t gi = 0; gi < free_groups.size(); ++gi) {
+    const auto& g = free_groups[gi];
+    const double k2 = static_cast<double>(datum_of[gi].size()) * static_cast<double>(datum_of[gi].size());
     for (std::size_t p : g) {
       for (std::size_t q : g) C(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(q)) -= 1.0 / k2;
     }
@@ -240,6 +270,7 @@ AdjustResult adjust(const std::vector<Track>& tracks, const std::vector<Crossing
   }
   std::size_t n_free = n;
   for (std::size_t u = 0; u < nb; ++u) n_free -= fixed[u] ? 1 : 0;
+  for (std::size_t m = 0; m < nd; ++m) n_free -= drift_fixed[m] ? 1 : 0;
   const double dof = static_cast<double>(rows.size()) - static_cast<double>(n_free) + static_cast<double>(free_groups.size());
   res.sigma0 = dof > 0 ? std::sqrt(ss / dof) : std::nan("");
   (void)sw;
@@ -268,7 +299,8 @@ AdjustResult adjust(const std::vector<Track>& tracks, const std::vector<Crossing
     d.mission = name;
     d.t_ref_ns = t_ref[m];
     d.drift_mgal_per_day = x[static_cast<Eigen::Index>(nb + m)];
-    d.drift_sigma_mgal_per_day = s0 * std::sqrt(std::max(0.0, C(static_cast<Eigen::Index>(nb + m), static_cast<Eigen::Index>(nb + m))));
+    d.drift_sigma_mgal_per_day =
+        drift_fixed[m] ? 0.0 : s0 * std::sqrt(std::max(0.0, C(static_cast<Eigen::Index>(nb + m), static_cast<Eigen::Index>(nb + m))));
     res.drifts.push_back(d);
   }
   // Units of the tracks that no crossing reached.

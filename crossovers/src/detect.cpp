@@ -101,6 +101,51 @@ std::int64_t floor_index(double v) { return static_cast<std::int64_t>(std::floor
 
 }  // namespace
 
+std::size_t assign_lines_by_course(Track& t, double max_turn_deg, double min_length_m) {
+  const std::size_t n = t.size();
+  t.line_id.assign(n, kNoLine);
+  if (n < 2) return 0;
+  std::vector<double> dist(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) dist[i] = dist[i - 1] + great_circle_m(t.lon_deg[i - 1], t.lat_deg[i - 1], t.lon_deg[i], t.lat_deg[i]);
+  // Course at each record: from the record ~step metres before to ~step after (smooths navigation noise).
+  const double step = std::max(1.0, min_length_m / 10.0);
+  std::vector<double> course(n, std::nan(""));
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (lo < i && dist[i] - dist[lo + 1] >= step) ++lo;
+    while (hi + 1 < n && dist[hi] - dist[i] < step) ++hi;
+    if (dist[hi] - dist[lo] > 0.5 * step) course[i] = azimuth_deg(t.lon_deg[lo], t.lat_deg[lo], t.lon_deg[hi], t.lat_deg[hi]);
+  }
+  std::size_t lines = 0, start = 0;
+  double c0 = std::nan("");
+  auto close = [&](std::size_t end) {  // records [start, end)
+    if (end > start && dist[end - 1] - dist[start] >= min_length_m) {
+      for (std::size_t k = start; k < end; ++k) t.line_id[k] = static_cast<std::int64_t>(lines);
+      ++lines;
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(course[i])) {
+      close(i);
+      start = i + 1;
+      c0 = std::nan("");
+      continue;
+    }
+    if (!std::isfinite(c0)) {
+      c0 = course[i];
+      start = i;
+      continue;
+    }
+    if (std::fabs(wrap180(course[i] - c0)) > max_turn_deg) {
+      close(i);
+      start = i;
+      c0 = course[i];
+    }
+  }
+  close(n);
+  return lines;
+}
+
 double interpolate(const double* x, const double* y, int n, double u, Interp mode) {
   if (n <= 0) return std::nan("");
   if (n == 1) return y[0];

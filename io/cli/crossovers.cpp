@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -147,11 +148,13 @@ void write_adjusted(const std::string& in_path, const xo::Track& t, const io::Tr
 
 void add_crossovers(CLI::App& app, Context& ctx) {
   struct Opts {
-    std::vector<std::string> tracks, columns, fix;
+    std::vector<std::string> tracks, columns, fix, datum;
     std::string out, kind = "both", field, format = "auto", interp = "linear", adjust = "none", unit = "line";
     double max_gap_km = std::numeric_limits<double>::infinity();
     double max_gap_s = std::numeric_limits<double>::infinity();
     int window = 3, jobs = 1;
+    std::uint32_t exclude_flags = 511;  // every engine flag, static (16) too
+    double auto_lines_deg = 0;
     double huber_k = 1.345;
   };
   auto o = std::make_shared<Opts>();
@@ -177,8 +180,18 @@ void add_crossovers(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember({"line", "track"}));
   sub->add_option("--fix", o->fix, "A tie: UNIT=MGAL fixes that unit's correction (UNIT as in the summary, TRACK or TRACK:LINE); "
                                    "without ties the datum is the sum of the biases = 0");
+  sub->add_option("--datum", o->datum,
+                  "A reference track (e.g. a mission tied to a gravity station; repeatable): the datum is the sum of "
+                  "its biases = 0 instead of the sum over all");
   sub->add_option("--huber-k", o->huber_k, "Robust loss: Huber threshold in robust sigmas of the residuals (0 = plain least squares)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--exclude-flags", o->exclude_flags,
+                  "anomaly.csv: values whose flags share a bit with this mask are not used (default 511: every flag, "
+                  "static too: a vehicle at rest crosses itself in its navigation noise; 0 uses all)");
+  sub->add_option("--auto-lines", o->auto_lines_deg,
+                  "Tracks without line ids: split into lines where the course turns by more than this many degrees "
+                  "(runs under 500 m, turns and transits, get no line)")
+      ->check(CLI::Range(1.0, 179.0));
   sub->add_option("--jobs", o->jobs, "Tracks read in parallel")->check(CLI::Range(1, 256));
   add_json_flag(*sub, ctx.json);
 
@@ -191,6 +204,7 @@ void add_crossovers(CLI::App& app, Context& ctx) {
                                              : io::TrackFormat::kAuto;
     ropt.field = o->field;
     ropt.columns = o->columns;
+    ropt.exclude_flags = o->exclude_flags;
     if (!ropt.columns.empty() && ropt.format == io::TrackFormat::kAuto) ropt.format = io::TrackFormat::kDelimited;
     std::vector<std::pair<std::string, double>> fixes;
     for (const auto& f : o->fix) {
@@ -224,8 +238,19 @@ void add_crossovers(CLI::App& app, Context& ctx) {
       auto work = [&] {
         for (std::size_t i; (i = next++) < nt;) {
           try {
-            tracks[i] = io::read_track(o->tracks[i], ropt, &infos[i]);
+            io::TrackReadOptions ro = ropt;
+            if (ro.format == io::TrackFormat::kAuto || ro.format == io::TrackFormat::kAnomalyCsv) {
+              // exclude_flags applies to anomaly.csv only; other formats have no flags column.
+              std::ifstream probe(o->tracks[i]);
+              std::string first;
+              std::getline(probe, first);
+              if (first.rfind("time,lat_deg,lon_deg", 0) != 0) ro.exclude_flags = 0;
+            }
+            tracks[i] = io::read_track(o->tracks[i], ro, &infos[i]);
             tracks[i].name = o->tracks[i];
+            if (o->auto_lines_deg > 0 && tracks[i].line_id.empty()) {
+              xo::assign_lines_by_course(tracks[i], o->auto_lines_deg, 500.0);
+            }
           } catch (...) {
             errors[i] = std::current_exception();
           }
@@ -260,6 +285,11 @@ void add_crossovers(CLI::App& app, Context& ctx) {
       aopt.unit = o->unit == "track" ? xo::Unit::kTrack : xo::Unit::kLine;
       aopt.huber_k = o->huber_k;
       aopt.fixed_bias_mgal = fixes;
+      for (const auto& d : o->datum) {
+        const auto it = std::find(o->tracks.begin(), o->tracks.end(), d);
+        if (it == o->tracks.end()) throw UsageError("--datum '" + d + "' is not one of the tracks");
+        aopt.datum_tracks.push_back(static_cast<std::uint32_t>(it - o->tracks.begin()));
+      }
       adj = xo::adjust(tracks, xs, aopt);
     }
     const auto t_adjust = std::chrono::steady_clock::now();
@@ -311,11 +341,13 @@ void add_crossovers(CLI::App& app, Context& ctx) {
       fs::create_directories(out + "/adjusted");
       std::map<std::string, int> used;
       for (std::uint32_t ti = 0; ti < nt; ++ti) {
-        // A name per input: the file name, prefixed by its folder's when file names repeat (anomaly.csv).
+        // A name per input: the file name, or the path as given when file names repeat (anomaly.csv).
         const fs::path p(o->tracks[ti]);
         std::string stem = p.filename().string();
         if (std::count_if(o->tracks.begin(), o->tracks.end(), [&](const std::string& q) { return fs::path(q).filename() == p.filename(); }) > 1) {
-          stem = p.parent_path().filename().string() + "_" + stem;
+          stem = p.lexically_normal().string();  // the path as given, folders joined by '_'
+          std::replace(stem.begin(), stem.end(), '/', '_');
+          while (!stem.empty() && (stem[0] == '_' || stem[0] == '.')) stem.erase(0, 1);
         }
         if (used[stem]++) stem = std::to_string(ti + 1) + "_" + stem;
         if (infos[ti].format != io::TrackFormat::kAnomalyCsv) stem = fs::path(stem).stem().string() + "_adjusted.csv";
@@ -334,6 +366,8 @@ void add_crossovers(CLI::App& app, Context& ctx) {
     for (const auto& t : tracks) records += t.size();
     j["records"] = records;
     j["kind"] = o->kind;
+    j["exclude_flags"] = o->exclude_flags;
+    j["auto_lines_deg"] = o->auto_lines_deg > 0 ? nlohmann::json(o->auto_lines_deg) : nlohmann::json(nullptr);
     j["interp"] = o->interp;
     j["window"] = o->window;
     j["max_gap_km"] = fin(o->max_gap_km);
@@ -358,6 +392,8 @@ void add_crossovers(CLI::App& app, Context& ctx) {
       e["field"] = infos[i].field;
       e["records"] = infos[i].records;
       e["values"] = infos[i].values;
+      e["values_excluded_by_flags"] = infos[i].excluded;
+      e["line_ids"] = tracks[i].line_id.empty() ? "none" : (o->auto_lines_deg > 0 && infos[i].format != io::TrackFormat::kMgd77t ? "file or course" : "file");
       jt.push_back(e);
     }
     j["per_track"] = jt;
@@ -371,7 +407,9 @@ void add_crossovers(CLI::App& app, Context& ctx) {
     if (adj) {
       j["adjust"] = o->adjust;
       j["adjust_unit"] = o->unit;
-      j["datum"] = fixes.empty() ? "sum of biases = 0 (per connected group)" : "fixed units (--fix)";
+      j["datum"] = !fixes.empty() ? "fixed units (--fix)"
+                   : o->datum.empty() ? "sum of biases = 0 (per connected group)"
+                                      : "sum of the --datum tracks' biases = 0 (per connected group)";
       j["huber_k"] = o->huber_k;
       j["coe_rms_after_mgal"] = fin(after.rms());
       j["coe_mean_after_mgal"] = fin(after.mean());

@@ -128,19 +128,21 @@ crossovers::Track read_anomaly(const std::string& path, std::ifstream& in, const
   std::vector<std::string_view> f;
   split(trim(line), ',', f);
   const std::string field = opt.field.empty() ? "anomaly_mgal" : opt.field;
-  int ci_time = -1, ci_lat = -1, ci_lon = -1, ci_line = -1, ci_val = -1;
+  int ci_time = -1, ci_lat = -1, ci_lon = -1, ci_line = -1, ci_val = -1, ci_flags = -1;
   for (int i = 0; i < static_cast<int>(f.size()); ++i) {
     const auto n = f[static_cast<std::size_t>(i)];
     if (n == "time") ci_time = i;
     if (n == "lat_deg") ci_lat = i;
     if (n == "lon_deg") ci_lon = i;
     if (n == "line_id") ci_line = i;
+    if (n == "flags") ci_flags = i;
     if (n == field) ci_val = i;
   }
   if (ci_val < 0 || field == "time" || field == "flags") {
     throw std::invalid_argument(path + ":1: field '" + field + "' is not a value column of this anomaly.csv");
   }
   if (ci_time < 0 || ci_lat < 0 || ci_lon < 0) throw std::runtime_error(path + ":1: not an anomaly.csv header");
+  if (opt.exclude_flags != 0 && ci_flags < 0) throw std::runtime_error(path + ":1: no flags column to exclude flagged values by");
   info.header_lines = 1;
   info.field = field;
   crossovers::Track t;
@@ -167,12 +169,22 @@ crossovers::Track read_anomaly(const std::string& path, std::ifstream& in, const
     t.t_ns.push_back(tns);
     t.lat_deg.push_back(lat);
     t.lon_deg.push_back(lon);
-    t.value.push_back(value_or_nan(f[static_cast<std::size_t>(ci_val)], w, field));
+    double v = value_or_nan(f[static_cast<std::size_t>(ci_val)], w, field);
+    if (opt.exclude_flags != 0 && ci_flags >= 0 && std::isfinite(v)) {
+      const double fl = number(f[static_cast<std::size_t>(ci_flags)], w, "flags");
+      if (fl < 0 || fl != std::floor(fl)) w.fail("flags", "not a flag bit set");
+      if ((static_cast<std::uint64_t>(fl) & opt.exclude_flags) != 0) {
+        v = std::nan("");
+        ++info.excluded;
+      }
+    }
+    t.value.push_back(v);
     if (ci_line >= 0) {
       const double l = value_or_nan(f[static_cast<std::size_t>(ci_line)], w, "line_id");
       t.line_id.push_back(std::isfinite(l) && l >= 0 ? static_cast<std::int64_t>(l) : crossovers::kNoLine);
     }
   }
+  if (std::all_of(t.line_id.begin(), t.line_id.end(), [](std::int64_t l) { return l == crossovers::kNoLine; })) t.line_id.clear();
   return t;
 }
 

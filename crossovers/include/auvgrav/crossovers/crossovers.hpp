@@ -95,6 +95,12 @@ struct DetectStats {
 std::vector<Crossing> find_crossings(const std::vector<Track>& tracks, const DetectOptions& options,
                                      DetectStats* stats = nullptr);
 
+/// Line ids from the track's shape, for tracks that carry none: a new line starts wherever the course
+/// (azimuth between records ~min_length_m/10 apart) turns by more than max_turn_deg from the line's
+/// initial course; runs shorter than min_length_m (turns, transits between lines) get kNoLine. Ids are 0, 1, …
+/// in order. @returns the number of lines.
+std::size_t assign_lines_by_course(Track& track, double max_turn_deg = 30.0, double min_length_m = 500.0);
+
 /// Interpolates y(x) at u from n points (x strictly increasing): linear between the bracketing points, or
 /// Akima's spline (linear when n < 4). Exposed for tests.
 double interpolate(const double* x, const double* y, int n, double u, Interp mode);
@@ -115,6 +121,11 @@ struct AdjustOptions {
   /// Known ties: a unit (line "TRACK:LINE" or track name) whose correction is fixed. When empty the datum
   /// is Σ biases = 0 (and Σ drifts = 0).
   std::vector<std::pair<std::string, double>> fixed_bias_mgal;
+  /// Reference tracks (e.g. missions tied to a gravity station): in each connected group without a fixed
+  /// unit, the datum is Σ b = 0 over the units of these tracks (over all the group's units when none of
+  /// them is in the group, or when this is empty). With kBiasDrift their missions' drift is held at 0:
+  /// a mission tied at both ends is the reference in time as well.
+  std::vector<std::uint32_t> datum_tracks;
 };
 
 struct Correction {

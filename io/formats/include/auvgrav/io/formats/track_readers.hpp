@@ -35,6 +35,9 @@ struct TrackReadOptions {
   TrackFormat format = TrackFormat::kAuto;
   std::string field;                 ///< the value column; empty: anomaly_mgal / faa / the "value" column
   std::vector<std::string> columns;  ///< delimited only
+  /// anomaly.csv only: a record whose flags share a bit with this mask keeps its position but has no
+  /// value (NaN). 0 = use every value.
+  std::uint32_t exclude_flags = 0;
 };
 
 struct TrackReadInfo {
@@ -43,6 +46,7 @@ struct TrackReadInfo {
   std::uint64_t records = 0;
   std::uint64_t values = 0;          ///< records with a finite value
   std::uint64_t header_lines = 0;    ///< lines taken as headers
+  std::uint64_t excluded = 0;        ///< values left out by exclude_flags
 };
 
 /// Reads one track. The track's name is the file name without its folder.
