@@ -28,6 +28,7 @@ auvgrav_add_module(io
     mission/src/input_checks.cpp
     formats/src/track_writers.cpp
     formats/src/netcdf_track.cpp
+    formats/src/track_readers.cpp
     mission/src/mission_processing.cpp
     mission/src/track_metadata.cpp
     onboard/src/live_tie.cpp
@@ -39,7 +40,7 @@ auvgrav_add_module(io
     report/src/decimate.cpp
     report/src/html_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
-  PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift
+  PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift auvgrav::crossovers
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3 netCDF::netcdf)
 # The report's chart and map libraries come from Debian (libjs-chart.js, libjs-leaflet; tools/install-deps.sh)
 # and are inlined, with our report script and style, into a generated source at build time (README, "QC report").
@@ -97,6 +98,7 @@ add_library(auvgrav_cli STATIC
   cli/config.cpp
   cli/psd.cpp
   cli/qc_report.cpp
+  cli/crossovers.cpp
 )
 target_include_directories(auvgrav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auvgrav_cli PUBLIC auvgrav::io auvgrav::models auvgrav::engine auvgrav::scenarios

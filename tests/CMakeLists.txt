@@ -30,6 +30,7 @@ set_tests_properties(dds_dds_process_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-
 add_test(NAME dds_dds_process_burst_test COMMAND dds_dds_process_test --gtest_filter=*TenThousandBurst*)
 set_tests_properties(dds_dds_process_burst_test PROPERTIES LABELS dds TIMEOUT 120)
 auvgrav_add_test_dir(engine LIBS auvgrav::engine)
+auvgrav_add_test_dir(crossovers LIBS auvgrav::crossovers)
 # Simulator → engine round trips (the engine recovers known truth).
 auvgrav_add_test_dir(roundtrip LIBS auvgrav::engine auvgrav::scenarios)
 # The Welch test reads scipy_welch_reference.json.
@@ -70,6 +71,12 @@ set_tests_properties(dds_cli_live_loss_test PROPERTIES ENVIRONMENT "GTEST_FILTER
 add_test(NAME dds_cli_live_loss_netns_test COMMAND dds_cli_live_loss_test --gtest_filter=*NetworkNamespaces*)
 set_tests_properties(dds_cli_live_loss_netns_test PROPERTIES LABELS dds TIMEOUT 120
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# `auvgrav crossovers` against GMT's x2sys_cross (gmt from Debian, tools/install-deps.sh).
+auvgrav_add_test_dir(gmt LIBS auvgrav_test_cli auvgrav::io LABELS "unit;gmt")
+# scenarios/survey_crosslines.yaml twice (a repeat mission), then `auvgrav crossovers` against bounds.
+auvgrav_add_test(scenario_survey_crosslines SOURCES scenario_crosslines/survey_crosslines_test.cpp
+                 LIBS auvgrav_test_cli LABELS scenario TIMEOUT 1200)
+target_compile_definitions(scenario_survey_crosslines PRIVATE AUVGRAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 

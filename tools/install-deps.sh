@@ -23,6 +23,8 @@ PACKAGES=(
   libjs-chart.js libjs-leaflet chromium python3
   # Test-only: `ip netns` for the network-partition test (tests/dds_cli/live_loss_test.cpp).
   iproute2
+  # Test-only: GMT 6 (x2sys_cross, mgd77convert) for the crossover comparison tests/gmt.
+  gmt gmt-dcw gmt-gshhg-low
 )
 
 missing=()

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   add_config(app, ctx);
   add_psd(app, ctx);
   add_report(app, ctx);
+  add_crossovers(app, ctx);
 
   try {
     app.parse(argc, argv);
