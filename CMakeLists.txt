@@ -37,6 +37,7 @@ find_package(SQLite3 REQUIRED)
 add_subdirectory(models)     # pure physics: Eigen, GeographicLib
 add_subdirectory(thermal)    # thermal error model (+ Ceres fits)
 add_subdirectory(drift)      # drift error model (+ Ceres fits)
+add_subdirectory(tumble)     # multi-position (tumble) calibration of the triax (+ Ceres fit)
 add_subdirectory(engine)     # streaming pipeline
 add_subdirectory(scenarios)  # synthetic-mission simulator (uses models only)
 add_subdirectory(io)         # formats, Fast DDS, command line (the auvgrav executable)

@@ -10,5 +10,6 @@ auvgrav_add_module(models
     src/frames.cpp
     src/iir_filter.cpp
     src/prism.cpp
+    src/triax_alignment.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS GeographicLib::GeographicLib)
