@@ -30,6 +30,9 @@ set_tests_properties(dds_dds_process_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-
 add_test(NAME dds_dds_process_burst_test COMMAND dds_dds_process_test --gtest_filter=*TenThousandBurst*)
 set_tests_properties(dds_dds_process_burst_test PROPERTIES LABELS dds TIMEOUT 120)
 auvgrav_add_test_dir(engine LIBS auvgrav::engine)
+# Tumble calibration (issue 12): the fit on synthetic positions (unit) and on the simulated tumble (scenario).
+auvgrav_add_test_dir(tumble LIBS auvgrav::tumble)
+auvgrav_add_test_dir(tumble_scenario LIBS auvgrav::tumble auvgrav::io auvgrav::scenarios LABELS scenario)
 # Simulator → engine round trips (the engine recovers known truth).
 auvgrav_add_test_dir(roundtrip LIBS auvgrav::engine auvgrav::scenarios)
 # The Welch test reads scipy_welch_reference.json.

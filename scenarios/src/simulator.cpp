@@ -7,16 +7,19 @@
 #include "auvgrav/models/rotation.hpp"
 #include "auvgrav/models/tide.hpp"
 #include "auvgrav/models/time.hpp"
+#include "auvgrav/models/triax_alignment.hpp"
 #include "jet2.hpp"
 #include "profile.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/Geocentric.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -196,6 +199,114 @@ class Flicker {
 };
 
 
+// The tumble (scenario.hpp Tumble): body → ENU attitude as jets, piecewise: rotations about fixed axes
+// with a quintic smoothstep angle profile, dwells at rest; and the chamber temperature.
+class TumblePlan {
+ public:
+  TumblePlan() = default;
+  explicit TumblePlan(const Tumble& tb) : cfg_(tb) {
+    if (!tb.enabled) return;
+    if (tb.repeats < 1) throw std::invalid_argument("tumble.repeats must be >= 1");
+    if (!(tb.rotation_rate_deg_per_s > 0) || !(tb.dwell_s > 0) || !(tb.soak_s >= 0) || !(tb.start_s >= 0))
+      throw std::invalid_argument("tumble: rotation_rate_deg_per_s and dwell_s must be > 0, soak_s and start_s >= 0");
+    const auto design = models::default_tumble_positions();
+    auto orient = [](const Vector3d& up) -> Matrix3d {
+      const Vector3d z = Vector3d::UnitZ();
+      const Vector3d u = up.normalized();
+      if (u.dot(z) < -1.0 + 1e-12) return Eigen::AngleAxisd(kPi, Vector3d::UnitX()).toRotationMatrix();
+      return Eigen::Quaterniond::FromTwoVectors(u, z).toRotationMatrix();
+    };
+    Matrix3d cur = orient(design.front().up);
+    first_ = cur;
+    double t = tb.start_s;
+    const double peak_factor = 1.875;  // smoothstep peak rate / mean rate
+    for (int r = 0; r < tb.repeats; ++r) {
+      Segment soak;
+      soak.t0 = t;
+      soak.t1 = t + tb.soak_s;
+      soak.from = cur;
+      soak.repeat = r;
+      segs_.push_back(soak);
+      t = soak.t1;
+      for (const auto& pos : design) {
+        const Matrix3d next = orient(pos.up);
+        const Eigen::AngleAxisd d(next * cur.transpose());
+        Segment rot;
+        rot.t0 = t;
+        rot.angle = d.angle();
+        rot.axis = d.axis();
+        rot.t1 = t + (rot.angle > 0 ? peak_factor * deg_from_rad(rot.angle) / tb.rotation_rate_deg_per_s : 0.0);
+        rot.from = cur;
+        rot.repeat = r;
+        segs_.push_back(rot);
+        Segment dwell;
+        dwell.t0 = rot.t1;
+        dwell.t1 = rot.t1 + tb.dwell_s;
+        dwell.from = next;
+        dwell.repeat = r;
+        segs_.push_back(dwell);
+        t = dwell.t1;
+        cur = next;
+      }
+    }
+    end_s_ = t;
+  }
+  bool enabled() const { return cfg_.enabled; }
+  double end_s() const { return end_s_; }
+  /// Body → ENU at t.
+  Mat3J attitude(double t) const {
+    const Segment* s = find(t);
+    const Matrix3d& base = s ? s->from : (t < cfg_.start_s ? first_ : segs_.back().from);
+    Jet2 th(0.0);
+    Vector3d a = Vector3d::UnitZ();
+    if (s && s->angle > 0 && s->t1 > s->t0) {
+      const double T = s->t1 - s->t0, x = (t - s->t0) / T;
+      const double S = x * x * x * (10 - 15 * x + 6 * x * x), S1 = 30 * x * x * (1 - x) * (1 - x) / T,
+                   S2 = 60 * x * (1 - x) * (1 - 2 * x) / (T * T);
+      th = Jet2(s->angle * S, s->angle * S1, s->angle * S2);
+      a = s->axis;
+    }
+    // Rodrigues: R = I + sin θ [a]× + (1 − cos θ) [a]×².
+    Matrix3d k;
+    k << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+    const Matrix3d k2 = k * k;
+    const Jet2 sn = sin(th), cs1 = Jet2(1.0) - cos(th);
+    Mat3J r, b;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        r.m[i][j] = Jet2(i == j ? 1.0 : 0.0) + k(i, j) * sn + k2(i, j) * cs1;
+        b.m[i][j] = Jet2(base(i, j));
+      }
+    return r * b;
+  }
+  /// The chamber's temperature at t, or NaN when the chamber is off.
+  double chamber_temp(double t) const {
+    if (!cfg_.enabled || !cfg_.chamber_enabled) return std::numeric_limits<double>::quiet_NaN();
+    const Segment* s = find(t);
+    const int r = s ? s->repeat : (t < cfg_.start_s ? 0 : cfg_.repeats - 1);
+    return cfg_.chamber_temp_degC + r * cfg_.chamber_temp_step_degC;
+  }
+
+ private:
+  struct Segment {
+    double t0 = 0, t1 = 0, angle = 0;
+    Vector3d axis = Vector3d::UnitZ();
+    Matrix3d from = Matrix3d::Identity();
+    int repeat = 0;
+  };
+  const Segment* find(double t) const {
+    if (segs_.empty() || t < segs_.front().t0 || t >= segs_.back().t1) return nullptr;
+    while (cursor_ > 0 && t < segs_[cursor_].t0) --cursor_;
+    while (cursor_ + 1 < segs_.size() && t >= segs_[cursor_].t1) ++cursor_;
+    return &segs_[cursor_];
+  }
+  Tumble cfg_;
+  std::vector<Segment> segs_;
+  Matrix3d first_ = Matrix3d::Identity();
+  double end_s_ = 0;
+  mutable std::size_t cursor_ = 0;
+};
+
 double wrap_360(double deg) {
   double d = std::fmod(deg, 360.0);
   if (d < 0) d += 360.0;
@@ -213,6 +324,7 @@ struct Simulator::Impl {
   std::vector<models::PointMass> masses;
   BandLimited heave, pitch, roll, wander;
   Shaking3 shaking;
+  TumblePlan tumble;
   std::int64_t t0_ns = 0;
   std::int64_t dt_ns = 0;
   int decimation = 1;
@@ -257,6 +369,11 @@ struct Simulator::Impl {
     wander = BandLimited(sc.motion.heading_wander, rng);
     auto srng = make_rng(sc.seed, kShake);
     shaking = Shaking3(sc.shaking, srng);
+    tumble = TumblePlan(sc.tumble);
+    if (tumble.enabled() && tumble.end_s() > profile.duration_s())
+      throw std::invalid_argument("tumble: the tumble ends at " + std::to_string(tumble.end_s()) +
+                                  " s, after the mission (" + std::to_string(profile.duration_s()) +
+                                  " s): lengthen the static leg");
     const double floor_up = -sc.anomaly.seafloor_depth_m;
     for (const auto& p : sc.anomaly.prisms) {
       models::Prism mp{p.west_m, p.east_m, p.south_m, p.north_m, floor_up - p.top_below_seafloor_m - p.thickness_m,
@@ -351,7 +468,9 @@ SimulationStats Simulator::run(SimulationSink& sink) {
   Matrix3d misalign = Matrix3d::Identity();
   if (sn.misalignment_enabled) {
     const Vector3d d = Vector3d(sn.misalignment_urad[0], sn.misalignment_urad[1], sn.misalignment_urad[2]) * 1e-6;
-    misalign << 1, -d.z(), d.y(), d.z(), 1, -d.x(), -d.y(), d.x(), 1;
+    const Vector3d o =
+        Vector3d(sn.nonorthogonality_urad[0], sn.nonorthogonality_urad[1], sn.nonorthogonality_urad[2]) * 1e-6;
+    misalign << 1, -d.z() + o.z(), d.y() + o.y(), d.z() + o.z(), 1, -d.x() + o.x(), -d.y() + o.y(), d.x() + o.x(), 1;
   }
   // Mount: f_b = R_mount · f_s with the seed's alignment matrix, so f_s = R_mountᵀ f_b.
   const Matrix3d R_mount = sn.mount_enabled ? models::alignment_matrix(rad_from_deg(sn.mount_pitch_deg),
@@ -403,7 +522,8 @@ SimulationStats Simulator::run(SimulationSink& sink) {
     const double tw = std::max(env.deep_temp_degC, env.surface_temp_degC + env.temp_gradient_degC_per_m * depth);
     return tw + env.daily_temp_amplitude_degC * std::sin(2 * kPi * t_s / kSecondsPerDay);
   };
-  double temp = water_temp(sc.trajectory.legs.front().depth_m, 0.0);
+  double temp = std::isnan(m.tumble.chamber_temp(0.0)) ? water_temp(sc.trajectory.legs.front().depth_m, 0.0)
+                                                        : m.tumble.chamber_temp(0.0);
   const double temp_alpha = 1.0 - std::exp(-dt / sn.housing_time_constant_s);
 
   // --- ties: accumulate true |g| over each tie leg ---
@@ -500,7 +620,7 @@ SimulationStats Simulator::run(SimulationSink& sink) {
     // Sensor position in ECEF: nav reference + C_n^e C_b^n lever + C_n^e shaking displacement.
     const Jet2 sl_j = sin(latj), cl_j = cos(latj), so_j = sin(lonj), co_j = cos(lonj);
     const Mat3J Cne = Impl::enu_to_ecef(sl_j, cl_j, so_j, co_j);
-    const Mat3J Cbn = Impl::body_to_enu(heading, pitch, rollj);
+    const Mat3J Cbn = m.tumble.enabled() ? m.tumble.attitude(t) : Impl::body_to_enu(heading, pitch, rollj);
     Vec3J r = m.ecef(sl_j, cl_j, so_j, co_j, h);
     const Vec3J lever_n = Cbn * Vec3J{Jet2(lever.x()), Jet2(lever.y()), Jet2(lever.z())};
     Vec3J disp_n = lever_n;
@@ -579,12 +699,21 @@ SimulationStats Simulator::run(SimulationSink& sink) {
     Matrix3d Cbn_d;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) Cbn_d(i, j) = Cbn.m[i][j].v;
+    // Attitude reported (truth, nav): the plan's, or under a tumble the table's, from C_b^n (RFU → ENU:
+    // forward = column 1, starboard = column 0).
+    double att_heading = heading.v, att_pitch = pitch.v, att_roll = rollj.v;
+    if (m.tumble.enabled()) {
+      att_pitch = std::asin(std::clamp(Cbn_d(2, 1), -1.0, 1.0));
+      att_heading = std::atan2(Cbn_d(0, 1), Cbn_d(1, 1));
+      att_roll = std::atan2(-Cbn_d(2, 0), Cbn_d(2, 2));
+    }
     const Vector3d f_n = Cne_d.transpose() * f_e;
     const Vector3d f_b = Cbn_d.transpose() * f_n;
     const Vector3d f_s = R_mount_T * f_b;
 
     // Sensor temperature (housing lag behind the water).
-    temp += temp_alpha * (water_temp(sensor_depth, t) - temp);
+    const double chamber = m.tumble.chamber_temp(t);
+    temp += temp_alpha * ((std::isnan(chamber) ? water_temp(sensor_depth, t) : chamber) - temp);
 
     // Sensor errors.
     const double t_day = t / kSecondsPerDay;
@@ -674,9 +803,9 @@ SimulationStats Simulator::run(SimulationSink& sink) {
       tr.v_east_mps = vE.v;
       tr.v_north_mps = vN.v;
       tr.v_up_mps = -depth.d1;
-      tr.heading_deg = wrap_360(deg_from_rad(heading.v));
-      tr.pitch_deg = deg_from_rad(pitch.v);
-      tr.roll_deg = deg_from_rad(rollj.v);
+      tr.heading_deg = wrap_360(deg_from_rad(att_heading));
+      tr.pitch_deg = deg_from_rad(att_pitch);
+      tr.roll_deg = deg_from_rad(att_roll);
       tr.line_id = ps.leg->line_id;
       tr.clipped = clipped_in_interval;
       if (clipped_in_interval) ++st.clipped_samples;
@@ -719,9 +848,9 @@ SimulationStats Simulator::run(SimulationSink& sink) {
           ns.v_east_mps = vE.v + (nav_err ? vel_bias.x() + nv.velocity_noise_mps * g_vel() : 0.0);
           ns.v_north_mps = vN.v + (nav_err ? vel_bias.y() + nv.velocity_noise_mps * g_vel() : 0.0);
           ns.v_up_mps = -depth.d1 + (nav_err ? vel_bias.z() + nv.velocity_noise_mps * g_vel() : 0.0);
-          ns.heading_deg = wrap_360(deg_from_rad(heading.v) + (nav_err ? head_bias + nv.heading_noise_deg * g_att() : 0.0));
-          ns.pitch_deg = deg_from_rad(pitch.v) + (nav_err ? pitch_bias + nv.pitch_roll_noise_deg * g_att() : 0.0);
-          ns.roll_deg = deg_from_rad(rollj.v) + (nav_err ? roll_bias + nv.pitch_roll_noise_deg * g_att() : 0.0);
+          ns.heading_deg = wrap_360(deg_from_rad(att_heading) + (nav_err ? head_bias + nv.heading_noise_deg * g_att() : 0.0));
+          ns.pitch_deg = deg_from_rad(att_pitch) + (nav_err ? pitch_bias + nv.pitch_roll_noise_deg * g_att() : 0.0);
+          ns.roll_deg = deg_from_rad(att_roll) + (nav_err ? roll_bias + nv.pitch_roll_noise_deg * g_att() : 0.0);
           sink.on_nav(ns);
           ++st.nav_samples;
         }

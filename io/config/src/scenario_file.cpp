@@ -266,6 +266,7 @@ void read_sensor(const MapView& m, scenarios::Sensor& s) {
   checked(m, "scale_ppm", s.scale_ppm);
   m.read("misalignment_enabled", s.misalignment_enabled);
   checked(m, "misalignment_urad", s.misalignment_urad);
+  checked(m, "nonorthogonality_urad", s.nonorthogonality_urad);
   m.read("mount_enabled", s.mount_enabled);
   for (const auto& [key, value] : {std::pair<const char*, double*>{"mount_pitch_deg", &s.mount_pitch_deg},
                                     {"mount_roll_deg", &s.mount_roll_deg},
@@ -324,6 +325,18 @@ void read_navigation(const MapView& m, scenarios::Navigation& n, double internal
 void read_ties(const MapView& m, scenarios::Ties& t) {
   checked(m, "sigma_mgal", t.sigma_mgal);
   m.read("errors_enabled", t.errors_enabled);
+}
+
+void read_tumble(const MapView& m, scenarios::Tumble& t) {
+  m.read("enabled", t.enabled);
+  checked(m, "start_s", t.start_s);
+  checked(m, "dwell_s", t.dwell_s);
+  checked(m, "rotation_rate_deg_per_s", t.rotation_rate_deg_per_s);
+  if (m.has("repeats")) m.read("repeats", t.repeats, 1, 100);
+  checked(m, "soak_s", t.soak_s);
+  m.read("chamber_enabled", t.chamber_enabled);
+  checked(m, "chamber_temp_degC", t.chamber_temp_degC);
+  checked(m, "chamber_temp_step_degC", t.chamber_temp_step_degC);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -578,6 +591,7 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
   read_sensor(section("sensor"), s.sensor);
   read_navigation(section("navigation"), s.navigation, s.sensor.internal_rate_hz);
   read_ties(section("ties"), s.ties);
+  read_tumble(section("tumble"), s.tumble);
   PlanReader plan(ctx, s.anomaly.seafloor_depth_m);
   top.require("plan");
   s.trajectory.legs = plan.read(top.node("plan"));
@@ -711,6 +725,7 @@ void write_resolved_scenario(const Scenario& s, std::ostream& out) {
   write_vec3(out, "  ", "scale_ppm", se.scale_ppm);
   write_bool(out, "  ", "misalignment_enabled", se.misalignment_enabled);
   write_vec3(out, "  ", "misalignment_urad", se.misalignment_urad);
+  write_vec3(out, "  ", "nonorthogonality_urad", se.nonorthogonality_urad);
   write_bool(out, "  ", "mount_enabled", se.mount_enabled);
   write_num(out, "  ", "mount_pitch_deg", se.mount_pitch_deg);
   write_num(out, "  ", "mount_roll_deg", se.mount_roll_deg);
@@ -749,6 +764,18 @@ void write_resolved_scenario(const Scenario& s, std::ostream& out) {
   out << "ties:\n";
   write_num(out, "  ", "sigma_mgal", s.ties.sigma_mgal);
   write_bool(out, "  ", "errors_enabled", s.ties.errors_enabled);
+
+  const scenarios::Tumble& tb = s.tumble;
+  out << "tumble:\n";
+  write_bool(out, "  ", "enabled", tb.enabled);
+  write_num(out, "  ", "start_s", tb.start_s);
+  write_num(out, "  ", "dwell_s", tb.dwell_s);
+  write_num(out, "  ", "rotation_rate_deg_per_s", tb.rotation_rate_deg_per_s);
+  out << "  repeats: " << tb.repeats << "\n";
+  write_num(out, "  ", "soak_s", tb.soak_s);
+  write_bool(out, "  ", "chamber_enabled", tb.chamber_enabled);
+  write_num(out, "  ", "chamber_temp_degC", tb.chamber_temp_degC);
+  write_num(out, "  ", "chamber_temp_step_degC", tb.chamber_temp_step_degC);
 
   out << "plan:\n";
   for (const Leg& leg : t.legs) {
@@ -876,6 +903,8 @@ std::vector<Key> table() {
       vec("sensor.scale_ppm", "ppm", closed(-1e5, 1e5), "per-axis scale factor error"),
       flag("sensor.misalignment_enabled", "axis misalignment on"),
       vec("sensor.misalignment_urad", "urad", closed(-1e5, 1e5), "residual after the factory alignment"),
+      vec("sensor.nonorthogonality_urad", "urad", closed(-1e5, 1e5),
+          "half the deviation from 90 deg of the Y-Z, X-Z, X-Y axis angles (with misalignment_enabled)"),
       flag("sensor.mount_enabled", "installation angles on"),
       num("sensor.mount_pitch_deg", "deg", deg180, "installation: sensor → body pitch"),
       num("sensor.mount_roll_deg", "deg", deg180, "installation: sensor → body roll"),
@@ -909,6 +938,15 @@ std::vector<Key> table() {
       num("navigation.dropout_probability", "", below(0, 1), "per-sample probability that a nav sample is missing"),
       num("ties.sigma_mgal", "mGal", closed(0, 1000), "uncertainty of the tie station values"),
       flag("ties.errors_enabled", "add a random error of sigma_mgal to each tie value"),
+      flag("tumble.enabled", "a multi-position calibration on a rotation table (scenarios/scenario.hpp Tumble)"),
+      num("tumble.start_s", "s", closed(0, kMaxLegS), "first soak starts, from the mission start"),
+      num("tumble.dwell_s", "s", above(0, 1e6), "time at rest in each position"),
+      num("tumble.rotation_rate_deg_per_s", "deg/s", above(0, 1000), "peak rotation rate between positions"),
+      integer("tumble.repeats", closed(1, 100), "the design is run this many times"),
+      num("tumble.soak_s", "s", closed(0, 1e7), "before each repeat, at its chamber temperature"),
+      flag("tumble.chamber_enabled", "a thermal chamber sets the temperature (else the water's)"),
+      num("tumble.chamber_temp_degC", "degC", closed(-5, 50), "chamber temperature of the first repeat"),
+      num("tumble.chamber_temp_step_degC", "degC", closed(-50, 50), "added for each further repeat"),
       text("plan[].static.label", "name in summaries", "\"\""),
       num("plan[].static.duration_s", "s", above(0, kMaxLegS), "time at rest", kReq),
       num("plan[].static.depth_m", "m", closed(0, kMaxDepthM), "depth (<= anomaly.seafloor_depth_m)", "0"),

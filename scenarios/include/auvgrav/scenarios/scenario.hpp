@@ -119,6 +119,12 @@ struct Sensor {
   double scale_ppm[3] = {5.0, -3.0, 2.0};
   bool misalignment_enabled = true;
   double misalignment_urad[3] = {20.0, -10.0, 15.0};  ///< residual after the factory alignment
+  /// Non-orthogonality (with misalignment_enabled), µrad: o = (o_x, o_y, o_z) is half the deviation
+  /// from 90° of the Y–Z, X–Z and X–Y angles between the sensitive axes. The misalignment matrix is
+  ///   M = I + [δ]× + O,  O = [0 o_z o_y; o_z 0 o_x; o_y o_x 0]
+  /// ([δ]×: the rotation about X, Y, Z by misalignment_urad), applied as raw = f + (M − I)·f + …; a
+  /// rotation of the triad ([δ]×) is invisible to a tumble in gravity, O is what it recovers.
+  double nonorthogonality_urad[3] = {0.0, 0.0, 0.0};
   /// External mount angles: the sensor frame relative to the body (seed appendix pitch, roll, yaw).
   bool mount_enabled = true;
   double mount_pitch_deg = 0.3, mount_roll_deg = -0.2, mount_yaw_deg = 0.5;
@@ -172,6 +178,26 @@ struct Expectation {
   double min = -std::numeric_limits<double>::infinity();
 };
 
+/// A multi-position calibration (tumble) on a rotation table or by hand, at a static leg: the table
+/// sets the body attitude (body = table frame; with the mount disabled, the sensor's nominal axes).
+/// Timeline from start_s: for each repeat r (0 … repeats − 1), soak_s at the current orientation (the
+/// chamber, when enabled, at chamber_temp_degC + r × chamber_temp_step_degC; the sensor follows with
+/// sensor.housing_time_constant_s), then each position of the design: a rotation from the previous
+/// orientation about a fixed axis (quintic smoothstep, peak rate rotation_rate_deg_per_s), then dwell_s
+/// at rest. A position is an up direction in the body frame; the orientation is the smallest rotation
+/// that turns it up. Before start_s the table holds the first position.
+struct Tumble {
+  bool enabled = false;
+  double start_s = 60.0;
+  double dwell_s = 300.0;
+  double rotation_rate_deg_per_s = 10.0;
+  int repeats = 1;
+  double soak_s = 0.0;
+  bool chamber_enabled = false;
+  double chamber_temp_degC = 20.0;
+  double chamber_temp_step_degC = 0.0;
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -184,6 +210,7 @@ struct Scenario {
   Sensor sensor;
   Navigation navigation;
   Ties ties;
+  Tumble tumble;
   std::vector<Expectation> expect;
 };
 
