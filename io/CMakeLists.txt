@@ -15,6 +15,7 @@ auvgrav_add_module(io
     config/src/process_config.cpp
     config/src/config_schema.cpp
     formats/src/calibration_file.cpp
+    formats/src/tumble_file.cpp
     formats/src/csv_writer.cpp
     formats/src/mission_files.cpp
     dds/src/dds.cpp
@@ -31,7 +32,7 @@ auvgrav_add_module(io
     mission/src/scenario_run.cpp
     onboard/src/onboard_support.cpp
     onboard/src/onboard_node.cpp
-  PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift
+  PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift auvgrav::tumble
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3)
 foreach(room ${AUVGRAV_IO_ROOMS})
   target_include_directories(auvgrav_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${room}/include>)
@@ -58,6 +59,7 @@ add_library(auvgrav_cli STATIC
   cli/bench.cpp
   cli/convert.cpp
   cli/config.cpp
+  cli/calibrate.cpp
 )
 target_include_directories(auvgrav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auvgrav_cli PUBLIC auvgrav::io auvgrav::models auvgrav::engine auvgrav::scenarios

@@ -45,6 +45,7 @@ target_include_directories(auvgrav_test_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_compile_definitions(auvgrav_test_cli PUBLIC AUVGRAV_BIN="$<TARGET_FILE:auvgrav>")
 add_dependencies(auvgrav_test_cli auvgrav)
 auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
+target_link_libraries(cli_calibrate_tumble_test PRIVATE auvgrav::io)  # reads the file back
 auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)

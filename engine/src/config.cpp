@@ -17,6 +17,12 @@ void finite(double v, const std::string& field) { require(std::isfinite(v), fiel
 void EngineConfig::validate() const {
   for (double v : {mount_pitch_deg, mount_roll_deg, mount_yaw_deg}) finite(v, "mount_*_deg");
   for (int i = 0; i < 3; ++i) finite(lever_arm_m[i], "lever_arm_m");
+  if (sensor_correction) {
+    for (double v : sensor_alignment) finite(v, "sensor_alignment");
+    for (int i = 0; i < 3; ++i) finite(sensor_bias_mps2[i], "sensor_bias_mps2");
+    for (int i = 0; i < 3; ++i) finite(sensor_thermal_mps2_per_K[i], "sensor_thermal_mps2_per_K");
+    finite(sensor_t_ref_degC, "sensor_t_ref_degC");
+  }
   require(std::isfinite(iir_corner_hz) && iir_corner_hz >= 0, "iir_corner_hz", "must be >= 0 (0 = not modelled)",
           iir_corner_hz);
   require(std::isfinite(full_scale_g) && full_scale_g > 0.5 && full_scale_g <= 10, "full_scale_g", "must be in (0.5, 10]",

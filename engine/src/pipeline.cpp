@@ -559,7 +559,23 @@ struct Pipeline::Impl {
   }
 
   // ---------------------------------------------------------------- triax
-  void push_triax(const TriaxSample& s) {
+  // Tumble calibration (EngineConfig::sensor_correction): aligned axes, bias and scale removed; V = |f|.
+  TriaxSample correct_sensor(const TriaxSample& raw) const {
+    TriaxSample c = raw;
+    const double dt = raw.temp_degC - cfg.sensor_t_ref_degC;
+    const double* A = cfg.sensor_alignment;
+    const double x = raw.ax_mps2 - cfg.sensor_bias_mps2[0] - cfg.sensor_thermal_mps2_per_K[0] * dt;
+    const double y = raw.ay_mps2 - cfg.sensor_bias_mps2[1] - cfg.sensor_thermal_mps2_per_K[1] * dt;
+    const double z = raw.az_mps2 - cfg.sensor_bias_mps2[2] - cfg.sensor_thermal_mps2_per_K[2] * dt;
+    c.ax_mps2 = A[0] * x + A[1] * y + A[2] * z;
+    c.ay_mps2 = A[3] * x + A[4] * y + A[5] * z;
+    c.az_mps2 = A[6] * x + A[7] * y + A[8] * z;
+    c.v_mps2 = std::sqrt(c.ax_mps2 * c.ax_mps2 + c.ay_mps2 * c.ay_mps2 + c.az_mps2 * c.az_mps2);
+    return c;
+  }
+
+  void push_triax(const TriaxSample& raw) {
+    const TriaxSample s = cfg.sensor_correction ? correct_sensor(raw) : raw;
     ++counters.triax_in;
     if (!finite_all({s.ax_mps2, s.ay_mps2, s.az_mps2, s.v_mps2, s.temp_degC})) {
       reject_triax(Reject::kTriaxNonFinite);

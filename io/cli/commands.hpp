@@ -31,6 +31,8 @@ void add_simulate(CLI::App& app, Context& ctx);  // simulate.cpp
 void add_process(CLI::App& app, Context& ctx);   // process.cpp
 void add_fit(CLI::App& app, Context& ctx);       // process.cpp
 void add_evaluate(CLI::App& app, Context& ctx);  // process.cpp
+// `auvgrav calibrate tumble` — the sensor's multi-position calibration.
+void add_calibrate(CLI::App& app, Context& ctx);  // calibrate.cpp
 void add_convert(CLI::App& app, Context& ctx);   // convert.cpp: CSV → AUVGRAV1 binary input
 
 // Onboard over DDS, and its identical replay.

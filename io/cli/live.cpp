@@ -70,6 +70,7 @@ void add_live(CLI::App& app, Context& ctx) {
       ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Folder for the track files (anomaly.csv/.geojson/.m77t) and summary.json")->required();
   add_tie_options(*sub, *o);
+  add_tumble_options(*sub, *o);
   sub->add_option("--record", o->record, "Recording folder (rosbag2 SQLite3); default OUT/recording");
   add_dds_options(*sub, *o);
   sub->add_option("--idle-exit-s", o->idle_exit_s,

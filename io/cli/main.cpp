@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add_simulate(app, ctx);
   add_process(app, ctx);
   add_fit(app, ctx);
+  add_calibrate(app, ctx);
   add_evaluate(app, ctx);
   add_convert(app, ctx);
   add_scenario(app, ctx);

@@ -2,6 +2,7 @@
 #include "cli/onboard_args.hpp"
 
 #include "auvgrav/io/formats/calibration_file.hpp"
+#include "auvgrav/io/formats/tumble_file.hpp"
 #include "auvgrav/io/config/process_config.hpp"
 #include "auvgrav/models/conventions.hpp"
 
@@ -20,6 +21,17 @@ void add_tie_options(CLI::App& sub, OnboardOpts& o) {
       ->capture_default_str();
 }
 
+void add_tumble_options(CLI::App& sub, OnboardOpts& o) {
+  sub.add_option("--tumble", o.tumble,
+                 "Tumble calibration (JSON from `auvgrav calibrate tumble`): raw -> aligned axes, bias and scale "
+                 "removed on every triax sample; its X/Y bias sigma replaces noise.horizontal_bias_mps2")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--tumble-change-mgal", o.tumble_change_mgal,
+                 "With --tumble: assumed 1-sigma change of the X/Y biases since the tumble (added to its sigma)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
 void add_dds_options(CLI::App& sub, OnboardOpts& o) {
   sub.add_option("--domain-id", o.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   sub.add_option("--transport", o.transport, "DDS transport: default (shared memory + UDP), shm, udp-loopback, udp")
@@ -32,6 +44,9 @@ io::OnboardConfig onboard_config(const OnboardOpts& o, const std::string& partic
   c.process = o.config.empty() ? io::ProcessConfig{} : io::load_process_config(o.config);
   const std::string cal = !o.calibration.empty() ? o.calibration : c.process.calibration.prior_file;
   c.calibration = cal.empty() ? drift::CalibrationModel::none() : io::read_calibration(cal);
+  if (!o.tumble.empty())
+    io::apply_tumble_calibration(c.process.engine, io::read_tumble_calibration(o.tumble),
+                                 mps2_from_mgal(o.tumble_change_mgal));
   c.ties_file = o.ties;
   c.tie_b1_change_mgal_per_day = o.tie_b1_change_mgal_per_day;
   c.out_dir = o.out;

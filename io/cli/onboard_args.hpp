@@ -24,7 +24,12 @@ struct OnboardOpts {
   double checkpoint_s = 1;
   bool volatile_inputs = false;
   std::string sync = "full";
+  std::string tumble;  // --tumble: a tumble calibration applied to every triax sample (io/formats/tumble_file.hpp)
+  double tumble_change_mgal = 1.0;
 };
+
+/// --tumble, --tumble-change-mgal (as `process`).
+void add_tumble_options(CLI::App& sub, OnboardOpts& o);
 
 /// --ties, --tie-b1-change-mgal-per-day.
 void add_tie_options(CLI::App& sub, OnboardOpts& o);

@@ -1,6 +1,7 @@
 // auvgrav process / fit / evaluate — post-mission reprocessing from files.
 
 #include "auvgrav/io/formats/calibration_file.hpp"
+#include "auvgrav/io/formats/tumble_file.hpp"
 #include "auvgrav/io/mission/evaluation.hpp"
 #include "auvgrav/io/mission/mission_processing.hpp"
 #include "auvgrav/io/config/process_config.hpp"
@@ -24,6 +25,8 @@ struct InputOpts {
   std::string ties, config, calibration;
   std::string mode;
   std::optional<double> filter_length_s;
+  std::string tumble;  // --tumble: a tumble calibration (calibrate tumble), applied to every triax sample
+  double tumble_change_mgal = mgal_from_mps2(io::kDefaultTumbleChangeMps2);
 };
 
 void add_input_options(CLI::App& sub, InputOpts& o, bool ties_required, bool allow_record = false) {
@@ -46,12 +49,22 @@ void add_input_options(CLI::App& sub, InputOpts& o, bool ties_required, bool all
   sub.add_option("--mode", o.mode, "Motion removal: sisg (attitude) or risg (rotation-invariant)")
       ->check(CLI::IsMember({"sisg", "risg"}));
   sub.add_option("--filter-length-s", o.filter_length_s, "Output low-pass length, s")->check(finite());
+  sub.add_option("--tumble", o.tumble,
+                 "Tumble calibration (JSON from `auvgrav calibrate tumble`): raw -> aligned axes, bias and scale "
+                 "removed on every triax sample; its X/Y bias sigma replaces noise.horizontal_bias_mps2")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--tumble-change-mgal", o.tumble_change_mgal,
+                 "With --tumble: assumed 1-sigma change of the X/Y biases since the tumble (added to its sigma)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 }
 
 io::ProcessConfig make_config(const InputOpts& o) {
   io::ProcessConfig c = o.config.empty() ? io::ProcessConfig{} : io::load_process_config(o.config);
   if (!o.mode.empty()) c.engine.mode = o.mode == "risg" ? engine::MotionMode::kRisg : engine::MotionMode::kSisg;
   if (o.filter_length_s) c.engine.filter_length_s = *o.filter_length_s;
+  if (!o.tumble.empty())
+    io::apply_tumble_calibration(c.engine, io::read_tumble_calibration(o.tumble), mps2_from_mgal(o.tumble_change_mgal));
   try {
     c.engine.validate();
   } catch (const std::invalid_argument& e) {

@@ -19,6 +19,7 @@ void add_replay(CLI::App& app, Context& ctx) {
   sub->add_option("--calibration", o->calibration, "The calibration live used")->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Output folder")->required();
   add_tie_options(*sub, *o);
+  add_tumble_options(*sub, *o);
   add_json_flag(*sub, ctx.json);
   sub->callback([o, rec, &ctx] {
     const io::ReplaySummary s = io::replay_recording(onboard_config(*o, "auvgrav-replay"), *rec);

@@ -18,6 +18,8 @@ void add_scenario(CLI::App& app, Context& ctx) {
   struct Opts {
     std::string path, out;
     std::vector<std::string> overrides;
+    std::string tumble;
+    double tumble_change_mgal = 1.0;
     std::optional<std::uint64_t> seed;
     bool budget = false;
   };
@@ -27,6 +29,11 @@ void add_scenario(CLI::App& app, Context& ctx) {
   run->add_option("--out", o->out, "Working folder (default: out/<scenario name>)");
   run->add_option("--seed", o->seed, "Random seed (overrides the scenario's)");
   run->add_option("--set", o->overrides, "Override a scenario or process value, KEY=VALUE; repeatable");
+  run->add_option("--tumble", o->tumble, "Tumble calibration (calibrate tumble) applied to the mission and its prior scenario")
+      ->check(CLI::ExistingFile);
+  run->add_option("--tumble-change-mgal", o->tumble_change_mgal, "With --tumble: assumed X/Y bias change since the tumble")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   run->add_flag("--budget", o->budget,
                  "Error budget: also run with each error source of the sensor/nav model switched off in turn "
                  "(same seed) and print, per source, the RMS of the track difference and the RMS error without it");
@@ -34,6 +41,8 @@ void add_scenario(CLI::App& app, Context& ctx) {
   run->callback([o, &ctx] {
     io::ScenarioRunOptions opt;
     opt.overrides = o->overrides;
+    opt.tumble_file = o->tumble;
+    opt.tumble_change_mps2 = o->tumble_change_mgal * 1e-5;
     if (o->seed) opt.overrides.push_back("seed=" + std::to_string(*o->seed));
     const bool quiet = ctx.json;
     opt.status = [quiet](const std::string& s) {

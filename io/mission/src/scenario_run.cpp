@@ -2,6 +2,7 @@
 #include "csv_table.hpp"
 
 #include "auvgrav/io/formats/calibration_file.hpp"
+#include "auvgrav/io/formats/tumble_file.hpp"
 #include "auvgrav/io/formats/csv_reader.hpp"
 #include "auvgrav/io/mission/evaluation.hpp"
 #include "auvgrav/io/formats/mission_files.hpp"
@@ -87,6 +88,8 @@ drift::CalibrationModel prior_calibration(const std::string& path, const std::st
   simulate_to(sf, (fs::path(out_dir) / "sim").string());
   ProcessConfig cfg = sf.process;
   fill_installation(cfg, sf.scenario.sensor);
+  if (!opt.tumble_file.empty())
+    apply_tumble_calibration(cfg.engine, read_tumble_calibration(opt.tumble_file), opt.tumble_change_mps2);
   if (opt.status) opt.status("prior scenario " + sf.scenario.name + ": fit");
   const FitReport rep = fit_from_ties(cfg, inputs_of((fs::path(out_dir) / "sim").string()), std::nullopt);
   write_calibration(rep.model, (fs::path(out_dir) / "calibration.json").string());
@@ -206,6 +209,8 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
 
   ProcessConfig cfg = sf.process;
   fill_installation(cfg, sf.scenario.sensor);
+  if (!opt.tumble_file.empty())
+    apply_tumble_calibration(cfg.engine, read_tumble_calibration(opt.tumble_file), opt.tumble_change_mps2);
   res.mode = engine::to_string(cfg.engine.mode);
   bool need_track = opt.force_track;
   for (const auto& e : sf.scenario.expect)

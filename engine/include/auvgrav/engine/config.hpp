@@ -74,6 +74,17 @@ struct EngineConfig {
   /// direction: σ_leak = σ_h·|ū − u_ref|. Without a reference (no ties), u_ref = 0.
   bool tilt_reference_set = false;
   double tilt_reference_up[2] = {0.0, 0.0};
+  /// Sensor correction from a tumble calibration (tumble/tumble_fit.hpp; io/formats/tumble_file.hpp
+  /// apply_tumble_calibration fills it): every triax sample is replaced, before anything else, by
+  ///   f = A·(raw − b − c∘(T − T_ref)),  V = |f|
+  /// (A the internal alignment matrix, row-major; b, c per axis). The per-axis drift is not extrapolated
+  /// (a power cycle restarts it; the Z level is the ties' b0); horizontal_bias_mps2 then carries the
+  /// tumble's residual X/Y bias σ instead of the uncalibrated 20 mGal.
+  bool sensor_correction = false;
+  double sensor_alignment[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  double sensor_bias_mps2[3] = {0, 0, 0};
+  double sensor_thermal_mps2_per_K[3] = {0, 0, 0};
+  double sensor_t_ref_degC = 0;
   /// Outputs whose σ_leak exceeds this are flagged kFlagTiltLeak (e.g. pitched descents).
   double tilt_leak_flag_mps2 = 1.0e-5;
 

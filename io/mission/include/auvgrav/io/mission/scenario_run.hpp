@@ -58,6 +58,10 @@ struct ScenarioRunOptions {
   bool keep_files = true;               ///< leave sim/ and track/ in out_dir
   bool force_track = false;             ///< process and evaluate even when no bound needs the track
   std::function<void(const std::string&)> status;  ///< progress lines (stage names)
+  /// A tumble calibration (io/formats/tumble_file.hpp) applied to the mission and to its prior scenario's
+  /// bench fit (both must see the same corrected axes); "" = none.
+  std::string tumble_file;
+  double tumble_change_mps2 = 1e-5;  ///< apply_tumble_calibration's change σ
 };
 
 /// @throws ScenarioError for a bad scenario; std::runtime_error when a stage fails.
