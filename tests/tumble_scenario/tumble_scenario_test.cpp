@@ -99,10 +99,12 @@ TEST_P(TumbleScenario, RecoversBiasScaleAndNonOrthogonality) {
   }
   std::printf("residual RMS %.4f mGal, chi2/dof %.2f, warnings %zu\n", mgal_from_mps2(cal.residual_rms_mps2),
               cal.chi2_per_dof, cal.warnings.size());
-  // The truth should not be excluded by the fit's own σ (a loose check of the covariance: 5σ).
+  // The fit's own σ (χ²-scaled) does not exclude the truth: |error| < 5σ for bias and scale.
   for (int i = 0; i < 3; ++i) {
-    const double sb = std::sqrt(cal.covariance(i, i));
-    EXPECT_GT(sb, 0.0);
+    const double b_true = mps2_from_mgal(sn.bias_mgal[i] + sn.drift_mgal_per_day[i] * t0_day +
+                                         sn.thermal_mgal_per_degC[i] * (cal.t_ref_degC - sn.t_ref_degC));
+    EXPECT_LT(std::abs(cal.model.bias_mps2[i] - b_true), 5 * std::sqrt(cal.covariance(i, i))) << "bias axis " << i;
+    EXPECT_LT(std::abs(cal.model.scale[i] - truth.scale[i]), 5 * std::sqrt(cal.covariance(3 + i, 3 + i))) << i;
   }
 }
 
