@@ -39,6 +39,16 @@ std::string config_fingerprint(const ProcessConfig& cfg, const drift::Calibratio
   } else {
     write_calibration(cal, text);
   }
+  if (cfg.engine.sensor_correction) {  // --tumble: the correction applied to every sample
+    char b[64];
+    text << "tumble:";
+    for (double v : cfg.engine.sensor_alignment) text << " " << (std::snprintf(b, sizeof b, "%.17g", v), b);
+    for (int i = 0; i < 3; ++i)
+      text << " " << (std::snprintf(b, sizeof b, "%.17g %.17g", cfg.engine.sensor_bias_mps2[i],
+                                    cfg.engine.sensor_thermal_mps2_per_K[i]), b);
+    text << " " << (std::snprintf(b, sizeof b, "%.17g %.17g", cfg.engine.sensor_t_ref_degC, cfg.engine.horizontal_bias_mps2), b)
+         << "\n";
+  }
   text << extra;
   std::uint64_t h = 1469598103934665603ull;
   for (const unsigned char c : text.str()) {
