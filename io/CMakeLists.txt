@@ -16,6 +16,7 @@ auvgrav_add_module(io
     config/src/process_config.cpp
     config/src/config_schema.cpp
     formats/src/calibration_file.cpp
+    formats/src/tumble_file.cpp
     formats/src/csv_writer.cpp
     formats/src/mission_files.cpp
     dds/src/dds.cpp
@@ -40,7 +41,7 @@ auvgrav_add_module(io
     report/src/decimate.cpp
     report/src/html_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
-  PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift auvgrav::crossovers
+  PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift auvgrav::crossovers auvgrav::tumble
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3 netCDF::netcdf)
 # The report's chart and map libraries come from Debian (libjs-chart.js, libjs-leaflet; tools/install-deps.sh)
 # and are inlined, with our report script and style, into a generated source at build time (README, "QC report").
@@ -99,6 +100,7 @@ add_library(auvgrav_cli STATIC
   cli/psd.cpp
   cli/qc_report.cpp
   cli/crossovers.cpp
+  cli/calibrate.cpp
 )
 target_include_directories(auvgrav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auvgrav_cli PUBLIC auvgrav::io auvgrav::models auvgrav::engine auvgrav::scenarios

@@ -31,6 +31,9 @@ add_test(NAME dds_dds_process_burst_test COMMAND dds_dds_process_test --gtest_fi
 set_tests_properties(dds_dds_process_burst_test PROPERTIES LABELS dds TIMEOUT 120)
 auvgrav_add_test_dir(engine LIBS auvgrav::engine)
 auvgrav_add_test_dir(crossovers LIBS auvgrav::crossovers)
+# Tumble calibration (issue 12): the fit on synthetic positions (unit) and on the simulated tumble (scenario).
+auvgrav_add_test_dir(tumble LIBS auvgrav::tumble)
+auvgrav_add_test_dir(tumble_scenario LIBS auvgrav::tumble auvgrav::io auvgrav::scenarios LABELS scenario)
 # Simulator → engine round trips (the engine recovers known truth).
 auvgrav_add_test_dir(roundtrip LIBS auvgrav::engine auvgrav::scenarios)
 # The Welch test reads scipy_welch_reference.json.
@@ -43,6 +46,7 @@ target_include_directories(auvgrav_test_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_compile_definitions(auvgrav_test_cli PUBLIC AUVGRAV_BIN="$<TARGET_FILE:auvgrav>")
 add_dependencies(auvgrav_test_cli auvgrav)
 auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
+target_link_libraries(cli_calibrate_tumble_test PRIVATE auvgrav::io)  # reads the file back
 auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
 # DDS-Security against live: the intruders and the gravity monitor are this small participant program.
 add_executable(auvgrav_security_peer dds_cli/security_peer.cpp)
