@@ -11,6 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(AUVGRAV_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(AUVGRAV_FUZZ "Build the tests/fuzz harnesses as libFuzzer programs (clang; ctest label fuzz fuzzes)" OFF)
 option(AUVGRAV_WERROR "Treat compiler warnings as errors" ON)
 include(CTest)   # defines BUILD_TESTING
 

@@ -7,13 +7,17 @@ function(auvgrav_warnings target)
   if(AUVGRAV_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
-  if(AUVGRAV_SANITIZE)
+  if(AUVGRAV_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (<regex>, std::function)
     # when instrumented with ASan at -O2; the Release build keeps the warning.
     target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
   endif()
 endfunction()
 
+if(AUVGRAV_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "AUVGRAV_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+                      "(tools/fuzz.sh and tools/test.sh --sanitize do), not ${CMAKE_CXX_COMPILER_ID}")
+endif()
 if(AUVGRAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -62,4 +66,30 @@ function(auvgrav_add_test name)
   endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+# auvgrav_sanitizer_test_environment(): with AUVGRAV_SANITIZE, gives every ctest test of the calling
+# directory the sanitizer options of tools/sanitizers/README.md: leak checking on, UBSan stack traces, the
+# LSan suppression file there. Tests labelled `dds` also get AUVGRAV_DDS_ASAN_OPTIONS, the one exception
+# for Debian's Fast DDS 2.9 (the README there says why it is an option and not a frame suppression). Call
+# it at the end of every CMakeLists.txt that registers tests (CMake 3.25 sets test properties per directory).
+set(AUVGRAV_DDS_ASAN_OPTIONS "new_delete_type_mismatch=0" CACHE STRING
+    "ASan options added for tests labelled dds only (Debian Fast DDS 2.9; tools/sanitizers/README.md)")
+function(auvgrav_sanitizer_test_environment)
+  if(NOT AUVGRAV_SANITIZE)
+    return()
+  endif()
+  set(supp ${PROJECT_SOURCE_DIR}/tools/sanitizers)
+  set(asan "detect_leaks=1:halt_on_error=1:check_initialization_order=1:strict_init_order=1")
+  set(lsan "suppressions=${supp}/lsan.supp:print_suppressions=0")
+  set(ubsan "print_stacktrace=1:halt_on_error=1")
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(t ${tests})
+    get_test_property(${t} LABELS labels)
+    set(a ${asan})
+    if("dds" IN_LIST labels AND AUVGRAV_DDS_ASAN_OPTIONS)
+      set(a "${a}:${AUVGRAV_DDS_ASAN_OPTIONS}")
+    endif()
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=${a}" "LSAN_OPTIONS=${lsan}" "UBSAN_OPTIONS=${ubsan}")
+  endforeach()
 endfunction()

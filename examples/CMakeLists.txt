@@ -9,3 +9,4 @@ if(BUILD_TESTING)
            COMMAND sh -c "rm -rf '${out}' && exec '$<TARGET_FILE:auvgrav_embed_example>' --self-test --seconds 60 --out '${out}'")
   set_tests_properties(example_embed_onboard PROPERTIES LABELS dds TIMEOUT 120)
 endif()
+auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan options of these tests

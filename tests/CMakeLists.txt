@@ -1,5 +1,5 @@
 # Tests mirror the source: tests/<module>/<unit>_test.cpp becomes the ctest test <module>_<unit>_test.
-# Labels: unit (fast, default), scenario (simulated missions), dds (Fast DDS).
+# Labels: unit (fast, default), scenario (simulated missions), dds (Fast DDS), fuzz (tests/fuzz).
 find_package(GTest REQUIRED)
 # Reference data from outside the project (copied from shared/reference/test-vectors with their headers).
 set(AUVGRAV_REFERENCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data/reference)
@@ -45,6 +45,8 @@ auvgrav_add_test_dir(cli LIBS auvgrav_test_cli)
 auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
+# Fuzz harnesses of every reader (label fuzz): libFuzzer with -DAUVGRAV_FUZZ=ON, else a replay of the seed corpus.
+add_subdirectory(fuzz)
 
 # io_bench: CSV/binary triax read rates (not a ctest test): build-*/tests/io_bench [lines] [folder]
 add_executable(io_bench bench/io_bench.cpp)
@@ -97,3 +99,4 @@ auvgrav_stress(clock_offset_500ms 11 navigation.time_offset_s=0.5)
 auvgrav_stress(unseen_seed 44)
 auvgrav_stress(multi_day_4_7d 12345 plan.2.lawnmower.lines=100)
 auvgrav_stress(dvl_noise_5x 519 navigation.velocity_noise_mps=0.05)
+auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan options of these tests

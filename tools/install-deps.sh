@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package auvgrav needs to build, test and run.
+#   tools/install-deps.sh [--sanitize]
 # Idempotent: does nothing when everything is already installed. Needs root (or sudo) for apt.
 set -euo pipefail
 
@@ -13,6 +14,11 @@ PACKAGES=(
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.
   cyclonedds-dev cyclonedds-tools
 )
+# `install-deps.sh --sanitize` (tools/test.sh --sanitize, tools/fuzz.sh): also clang with its runtime
+# libraries (ASan, UBSan, LSan, libFuzzer), for the sanitizer build and the fuzz harnesses.
+if [ "${1:-}" = "--sanitize" ]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,19 +1,25 @@
 #!/usr/bin/env bash
 # Builds auvgrav and runs every test (ctest). The README's test command.
-#   tools/test.sh                 Release build in build/, all tests
-#   tools/test.sh --sanitize      ASan + UBSan build in build-asan/, all tests
+#   tools/test.sh                 Release build in build/ (gcc), all tests
+#   tools/test.sh --sanitize      ASan + UBSan (leak checking on) build in build-asan/ with clang, the fuzz
+#                                 harnesses as libFuzzer programs (-DAUVGRAV_FUZZ=ON), all tests; the
+#                                 sanitizer options and the one library suppression: tools/sanitizers/
 #   tools/test.sh -L unit         extra arguments go to ctest (here: only the unit label)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash tools/install-deps.sh
-
 build=build
 cmake_args=(-DCMAKE_BUILD_TYPE=Release)
+deps_args=()
 if [ "${1:-}" = "--sanitize" ]; then
   shift
   build=build-asan
-  cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DAUVGRAV_SANITIZE=ON)
+  deps_args=(--sanitize)
+  # clang: libFuzzer (-fsanitize=fuzzer) is clang's; Debian 12's clang 14 and libclang-rt-14-dev
+  # (tools/install-deps.sh) bring ASan, UBSan, LSan and libFuzzer.
+  cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
+              -DAUVGRAV_SANITIZE=ON -DAUVGRAV_FUZZ=ON)
 fi
+bash tools/install-deps.sh "${deps_args[@]}"
 jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S . -B "$build" -G Ninja "${cmake_args[@]}" >/dev/null
 cmake --build "$build" -j "$jobs"

@@ -78,3 +78,4 @@ auvgrav_add_test(dds_interop_cyclone_test SOURCES cyclone_interop_test.cpp
   LIBS auvgrav::io auvgrav::scenarios auvgrav_test_cli LABELS dds TIMEOUT 300)
 target_compile_definitions(dds_interop_cyclone_test PRIVATE AUVGRAV_CYCLONE_PEER="$<TARGET_FILE:auvgrav_cyclone_peer>")
 add_dependencies(dds_interop_cyclone_test auvgrav_cyclone_peer)
+auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan options of these tests

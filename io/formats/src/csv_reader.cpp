@@ -2,6 +2,7 @@
 
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
+#include "csv_fast_paths.hpp"
 #include "file_order.hpp"
 
 #include <algorithm>
@@ -72,11 +73,7 @@ std::string quoted(std::string_view s) {
 // ---------------------------------------------------------------------------------------------------------
 // Time parsing
 
-struct DateCache {
-  char date[10] = {};
-  std::int64_t day_s = 0;
-  bool valid = false;
-};
+using detail::DateCache;
 
 inline bool digit2(const char* p, int& v) {
   const unsigned a = static_cast<unsigned>(p[0] - '0');
@@ -793,6 +790,12 @@ std::vector<std::string> names(const std::vector<ColumnSpec>& spec) {
 }
 
 }  // namespace
+
+namespace detail {
+bool fast_iso_time(std::string_view s, DateCache& cache, std::int64_t& t_ns) { return fast_iso(s, cache, t_ns); }
+bool unix_seconds_time(std::string_view s, std::int64_t& t_ns) { return parse_unix_seconds(s, t_ns); }
+bool fast_decimal_number(std::string_view s, double& v) { return fast_decimal(s.data(), s.data() + s.size(), v); }
+}  // namespace detail
 
 std::int64_t parse_time_field(std::string_view text) {
   DateCache cache;
