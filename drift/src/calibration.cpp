@@ -148,7 +148,6 @@ class Fitter {
   std::array<bool, kNumParameters> held_{};
   std::array<double, kNumParameters> prior_sigma_report_{};  // solver units, thermal_prior included
   std::vector<std::string> warnings_;
-  bool plausible_checked_ = false;
   Eigen::MatrixXd covariance_block_;  // covariance of the free parameters, solver units
 };
 

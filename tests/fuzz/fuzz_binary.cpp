@@ -42,8 +42,10 @@ bool read(const std::string& path, Open open, const char* kind) {
       fuzz::check(fuzz::starts_with(m, path + ":"), std::string(kind) + ": message without the file: " + m);
     return true;
   } catch (const std::invalid_argument& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos, std::string(kind) + ": error without the file: " + e.what());
   } catch (const std::runtime_error& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos, std::string(kind) + ": error without the file: " + e.what());
   }
   return false;
@@ -73,6 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     binary = auvgrav::io::is_binary_file(path);
   } catch (const std::runtime_error& e) {
+    fuzz::note(e.what());
     fuzz::fail(std::string("is_binary_file threw on a readable file: ") + e.what());
   }
   if (binary) fuzz::check(!(triax && nav), "binary: one file opened both as triax and as nav");

@@ -16,6 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     model.emplace(auvgrav::io::read_calibration(in, name));
   } catch (const auvgrav::io::CalibrationFileError& e) {
+    fuzz::note(e.what());
     fuzz::check(e.file() == name && fuzz::starts_with(e.what(), name + ": "),
                 std::string("calibration: error without the file: ") + e.what());
     return 0;
@@ -27,6 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::istringstream again(first.str());
     auvgrav::io::write_calibration(auvgrav::io::read_calibration(again, name), second);
   } catch (const auvgrav::io::CalibrationFileError& e) {
+    fuzz::note(e.what());
     fuzz::fail(std::string("calibration: the written file does not read: ") + e.what() + "\n" + first.str());
   }
   fuzz::check(second.str() == first.str(), "calibration: write → read → write differs:\n" + first.str() + "\n---\n" + second.str());

@@ -12,6 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     (void)auvgrav::io::onboard::read_checkpoint(path);
   } catch (const std::runtime_error& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos,
                 std::string("checkpoint: error without the file: ") + e.what());
   }

@@ -28,8 +28,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::check(st.lines_read == st.samples + st.skipped + st.bad_total(), "nav: lines_read != samples + bad");
     for (const auto& m : st.messages) fuzz::check(fuzz::starts_with(m, path + ":"), "nav: message without file:line: " + m);
   } catch (const std::invalid_argument& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos, std::string("nav: error without the file: ") + e.what());
   } catch (const std::runtime_error& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos, std::string("nav: error without the file: ") + e.what());
   }
   return 0;

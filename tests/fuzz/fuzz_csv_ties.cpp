@@ -27,8 +27,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         fuzz::check(!(t.t_start_ns < ties[j].t_end_ns && ties[j].t_start_ns < t.t_end_ns), "ties: overlapping windows accepted");
     }
   } catch (const std::invalid_argument& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos, std::string("ties: error without the file: ") + e.what());
   } catch (const std::runtime_error& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos, std::string("ties: error without the file: ") + e.what());
   }
   return 0;

@@ -38,8 +38,10 @@ bool read_all(const std::string& path, std::vector<TriaxSample>& out, const auvg
     fuzz::check(r.stats().samples == out.size(), "triax: stats.samples != samples returned");
     return true;
   } catch (const std::invalid_argument& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos, std::string("triax: error without the file: ") + e.what());
   } catch (const std::runtime_error& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(path) != std::string::npos, std::string("triax: error without the file: ") + e.what());
   }
   return false;

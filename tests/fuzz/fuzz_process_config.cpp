@@ -16,6 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     cfg = auvgrav::io::load_process_config(path);
   } catch (const auvgrav::io::ScenarioError& e) {
+    fuzz::note(e.what());
     fuzz::check(e.file() == path && std::string(e.what()).find(path) != std::string::npos,
                 std::string("process config: error without the file: ") + e.what());
     return 0;
@@ -29,6 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     auvgrav::io::write_process_config(auvgrav::io::load_process_config(again), second);
   } catch (const auvgrav::io::ScenarioError& e) {
+    fuzz::note(e.what());
     fuzz::fail(std::string("process config: the written configuration does not load: ") + e.what() + "\n" + text);
   }
   fuzz::check(second.str() == text, "process config: write → load → write differs:\n" + text + "\n---\n" + second.str());

@@ -15,6 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     file = auvgrav::io::parse_scenario_file(text, name);
   } catch (const auvgrav::io::ScenarioError& e) {
+    fuzz::note(e.what());
     fuzz::check(std::string(e.what()).find(name) != std::string::npos,
                 std::string("scenario: error without the file: ") + e.what());
     return 0;
@@ -25,6 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     auvgrav::io::write_resolved_scenario(auvgrav::io::parse_scenario_file(first.str(), name), second);
   } catch (const auvgrav::io::ScenarioError& e) {
+    fuzz::note(e.what());
     fuzz::fail(std::string("scenario: the resolved scenario does not load: ") + e.what() + "\n" + first.str());
   }
   fuzz::check(second.str() == first.str(), "scenario: write → parse → write differs:\n" + first.str() + "\n---\n" + second.str());

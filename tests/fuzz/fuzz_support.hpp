@@ -30,6 +30,11 @@ inline void check(bool ok, const std::string& what) {
   if (!ok) fail(what);
 }
 
+/// With AUVGRAV_FUZZ_VERBOSE set: prints why an input was refused (to check that seeds are accepted).
+inline void note(const std::string& what) {
+  if (std::getenv("AUVGRAV_FUZZ_VERBOSE")) std::fprintf(stderr, "refused: %s\n", what.c_str());
+}
+
 inline bool starts_with(std::string_view s, std::string_view prefix) {
   return s.size() >= prefix.size() && s.substr(0, prefix.size()) == prefix;
 }
