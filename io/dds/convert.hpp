@@ -180,6 +180,25 @@ inline EngineStatusMsg from_msg(const msg::EngineStatus& m) {
   return s;
 }
 
+/// The generated PubSubType whose deserialize() returns false instead of throwing. fastcdr throws
+/// BadParamException for a payload whose encapsulation is not CDR (first byte not 0, a parameter-list kind),
+/// which the generated code does not catch (only NotEnoughMemoryException), and Fast DDS 2.9 calls
+/// deserialize inside DataReader::take_next_sample without a try: one malformed sample from any peer would
+/// unwind out of take into the reader (found by tests/fuzz/fuzz_cdr). Fast DDS drops a sample that does not
+/// deserialize; the reader's seq/interval gap checks see it missing. Every reader and writer in dds.cpp
+/// registers its type through this.
+template <class PubSubType>
+class Checked final : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSubType::deserialize(payload, data);
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+};
+
 /// CDR payload of a generated message: 4-byte encapsulation header (CDR little endian: 00 01 00 00)
 /// followed by the CDR body, exactly the bytes of a DDS DATA submessage's serialized payload.
 template <class PubSubType, class Msg>

@@ -393,7 +393,7 @@ SimulationStats Simulator::run(SimulationSink& sink) {
     pitch_bias = nv.pitch_roll_bias_deg * g_att();
     roll_bias = nv.pitch_roll_bias_deg * g_att();
   }
-  double pos_err_e = 0, pos_err_n = 0, last_fix_s = 0, dist_since = 0;
+  double pos_err_e = 0, pos_err_n = 0, last_fix_s = 0;
   const std::int64_t nav_dt_ns = static_cast<std::int64_t>(std::llround(1e9 / nv.rate_hz));
   const std::int64_t nav_offset_ns = static_cast<std::int64_t>(std::llround(nv.time_offset_s * 1e9));
   std::int64_t next_nav_ns = 0;  // relative to t0, true time
@@ -694,7 +694,6 @@ SimulationStats Simulator::run(SimulationSink& sink) {
         const double speed = ps.speed_mps.v;
         if (nav_err) {
           const double ds = speed * nav_dt;
-          dist_since += ds;
           const double sd = nv.position_drift_fraction * std::sqrt(1000.0 * ds);
           pos_err_e += sd * g_pos();
           pos_err_n += sd * g_pos();
@@ -702,7 +701,6 @@ SimulationStats Simulator::run(SimulationSink& sink) {
             pos_err_e = nv.fix_sigma_m * g_pos();
             pos_err_n = nv.fix_sigma_m * g_pos();
             last_fix_s = t;
-            dist_since = 0;
           }
         }
         const bool dropped = nav_err && nv.dropout_probability > 0 && uniform(rng_drop) < nv.dropout_probability;

@@ -1,8 +1,10 @@
 // CDR decoding of io/'s DDS types (fastddsgen 2.3 code on Fast CDR 1.0) from arbitrary bytes: the first
 // byte picks the type, the rest is the serialized payload (4-byte encapsulation + CDR body), as a DDS peer
 // or a recording would deliver it. Checks, per type:
-//   - the generated PubSubType::deserialize, which Fast DDS calls inside DataReader::take_next_sample, and
-//     io's dds_convert::deserialize (recordings) neither crash nor let an exception escape;
+//   - the type auvgrav registers (dds_convert::Checked<generated PubSubType>), whose deserialize Fast DDS
+//     calls inside DataReader::take_next_sample, and io's dds_convert::deserialize (recordings) neither
+//     crash nor let an exception escape (the generated PubSubType alone let fastcdr's BadParamException
+//     out: regress-cdr-bad-encapsulation-*.bin);
 //   - both agree on whether the payload decodes;
 //   - a decoded message re-encodes to bytes that decode to the same message (compared by re-encoding).
 
@@ -24,7 +26,7 @@ namespace {
 
 template <class PubSubType, class Msg>
 void check_type(const std::uint8_t* data, std::size_t size) {
-  PubSubType type;
+  conv::Checked<PubSubType> type;
   const std::string name = type.getName();
   bool direct = false;
   Msg m1;

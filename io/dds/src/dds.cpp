@@ -387,7 +387,7 @@ WriterStats WriterBase::stats() const { return core_->stats(); }
 
 TriaxWriter::TriaxWriter(DdsNode& node, WriterOptions options)
     : WriterBase(std::make_unique<detail::WriterCore>(
-          node.impl(), kTopicTriax, new auvgrav_msgs::msg::TriaxSamplePubSubType(), input_writer_qos(options))) {}
+          node.impl(), kTopicTriax, new dds_convert::Checked<auvgrav_msgs::msg::TriaxSamplePubSubType>(), input_writer_qos(options))) {}
 bool TriaxWriter::publish(const TriaxSample& s) {
   auto m = dds_convert::to_msg(s);
   return core_->write(&m);
@@ -395,7 +395,7 @@ bool TriaxWriter::publish(const TriaxSample& s) {
 
 NavWriter::NavWriter(DdsNode& node, WriterOptions options)
     : WriterBase(std::make_unique<detail::WriterCore>(
-          node.impl(), kTopicNav, new auvgrav_msgs::msg::NavSolutionPubSubType(), input_writer_qos(options))) {}
+          node.impl(), kTopicNav, new dds_convert::Checked<auvgrav_msgs::msg::NavSolutionPubSubType>(), input_writer_qos(options))) {}
 bool NavWriter::publish(const NavSample& s) {
   auto m = dds_convert::to_msg(s);
   return core_->write(&m);
@@ -403,7 +403,7 @@ bool NavWriter::publish(const NavSample& s) {
 
 GravityWriter::GravityWriter(DdsNode& node)
     : WriterBase(std::make_unique<detail::WriterCore>(
-          node.impl(), kTopicGravity, new auvgrav_msgs::msg::GravityOutputPubSubType(), gravity_writer_qos())) {}
+          node.impl(), kTopicGravity, new dds_convert::Checked<auvgrav_msgs::msg::GravityOutputPubSubType>(), gravity_writer_qos())) {}
 bool GravityWriter::publish(const engine::TrackPoint& p) {
   auto m = dds_convert::to_msg(p);
   return core_->write(&m);
@@ -411,7 +411,7 @@ bool GravityWriter::publish(const engine::TrackPoint& p) {
 
 StatusWriter::StatusWriter(DdsNode& node)
     : WriterBase(std::make_unique<detail::WriterCore>(
-          node.impl(), kTopicStatus, new auvgrav_msgs::msg::EngineStatusPubSubType(), status_writer_qos())) {}
+          node.impl(), kTopicStatus, new dds_convert::Checked<auvgrav_msgs::msg::EngineStatusPubSubType>(), status_writer_qos())) {}
 bool StatusWriter::publish(const EngineStatusMsg& s) {
   auto m = dds_convert::to_msg(s);
   return core_->write(&m);
@@ -604,9 +604,9 @@ struct InputSubscriber::Impl {
   Impl(DdsNode& node, Options o) {
     if (o.history_depth < 1) throw std::invalid_argument("InputSubscriber: history_depth must be >= 1");
     triax =
-        std::make_unique<detail::ReaderCore>(node.impl(), kTopicTriax, new auvgrav_msgs::msg::TriaxSamplePubSubType(),
+        std::make_unique<detail::ReaderCore>(node.impl(), kTopicTriax, new dds_convert::Checked<auvgrav_msgs::msg::TriaxSamplePubSubType>(),
                                              input_reader_qos(o.history_depth, o.durable), waker, hook(InputTopic::kTriax));
-    nav = std::make_unique<detail::ReaderCore>(node.impl(), kTopicNav, new auvgrav_msgs::msg::NavSolutionPubSubType(),
+    nav = std::make_unique<detail::ReaderCore>(node.impl(), kTopicNav, new dds_convert::Checked<auvgrav_msgs::msg::NavSolutionPubSubType>(),
                                                input_reader_qos(o.history_depth, o.durable), waker, hook(InputTopic::kNav));
   }
   ~Impl() {  // readers first: their listeners use events_mutex
@@ -679,7 +679,7 @@ GravitySubscriber::GravitySubscriber(DdsNode& node) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   gravity_qos(q);
   core_ =
-      std::make_unique<detail::ReaderCore>(node.impl(), kTopicGravity, new auvgrav_msgs::msg::GravityOutputPubSubType(),
+      std::make_unique<detail::ReaderCore>(node.impl(), kTopicGravity, new dds_convert::Checked<auvgrav_msgs::msg::GravityOutputPubSubType>(),
                                            q, std::make_shared<detail::Waker>());
 }
 GravitySubscriber::~GravitySubscriber() = default;
@@ -696,7 +696,7 @@ StatusSubscriber::StatusSubscriber(DdsNode& node) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   status_qos(q);
   core_ = std::make_unique<detail::ReaderCore>(
-      node.impl(), kTopicStatus, new auvgrav_msgs::msg::EngineStatusPubSubType(), q, std::make_shared<detail::Waker>());
+      node.impl(), kTopicStatus, new dds_convert::Checked<auvgrav_msgs::msg::EngineStatusPubSubType>(), q, std::make_shared<detail::Waker>());
 }
 StatusSubscriber::~StatusSubscriber() = default;
 bool StatusSubscriber::poll(Received<EngineStatusMsg>& out, std::chrono::milliseconds timeout) {

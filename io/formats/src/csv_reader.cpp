@@ -460,7 +460,9 @@ class CsvStream {
       : kind_(kind), paths_(std::move(paths)), spec_(spec), strict_(strict) {
     if (paths_.empty()) throw std::invalid_argument(std::string(kind_) + " input: no files given");
     // The map's keys must be ours; two of ours may not read the same file column.
-    for (const auto& [ours, theirs] : map) {
+    for (const auto& entry : map) {
+      const std::string& ours = entry.first;  // (a named reference: C++17 lambdas cannot capture bindings)
+      const std::string& theirs = entry.second;
       const auto it = std::find_if(spec_.begin(), spec_.end(), [&](const ColumnSpec& c) { return ours == c.name; });
       if (it == spec_.end()) {
         std::vector<std::string> known;
