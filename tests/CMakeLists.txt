@@ -1,5 +1,5 @@
 # Tests mirror the source: tests/<module>/<unit>_test.cpp becomes the ctest test <module>_<unit>_test.
-# Labels: unit (fast, default), scenario (simulated missions), dds (Fast DDS).
+# Labels: unit (fast, default), scenario (simulated missions), dds (Fast DDS), fuzz (tests/fuzz).
 find_package(GTest REQUIRED)
 # Reference data from outside the project (copied from shared/reference/test-vectors with their headers).
 set(AUVGRAV_REFERENCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data/reference)
@@ -83,6 +83,8 @@ auvgrav_add_test(scenario_survey_crosslines SOURCES scenario_crosslines/survey_c
 target_compile_definitions(scenario_survey_crosslines PRIVATE AUVGRAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
+# Fuzz harnesses of every reader (label fuzz): libFuzzer with -DAUVGRAV_FUZZ=ON, else a replay of the seed corpus.
+add_subdirectory(fuzz)
 
 # io_bench: CSV/binary triax read rates (not a ctest test): build-*/tests/io_bench [lines] [folder]
 add_executable(io_bench bench/io_bench.cpp)
@@ -138,3 +140,4 @@ auvgrav_stress(dvl_noise_5x 519 navigation.velocity_noise_mps=0.05)
 
 # The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
 add_subdirectory(report)
+auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan options of these tests

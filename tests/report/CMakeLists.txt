@@ -19,3 +19,4 @@ else()
            "report_browser_test needs python3 and chromium (tools/install-deps.sh)")
   set_tests_properties(report_browser_test PROPERTIES LABELS unit WILL_FAIL TRUE)
 endif()
+auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan options of these tests
