@@ -176,12 +176,16 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   const CliResult r1 = live1.wait(30s);
   EXPECT_EQ(r1.exit_code, sig == SIGKILL ? 128 + SIGKILL : 0) << r1.err;
   std::this_thread::sleep_for(2s);  // the outage: the publisher goes on meanwhile
-  Spawned live2(live_args(out, dom, {"--resume"}), dir / "live2.out", dir / "live2.err");
+  // Uncovered, the hole is ~700–1100 nav samples (4–6 % of the stream, depending on how long the restart
+  // took): a 2 % --max-lost-fraction makes the exit code independent of that timing.
+  Spawned live2(live_args(out, dom, covered ? std::vector<std::string>{"--resume"}
+                                            : std::vector<std::string>{"--resume", "--max-lost-fraction", "0.02"}),
+                dir / "live2.out", dir / "live2.err");
   const CliResult s = sim.wait(200s);
   const CliResult r2 = live2.wait(200s);
   ASSERT_EQ(s.exit_code, 0) << s.err;
-  // Not covered: ~1100 of 17 282 nav samples (6 %) never arrive, more than live's --max-lost-fraction
-  // 0.05: the run says so and exits 1 (its files are complete, the gap flagged).
+  // Not covered: ~700–1100 of 17 282 nav samples never arrive, more than --max-lost-fraction 0.02: the
+  // run says so and exits 1 (its files are complete, the gap flagged).
   ASSERT_EQ(r2.exit_code, covered ? 0 : 1) << r2.err;
   if (!covered) {
     EXPECT_NE(r2.err.find("ERROR: "), std::string::npos) << r2.err;

@@ -220,8 +220,8 @@ elif TOOL == "netcdf":
         check("units" in ds[var].attrs or var in ("line_id", "flags"), f"{var} has no units")
         check("long_name" in ds[var].attrs, f"{var} has no long_name")
     f = netCDF4.Dataset(nc)
-    check(list(f["flags"].flag_masks) == [1 << i for i in range(9)], "flag_masks")
-    check(len(f["flags"].flag_meanings.split()) == 9, "flag_meanings")
+    check(list(f["flags"].flag_masks) == [1 << i for i in range(10)], "flag_masks")  # engine::TrackFlag bits 0..9
+    check(len(f["flags"].flag_meanings.split()) == 10, "flag_meanings")
     check(f.featureType == "trajectory", "featureType")
     check("filter:" in f.processing_configuration, "processing_configuration holds the YAML")
     check(f["trajectory"].getValue() == "AUVGRAV" or str(f["trajectory"][...]) == "AUVGRAV", "trajectory id")
