@@ -55,7 +55,9 @@ auvgrav_warnings(auvgrav_security_peer)
 target_compile_definitions(dds_cli_security_live_test PRIVATE
   AUVGRAV_SECURITY_PEER="$<TARGET_FILE:auvgrav_security_peer>")
 add_dependencies(dds_cli_security_live_test auvgrav_security_peer)
-set_tests_properties(dds_cli_security_live_test PROPERTIES TIMEOUT 240)
+# RUN_SERIAL: under a parallel ctest the secured handshakes of the authorised simulate took more than
+# 30 s once in a fresh-clone CI (live was also answering the intruders); alone it passes in 35 s.
+set_tests_properties(dds_cli_security_live_test PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 # The field's own tools on `process` outputs (label tools): GMT mgd77, GDAL ogr2ogr, ncdump + xarray
 # (tests/tools/field_tools_test.py; Debian's /usr/bin/python3 for its modules).
 foreach(tool gmt gdal netcdf)

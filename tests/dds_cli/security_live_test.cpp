@@ -275,7 +275,7 @@ class SecureLive : public ::testing::Test {
     if (!wait_for_file(d / "monitor.ready", 60s)) why += "the monitor never matched live's gravity writer\n";
     std::this_thread::sleep_for(1s);  // the intruders had as long as the monitor; one more second
     w.sim = run_cli(publish_args(dom, {"--security", pki + "/sensor", "--nav-security", pki + "/nav",
-                                       "--wait-for-subscriber-s", "30"}));
+                                       "--wait-for-subscriber-s", "60"}));
     try {
       w.sim_json = w.sim.json();
     } catch (const std::exception& e) {
