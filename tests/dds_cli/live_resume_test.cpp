@@ -14,6 +14,7 @@
 // Real processes over shared memory on this host; every wait is bounded and the temp folder removed.
 #include "auvgrav/io/recording/recording.hpp"
 #include "run_cli.hpp"
+#include "spawned.hpp"
 #include "../support/dds_domain.hpp"
 #include "../support/files.hpp"
 
@@ -56,67 +57,7 @@ struct TempDir : auvgrav::test::TempDir {
   explicit TempDir(const std::string& name) : auvgrav::test::TempDir("resume", name) {}
 };
 
-// A process of the real binary that the test can signal (run_cli only waits). Killed if still running
-// when destroyed.
-class Spawned {
- public:
-  Spawned(const std::vector<std::string>& args, const std::string& out_file, const std::string& err_file)
-      : out_(out_file), err_(err_file) {
-    std::vector<std::string> copy = args;
-    std::string bin = AUVGRAV_BIN;
-    std::vector<char*> argv{bin.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int o = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int n = ::open("/dev/null", O_RDONLY);
-      if (o < 0 || e < 0 || n < 0) _exit(126);
-      dup2(o, 1);
-      dup2(e, 2);
-      dup2(n, 0);
-      execv(bin.c_str(), argv.data());
-      _exit(127);
-    }
-  }
-  ~Spawned() {
-    if (pid_ > 0 && !done_) {
-      ::kill(pid_, SIGKILL);
-      wait();
-    }
-  }
-  Spawned(const Spawned&) = delete;
-  Spawned& operator=(const Spawned&) = delete;
-  void signal(int sig) const { ::kill(pid_, sig); }
-  /// Waits (at most timeout, then SIGKILL) and returns the result as run_cli does.
-  CliResult wait(std::chrono::seconds timeout = 300s) {
-    int status = 0;
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (!done_) {
-      const pid_t r = waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        done_ = true;
-        break;
-      }
-      if (std::chrono::steady_clock::now() > until) ::kill(pid_, SIGKILL);
-      std::this_thread::sleep_for(20ms);
-    }
-    if (done_ && !have_) {
-      result_.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      result_.out = slurp(out_);
-      result_.err = slurp(err_);
-      have_ = true;
-    }
-    return result_;
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool done_ = false, have_ = false;
-  std::string out_, err_;
-  CliResult result_;
-};
+using auvgrav::test::Spawned;  // spawned.hpp
 
 std::vector<std::string> live_args(const std::string& out, int dom, std::vector<std::string> extra = {}) {
   std::vector<std::string> a = {"live",  "--out",          out,   "--domain-id",      std::to_string(dom),
