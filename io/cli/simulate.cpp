@@ -158,6 +158,7 @@ void add_simulate(CLI::App& app, Context& ctx) {
     double publish_from_s = 0, publish_until_s = 0;
     std::string nav_outage;
     int backlog_samples = io::kInputBacklogDepth;
+    std::string ready_file;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("simulate", "Simulate a mission with known truth (triax, nav, ties, truth CSV files)");
@@ -189,9 +190,13 @@ void add_simulate(CLI::App& app, Context& ctx) {
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   sub->add_option("--wait-for-subscriber-s", o->wait_s, "With --publish: how long to wait for a subscriber")->check(finite());
+  sub->add_option("--ready-file", o->ready_file,
+                  "With --publish: create this file once both streams have a matched subscriber, just before the "
+                  "first sample is published (a script starts what needs the stream running)");
   add_json_flag(*sub, ctx.json);
   sub->callback([o, &ctx] {
     if (o->out.empty() && !o->publish) throw UsageError("--out: required (unless --publish)");
+    if (!o->ready_file.empty() && !o->publish) throw UsageError("--ready-file: needs --publish");
     if (!o->nav_security.empty() && o->dds.security.empty())
       throw UsageError("--nav-security: needs --security (the triax publisher's role folder)");
     const double speedup = parse_rate(o->rate);
@@ -240,6 +245,11 @@ void add_simulate(CLI::App& app, Context& ctx) {
                                       ? " (DDS-Security on: a subscriber needs a certificate of the same identity CA "
                                         "and permissions to subscribe; an unsecured one is not matched)"
                                       : ""));
+      if (!o->ready_file.empty()) {
+        std::ofstream ready(o->ready_file);
+        ready << "matched\n";
+        if (!ready.flush()) throw std::runtime_error("--ready-file: cannot write '" + o->ready_file + "'");
+      }
       st = sim.run(pub);
       pub.finish();
       published = pub.published();
@@ -272,6 +282,8 @@ void add_simulate(CLI::App& app, Context& ctx) {
     ctx.report.add("triax_samples", static_cast<double>(st.triax_samples));
     ctx.report.add("nav_samples", static_cast<double>(st.nav_samples));
     ctx.report.add("nav_dropouts", static_cast<double>(st.nav_dropouts));
+    ctx.report.add("b1_change_since_bench_mgal_per_day", st.b1_change_mgal_per_day);
+    ctx.report.add("settling_change_since_bench_mgal", st.settling_change_mgal);
     ctx.report.add("ties", static_cast<double>(st.ties));
     ctx.report.add("clipped_samples", static_cast<double>(st.clipped_samples));
     ctx.report.add("internal_steps", static_cast<double>(st.internal_steps));

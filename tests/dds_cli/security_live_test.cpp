@@ -4,9 +4,10 @@
 // security folder) as the authorised gravity monitor and as intruders. The PKI is made at test time by
 // tools/make-dds-pki.sh, so no certificate in the tree can expire; the expired one has notAfter in 2021.
 //
-// One live run serves every case (SecureLive::SetUpTestSuite, ~20 s): the intruders run for the whole of it,
-// each trying to inject triax (and nav) samples and to read gravity, while the authorised sensor and nav
-// stream the dds_short mission. Then:
+// One live run serves every case (SecureLive::SetUpTestSuite, ~30 s): live, the authorised monitor and the
+// authorised sensor and nav authenticate first; once the sensor and nav stream the dds_short mission (x100,
+// ~17 s), the intruders start and run to the end, each trying to inject triax (and nav) samples and to read
+// gravity. Then:
 //   * live received exactly the simulator's samples (any injected one would be one too many) from one
 //     triax writer, and the authorised monitor received every gravity output;
 //   * no intruder's writer was ever matched by a reader, nor its gravity reader by a writer, and it
@@ -33,6 +34,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <cstdlib>
 #include <filesystem>
@@ -93,6 +95,14 @@ class Proc {
   void terminate() const {
     if (pid_ > 0 && rc_ < 0) ::kill(pid_, SIGTERM);
   }
+  /// Still running (not yet waited for, and waitpid says it has not exited).
+  bool running() {
+    if (pid_ <= 0 || rc_ >= 0) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) != pid_) return true;
+    rc_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return false;
+  }
   int wait() {
     if (pid_ > 0 && rc_ < 0) {
       int status = 0;
@@ -149,11 +159,18 @@ std::vector<std::string> live_args(const std::string& out, int dom, std::vector<
   return a;
 }
 
-std::vector<std::string> publish_args(int dom, std::vector<std::string> extra) {
-  std::vector<std::string> a = {"simulate",    kScenario,      "--publish", "--rate", "max", "--domain-id",
+std::vector<std::string> publish_args(int dom, std::vector<std::string> extra, const std::string& rate = "max") {
+  std::vector<std::string> a = {"simulate",    kScenario,      "--publish", "--rate", rate, "--domain-id",
                                 std::to_string(dom), "--transport", "udp-loopback", "--json"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
+}
+
+/// The last `n` characters of a file, for a setup failure's message.
+std::string tail(const fs::path& f, std::size_t n = 1500) {
+  const std::string s = slurp(f);
+  return "--- " + f.filename().string() + " (last " + std::to_string(std::min(n, s.size())) + " of " +
+         std::to_string(s.size()) + " bytes):\n" + (s.size() > n ? s.substr(s.size() - n) : s) + "\n";
 }
 
 bool wait_for_file(const fs::path& f, std::chrono::seconds timeout) {
@@ -245,9 +262,41 @@ class SecureLive : public ::testing::Test {
     };
     const std::vector<std::string> intrude = {"--publish-triax", "--read-gravity", "--duration-s", "150"};
     std::map<std::string, std::unique_ptr<Proc>> peers;
+    // The authorised parties authenticate first: live, its gravity monitor, then the sensor and nav (the
+    // intruders come after). With Debian's Fast DDS 2.9 an authorised participant that started together with
+    // a crowd of failing intruders sometimes never completed its handshake with live (the monitor once in
+    // CI, the sensor once under a load of 5: 60 s without a match); see the README's DDS-Security section.
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto at = [&t0] {
+      const std::chrono::duration<double> e = std::chrono::steady_clock::now() - t0;
+      char b[32];
+      std::snprintf(b, sizeof b, "%.1f s", e.count());
+      return std::string(b);
+    };
     peers["monitor"] = peer_proc(
         "monitor", peer(dom, pki + "/monitor", {"--read-gravity", "--ready-file", (d / "monitor.ready").string(),
                                                 "--duration-s", "150"}));
+    if (!wait_for_file(d / "monitor.ready", 90s)) {
+      why += "the monitor never matched live's gravity writer (" + at() + ")\n" + tail(d / "live.err") +
+             tail(d / "monitor.err");
+      return;
+    }
+    std::printf("security_live_test: monitor matched live after %s\n", at().c_str());
+    // x100: the 29-minute mission streams for ~17 s, so the intruders started below try while it flows.
+    std::vector<std::string> sim_args = publish_args(
+        dom,
+        {"--security", pki + "/sensor", "--nav-security", pki + "/nav", "--wait-for-subscriber-s", "90",
+         "--ready-file", (d / "sim.ready").string()},
+        "x100");
+    sim_args.insert(sim_args.begin(), AUVGRAV_BIN);
+    Proc sim(sim_args, d / "sim.out", d / "sim.err");
+    if (!wait_for_file(d / "sim.ready", 95s)) {
+      why += "the authorised sensor and nav never matched live (" + at() + ")\n" + tail(d / "live.err") +
+             tail(d / "sim.err");
+      return;
+    }
+    std::printf("security_live_test: sensor and nav matched live after %s\n", at().c_str());
+
     auto all = intrude;
     all.push_back("--publish-nav");
     peers["unauthenticated"] = peer_proc("unauthenticated", peer(dom, "", all));
@@ -271,11 +320,15 @@ class SecureLive : public ::testing::Test {
     peers["expired_local"] = peer_proc("expired_local", peer(dom, pki + "/expired", {"--publish-triax", "--duration-s", "1"}));
     peers["lacks_topic"] = peer_proc("lacks_topic", peer(dom, pki + "/nav", intrude));
     peers["forged_permissions"] = peer_proc("forged_permissions", peer(dom, forged, all));
-
-    if (!wait_for_file(d / "monitor.ready", 60s)) why += "the monitor never matched live's gravity writer\n";
-    std::this_thread::sleep_for(1s);  // the intruders had as long as the monitor; one more second
-    w.sim = run_cli(publish_args(dom, {"--security", pki + "/sensor", "--nav-security", pki + "/nav",
-                                       "--wait-for-subscriber-s", "60"}));
+    // The intruders must be on the wire while the stream flows, or the injection cases prove nothing.
+    std::this_thread::sleep_for(3s);
+    if (!sim.running())
+      why += "the authorised stream ended within 3 s of the intruders' start (" + at() +
+             "): they never tried while it flowed\n";
+    w.sim.exit_code = sim.wait();
+    w.sim.out = sim.out();
+    w.sim.err = sim.err();
+    std::printf("security_live_test: the stream ended after %s\n", at().c_str());
     try {
       w.sim_json = w.sim.json();
     } catch (const std::exception& e) {
