@@ -60,6 +60,8 @@ void add_scenario(CLI::App& app, Context& ctx) {
     rep.add("mode", r.mode);
     rep.add("triax_samples", static_cast<double>(r.triax_samples));
     rep.add("clipped_samples", static_cast<double>(r.clipped_samples));
+    rep.add("b1_change_since_bench_mgal_per_day", r.b1_change_since_bench_mgal_per_day);
+    rep.add("settling_change_since_bench_mgal", r.settling_change_since_bench_mgal);
     rep.add("outputs", static_cast<double>(r.outputs));
     rep.add("simulate_s", r.simulate_s, "s");
     rep.add("process_s", r.process_s, "s");

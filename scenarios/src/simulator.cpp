@@ -36,7 +36,8 @@ using Eigen::Vector3d;
 // others' draws (and so their truth columns) unchanged.
 // New streams go at the end: the numbers seed the streams.
 enum Stream : std::uint64_t {
-  kMotion = 1, kWhite, kFlicker, kNavPos, kNavVel, kNavAtt, kNavDepth, kNavDrop, kTies, kShake, kNavJitter
+  kMotion = 1, kWhite, kFlicker, kNavPos, kNavVel, kNavAtt, kNavDepth, kNavDrop, kTies, kShake, kNavJitter,
+  kSinceBench
 };
 std::mt19937_64 make_rng(std::uint64_t seed, Stream s) {
   // seed_seq takes 32-bit words.
@@ -463,6 +464,15 @@ SimulationStats Simulator::run(SimulationSink& sink) {
       settle[i] = mps2_from_mgal(sn.settling_mgal[i]);
     }
     if (sn.thermal_enabled) thermal[i] = mps2_from_mgal(sn.thermal_mgal_per_degC[i]);
+  }
+  if (sn.drift_enabled) {
+    // Both draws always taken, so that one σ at 0 leaves the other's draw unchanged.
+    Gauss g_since(sc.seed, kSinceBench);
+    const double n_b1 = g_since(), n_a = g_since();
+    st.b1_change_mgal_per_day = sc.since_bench.b1_sigma_mgal_per_day * n_b1;
+    st.settling_change_mgal = sc.since_bench.settling_sigma_mgal * n_a;
+    drift[2] += mps2_from_mgal(st.b1_change_mgal_per_day);
+    settle[2] += mps2_from_mgal(st.settling_change_mgal);
   }
   // Residual misalignment: small rotation about X, Y, Z (first order: I + [δ]×).
   Matrix3d misalign = Matrix3d::Identity();

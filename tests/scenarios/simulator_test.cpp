@@ -356,3 +356,61 @@ TEST(Simulator, AttitudeAndMountAgreeWithTheModelsFrames) {
   }
   EXPECT_NEAR(c.truth.back().pitch_deg, 40.0 * 2 / 24, 1e-6);
 }
+
+// since_bench: per seed, the Z drift rate and settling amplitude get σ·N(0,1) added; the truth's drift
+// term carries exactly that change, the draws are N(0, σ²) over seeds, and one σ at 0 leaves the other's
+// draw unchanged (both are always drawn).
+TEST(Simulator, SinceBenchDrawsTheChangeOfTheZDriftPerSeed) {
+  Scenario base = quiet();
+  base.sensor.drift_enabled = true;
+  base.trajectory.legs = {static_leg(0.0, 7200.0)};
+  Scenario changed = base;
+  changed.since_bench.b1_sigma_mgal_per_day = 0.3;
+  changed.since_bench.settling_sigma_mgal = 2.0;
+  Simulator sa(base), sb(changed);
+  Collect a, b;
+  const SimulationStats st_a = sa.run(a), st_b = sb.run(b);
+  EXPECT_EQ(st_a.b1_change_mgal_per_day, 0.0);
+  EXPECT_EQ(st_a.settling_change_mgal, 0.0);
+  ASSERT_NE(st_b.b1_change_mgal_per_day, 0.0);
+  ASSERT_EQ(a.truth.size(), b.truth.size());
+  const double tau_day = base.sensor.settling_tau_day;
+  for (std::size_t i = 0; i < a.truth.size(); i += 97) {
+    const double t_day = static_cast<double>(a.truth[i].t_ns - a.truth[0].t_ns) * 1e-9 / 86400.0;
+    const double expect = mps2_from_mgal(st_b.b1_change_mgal_per_day * t_day +
+                                         st_b.settling_change_mgal * (1.0 - std::exp(-t_day / tau_day)));
+    // Upright at rest: the Z axis is the measured one; 1e-9 m/s² covers the time origin (the first sample
+    // is one step after t = 0) and the projection.
+    EXPECT_NEAR(b.truth[i].drift_mps2 - a.truth[i].drift_mps2, expect, 1e-9) << i;
+  }
+  // Only the settling σ at 0: the b1 draw is the same.
+  Scenario b1_only = changed;
+  b1_only.since_bench.settling_sigma_mgal = 0.0;
+  Simulator sc(b1_only);
+  Collect c;
+  const SimulationStats st_c = sc.run(c);
+  EXPECT_EQ(st_c.b1_change_mgal_per_day, st_b.b1_change_mgal_per_day);
+  EXPECT_EQ(st_c.settling_change_mgal, 0.0);
+
+  // Over 400 seeds: mean 0 and SD σ (standard errors 5 % and 3.5 % of σ; bounds at about 3 and 4 of them).
+  Scenario tiny = changed;
+  tiny.trajectory.legs = {static_leg(0.0, 1.0)};
+  double s1 = 0, s2 = 0, t1 = 0, t2 = 0;
+  const int n = 400;
+  for (int k = 0; k < n; ++k) {
+    tiny.seed = 1000 + static_cast<std::uint64_t>(k);
+    Simulator sim(tiny);
+    Collect sink;
+    const SimulationStats st = sim.run(sink);
+    s1 += st.b1_change_mgal_per_day;
+    s2 += st.b1_change_mgal_per_day * st.b1_change_mgal_per_day;
+    t1 += st.settling_change_mgal;
+    t2 += st.settling_change_mgal * st.settling_change_mgal;
+  }
+  const double m_b1 = s1 / n, sd_b1 = std::sqrt(s2 / n - m_b1 * m_b1);
+  const double m_a = t1 / n, sd_a = std::sqrt(t2 / n - m_a * m_a);
+  EXPECT_NEAR(m_b1, 0.0, 0.15 * 0.3);
+  EXPECT_NEAR(sd_b1, 0.3, 0.15 * 0.3);
+  EXPECT_NEAR(m_a, 0.0, 0.15 * 2.0);
+  EXPECT_NEAR(sd_a, 2.0, 0.15 * 2.0);
+}

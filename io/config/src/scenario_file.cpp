@@ -592,6 +592,11 @@ ScenarioFile parse_document(const std::string& yaml_text, const std::string& nam
   read_navigation(section("navigation"), s.navigation, s.sensor.internal_rate_hz);
   read_ties(section("ties"), s.ties);
   read_tumble(section("tumble"), s.tumble);
+  {
+    const MapView m = section("since_bench");
+    checked(m, "b1_sigma_mgal_per_day", s.since_bench.b1_sigma_mgal_per_day);
+    checked(m, "settling_sigma_mgal", s.since_bench.settling_sigma_mgal);
+  }
   PlanReader plan(ctx, s.anomaly.seafloor_depth_m);
   top.require("plan");
   s.trajectory.legs = plan.read(top.node("plan"));
@@ -777,6 +782,10 @@ void write_resolved_scenario(const Scenario& s, std::ostream& out) {
   write_num(out, "  ", "chamber_temp_degC", tb.chamber_temp_degC);
   write_num(out, "  ", "chamber_temp_step_degC", tb.chamber_temp_step_degC);
 
+  out << "since_bench:\n";
+  write_num(out, "  ", "b1_sigma_mgal_per_day", s.since_bench.b1_sigma_mgal_per_day);
+  write_num(out, "  ", "settling_sigma_mgal", s.since_bench.settling_sigma_mgal);
+
   out << "plan:\n";
   for (const Leg& leg : t.legs) {
     if (leg.kind == Leg::Kind::kStatic) {
@@ -947,6 +956,10 @@ std::vector<Key> table() {
       flag("tumble.chamber_enabled", "a thermal chamber sets the temperature (else the water's)"),
       num("tumble.chamber_temp_degC", "degC", closed(-5, 50), "chamber temperature of the first repeat"),
       num("tumble.chamber_temp_step_degC", "degC", closed(-50, 50), "added for each further repeat"),
+      num("since_bench.b1_sigma_mgal_per_day", "mGal/day", closed(0, 1000),
+          "per seed, Z drift rate += this · N(0,1): the change since the bench (not given to the prior scenario)"),
+      num("since_bench.settling_sigma_mgal", "mGal", closed(0, 1000),
+          "per seed, Z settling amplitude += this · N(0,1) (not given to the prior scenario)"),
       text("plan[].static.label", "name in summaries", "\"\""),
       num("plan[].static.duration_s", "s", above(0, kMaxLegS), "time at rest", kReq),
       num("plan[].static.depth_m", "m", closed(0, kMaxDepthM), "depth (<= anomaly.seafloor_depth_m)", "0"),

@@ -206,6 +206,8 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
   res.simulate_s = now_s() - t;
   res.triax_samples = static_cast<std::uint64_t>(sim.stats.triax_samples);
   res.clipped_samples = static_cast<std::uint64_t>(sim.stats.clipped_samples);
+  res.b1_change_since_bench_mgal_per_day = sim.stats.b1_change_mgal_per_day;
+  res.settling_change_since_bench_mgal = sim.stats.settling_change_mgal;
 
   ProcessConfig cfg = sf.process;
   fill_installation(cfg, sf.scenario.sensor);

@@ -198,6 +198,18 @@ struct Tumble {
   double chamber_temp_step_degC = 0.0;
 };
 
+/// How the mission's instrument has changed since its bench calibration. Per seed, the Z axis's drift
+/// rate gets b1_sigma_mgal_per_day · N(0,1) added and its settling amplitude settling_sigma_mgal · N(0,1)
+/// (with sensor.drift_enabled; 0, the default, = no change). A `calibration.prior_scenario` (the bench)
+/// does not take this section from the mission's `--set` overrides: it is the mission's own. With the
+/// processing prior's σ here (calibration.prior.b1_change_sigma_mgal_per_day, .settling_sigma_mgal), an
+/// ensemble of seeds draws its truths from the distribution the prior claims, which is what a check of
+/// sigma's coverage over seeds needs (tests/scenario/ensemble_coverage_test.cpp).
+struct SinceBench {
+  double b1_sigma_mgal_per_day = 0.0;
+  double settling_sigma_mgal = 0.0;
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -211,6 +223,7 @@ struct Scenario {
   Navigation navigation;
   Ties ties;
   Tumble tumble;
+  SinceBench since_bench;
   std::vector<Expectation> expect;
 };
 

@@ -67,6 +67,9 @@ struct SimulationStats {
   std::int64_t clipped_samples = 0;
   std::int64_t ties = 0;
   double duration_s = 0;
+  /// The Z axis's drawn change since the bench (Scenario::since_bench; 0 without it).
+  double b1_change_mgal_per_day = 0;
+  double settling_change_mgal = 0;
 };
 
 class Simulator {

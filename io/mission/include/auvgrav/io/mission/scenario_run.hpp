@@ -48,6 +48,8 @@ struct ScenarioRunResult {
   std::string out_dir;
   std::vector<MetricResult> metrics;
   std::uint64_t triax_samples = 0, clipped_samples = 0, outputs = 0;
+  /// The Z axis's drawn change since the bench (the scenario's since_bench section; 0 without it).
+  double b1_change_since_bench_mgal_per_day = 0, settling_change_since_bench_mgal = 0;
   double simulate_s = 0, process_s = 0, evaluate_s = 0;
   std::string mode;
   bool all_pass() const;
