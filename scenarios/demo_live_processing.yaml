@@ -5,6 +5,7 @@ mode: sisg
 mount_pitch_deg: 0.3
 mount_roll_deg: -0.2
 mount_yaw_deg: 0.5
+mount_sigma_deg: 0.02   # 1σ of pitch and roll from the vehicle's alignment survey (0.5 if not measured)
 lever_arm_m: [0.0, 0.5, -0.2]
 iir_corner_hz: 0.16
 filter:

@@ -83,6 +83,11 @@ auvgrav_add_test_dir(gmt LIBS auvgrav_test_cli auvgrav::io LABELS "unit;gmt")
 auvgrav_add_test(scenario_survey_crosslines SOURCES scenario_crosslines/survey_crosslines_test.cpp
                  LIBS auvgrav_test_cli LABELS scenario TIMEOUT 1200)
 target_compile_definitions(scenario_survey_crosslines PRIVATE AUVGRAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
+# survey_lawnmower with one tie over 16 seeds, the change since the bench drawn from the prior: sigma's
+# coverage over missions (issue 9 item 5).
+auvgrav_add_test(scenario_ensemble_coverage SOURCES scenario_ensemble/ensemble_coverage_test.cpp
+                 LIBS auvgrav_test_cli LABELS scenario TIMEOUT 1800)
+target_compile_definitions(scenario_ensemble_coverage PRIVATE AUVGRAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
 # Interoperability: Cyclone DDS against `auvgrav live` (label dds), the ROS 2 .msg files against the IDL (unit).
 add_subdirectory(dds_interop)
 # Fuzz harnesses of every reader (label fuzz): libFuzzer with -DAUVGRAV_FUZZ=ON, else a replay of the seed corpus.

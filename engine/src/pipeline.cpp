@@ -50,7 +50,7 @@ using NavVec = std::array<double, kNavChannels>;
 
 // Output-filter channels.
 enum Out : int {
-  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kModelSigma, kDepthNoiseVar, kVelNoise, kOutN
+  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kModelSigma, kDepthNoiseVar, kVelNoise, kMountX, kMountY, kOutN
 };
 
 struct NavNode {
@@ -727,6 +727,12 @@ struct Pipeline::Impl {
       e.eotvos_mps2 = -u.dot(mc) / uu;
       e.up_x = u.x() / uu;
       e.up_y = u.y() / uu;
+      // A mount error δ moves the up direction by δ × u: gravity by δ·(u × a)/|u|² to first order, a the
+      // non-gravitational specific force the navigation predicts (kinematic + Coriolis/Eötvös: mk + mc).
+      // (u × f would hold g·(u × u_true) too: a constant that the ties' b0 takes, with −g|δ|²/2.)
+      const Vector3d m = u.cross(mk + mc) / uu;
+      e.mount_x = m.x();
+      e.mount_y = m.y();
     } else {
       const double aE = ch[9] + ch[12], aN = ch[10] + ch[13];
       const double r2 = s.v_mps2 * s.v_mps2 - aE * aE - aN * aN;
@@ -799,7 +805,7 @@ struct Pipeline::Impl {
     const double v[kOutN] = {e.g_obs_mps2, e.kinematic_mps2, e.eotvos_mps2, e.gamma_surface_mps2, e.free_water_mps2,
                              e.tide_mps2, e.drift_mps2, e.thermal_mps2, e.lat_deg, e.lon_deg, e.depth_m,
                              std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.up_x, e.up_y,
-                             e.model_sigma_mps2, e.depth_noise_var_m2, e.velocity_noise_mps};
+                             e.model_sigma_mps2, e.depth_noise_var_m2, e.velocity_noise_mps, e.mount_x, e.mount_y};
     lp->push(t_lp, v, e.flags);
     drain_lowpass();
   }
@@ -846,12 +852,15 @@ struct Pipeline::Impl {
     // tie's), so the oscillating attitude averages out (it did not when |u_h| itself was averaged).
     const double leak_sigma = leak(v[kUpX], v[kUpY]);
     const double model_sigma = v[kModelSigma];  // RISG's attitude-filter shortfall (0 in SISG)
+    // The mount angles' error is constant: through the window it is δ·(window's mean of u × a).
+    const double mount_sigma = rad_from_deg(cfg.mount_sigma_deg) * std::hypot(v[kMountX], v[kMountY]);
     p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + depth_sigma * depth_sigma +
-                             cal_sigma * cal_sigma + leak_sigma * leak_sigma + model_sigma * model_sigma);
+                             cal_sigma * cal_sigma + leak_sigma * leak_sigma + model_sigma * model_sigma +
+                             mount_sigma * mount_sigma);
     p.half_wavelength_m = p.speed_mps * cfg.filter_length_s / 2.0;
     p.flags = o.flags;
     if (p.speed_mps < 0.05) p.flags |= kFlagStatic;
-    if (leak_sigma > cfg.tilt_leak_flag_mps2) p.flags |= kFlagTiltLeak;
+    if (std::hypot(leak_sigma, mount_sigma) > cfg.tilt_leak_flag_mps2) p.flags |= kFlagTiltLeak;
     if (cal_sigma > cfg.calibration_flag_mps2) p.flags |= kFlagCalibrationUncertain;
     ++counters.outputs;
     if (p.flags != 0 && p.flags != kFlagStatic) ++counters.outputs_flagged;

@@ -42,6 +42,7 @@ void expect_same(const ProcessConfig& a, const ProcessConfig& b) {
   EXPECT_EQ(x.mount_pitch_deg, y.mount_pitch_deg);
   EXPECT_EQ(x.mount_roll_deg, y.mount_roll_deg);
   EXPECT_EQ(x.mount_yaw_deg, y.mount_yaw_deg);
+  EXPECT_EQ(x.mount_sigma_deg, y.mount_sigma_deg);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(x.lever_arm_m[i], y.lever_arm_m[i]) << "lever_arm_m[" << i << "]";
   EXPECT_EQ(x.iir_corner_hz, y.iir_corner_hz);
   EXPECT_EQ(x.full_scale_g, y.full_scale_g);
@@ -136,6 +137,7 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"mount_pitch_deg", "1.25"},
       {"mount_roll_deg", "-0.75"},
       {"mount_yaw_deg", "179.5"},
+      {"mount_sigma_deg", "0.05"},
       {"lever_arm_m", "[0.1, -0.2, 0.3]"},
       {"iir_corner_hz", "0"},
       {"full_scale_g", "2"},
@@ -277,8 +279,8 @@ TEST(ProcessConfig, KeyListsMatchTheDocumentedKeys) {
   for (const auto& kv : non_default_values()) documented.push_back(kv.first);
   EXPECT_EQ(process_config_keys(), documented);
   EXPECT_EQ(installation_keys(),
-            (std::vector<std::string>{"mount_pitch_deg", "mount_roll_deg", "mount_yaw_deg", "lever_arm_m",
-                                      "iir_corner_hz", "full_scale_g"}));
+            (std::vector<std::string>{"mount_pitch_deg", "mount_roll_deg", "mount_yaw_deg", "mount_sigma_deg",
+                                      "lever_arm_m", "iir_corner_hz", "full_scale_g"}));
 }
 
 TEST(ProcessConfig, EachKeyAloneIsReadAndRecorded) {
@@ -301,6 +303,7 @@ mode: risg
 mount_pitch_deg: 1.25
 mount_roll_deg: -0.75
 mount_yaw_deg: 179.5
+mount_sigma_deg: 0.05
 lever_arm_m: [0.1, -0.2, 0.3]
 iir_corner_hz: 0
 full_scale_g: 2
@@ -362,6 +365,7 @@ calibration:
   EXPECT_EQ(e.mount_pitch_deg, 1.25);
   EXPECT_EQ(e.mount_roll_deg, -0.75);
   EXPECT_EQ(e.mount_yaw_deg, 179.5);
+  EXPECT_EQ(e.mount_sigma_deg, 0.05);
   EXPECT_EQ(e.lever_arm_m[0], 0.1);
   EXPECT_EQ(e.lever_arm_m[1], -0.2);
   EXPECT_EQ(e.lever_arm_m[2], 0.3);

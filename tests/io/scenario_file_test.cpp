@@ -1206,7 +1206,7 @@ TEST(ScenarioFileProcess, ResolvedRoundTripIsExact) {
   EXPECT_NE(text.find("\n  lever_arm_m: [0, 0.5, -0.2]\n"), std::string::npos) << text;
   // Unset installation keys stay unset: named in a comment, not written as values.
   EXPECT_NE(text.find("# not set here (taken from the sensor's installation): mount_pitch_deg, mount_yaw_deg, "
-                      "iir_corner_hz, full_scale_g\n"),
+                      "mount_sigma_deg, iir_corner_hz, full_scale_g\n"),
             std::string::npos)
       << text;
   const std::string process_part = text.substr(text.find("\nprocess:\n"));

@@ -76,6 +76,7 @@ engine::EngineConfig config_for(const Scenario& s) {
     c.mount_yaw_deg = s.sensor.mount_yaw_deg;
   }
   for (int i = 0; i < 3; ++i) c.lever_arm_m[i] = s.sensor.lever_arm_m[i];
+  c.mount_sigma_deg = 0.0;  // the angles are the simulator's own
   return c;
 }
 
@@ -194,6 +195,61 @@ TEST(RoundTrip, TiltedSensorHorizontalBiasLeakIsInSigmaAndFlagged) {
     EXPECT_GT(steep, 10) << engine::to_string(mode);  // 16 outputs (160 s) of steady 18.4° pitch
     RecordProperty("max_leak_mgal_" + engine::to_string(mode), std::to_string(max_leak));
   }
+}
+
+// A mount that is not what the configuration says: the simulator's 0.3° pitch / −0.2° roll / 0.5° yaw, the
+// engine told 0° and not told how well it knows them (mount_sigma_deg 0.5, "not measured"). Leaving rest
+// and turning, the horizontal specific force leaks δ·(u × a) into gravity (the demo mission processed
+// without a configuration: −7.3 mGal at σ 0.42 at its launch). Sigma must cover it and the outputs be
+// flagged; told σ = 0 (what the engine assumed before), the same errors are many σ.
+TEST(RoundTrip, UnmeasuredMountLeaksAccelerationsIntoSigmaAndTheFlag) {
+  Scenario s = quiet();
+  s.sensor.mount_enabled = true;
+  s.trajectory.legs = {leg(Leg::Kind::kStatic, 0, 0, 0, 900), leg(Leg::Kind::kCruise, 0, 1.5, 0, 1200),
+                       leg(Leg::Kind::kCruise, 90, 1.5, 0, 1200), leg(Leg::Kind::kCruise, 180, 1.5, 0, 1200)};
+  auto cfg = config_for(s);
+  cfg.mount_pitch_deg = cfg.mount_roll_deg = cfg.mount_yaw_deg = 0.0;
+  cfg.mount_sigma_deg = 0.5;
+  const auto r = run(s, cfg);
+  ASSERT_GT(r.track.size(), 300u);
+  auto old = cfg;
+  old.mount_sigma_deg = 0.0;
+  const auto r_old = run(s, old);
+  ASSERT_EQ(r_old.track.size(), r.track.size());
+  // The wrong up direction also costs a constant −g|δ|²/2 (19.4 mGal here): what a tie's b0 takes. The
+  // rest before the start is the tie: its mean error is removed, as b0 would.
+  double ref = 0;
+  int n_ref = 0;
+  for (const auto& p : r.track) {
+    if (p.speed_mps > 0.01) break;
+    ref += mgal_from_mps2(p.anomaly_mps2);
+    ++n_ref;
+  }
+  ASSERT_GT(n_ref, 30);
+  ref /= n_ref;
+  EXPECT_NEAR(ref, -19.4, 1.0);  // g·|δ|²/2 with |δ| = 0.36° (pitch 0.3°, roll −0.2°)
+  int leaking = 0, old_within_2 = 0;
+  double sum_z2 = 0, max_e = 0;
+  for (std::size_t i = 0; i < r.track.size(); ++i) {
+    const auto& p = r.track[i];
+    const double e = mgal_from_mps2(p.anomaly_mps2) - ref, sigma = mgal_from_mps2(p.sigma_mps2);
+    ASSERT_EQ(r_old.track[i].anomaly_mps2, p.anomaly_mps2);  // sigma changes, the anomaly does not
+    EXPECT_LE(std::abs(e), 2.0 * sigma + 0.05) << i;          // covered everywhere
+    max_e = std::max(max_e, std::abs(e));
+    if (std::abs(e) < 0.5) continue;
+    ++leaking;
+    EXPECT_NE(p.flags & engine::kFlagTiltLeak, 0u) << i;
+    sum_z2 += (e / sigma) * (e / sigma);
+    if (std::abs(e) <= 2.0 * mgal_from_mps2(r_old.track[i].sigma_mps2)) ++old_within_2;
+  }
+  const double rms_z = std::sqrt(sum_z2 / std::max(1, leaking));
+  std::printf("mount leak: max |e| %.2f mGal; %d outputs above 0.5 mGal, RMS e/σ %.2f; within 2σ of the old sigma: %d\n",
+              max_e, leaking, rms_z, old_within_2);
+  EXPECT_GE(leaking, 5);  // the leak was really there (turns and the start)
+  // Not absurdly wide either: the true δ (0.3°, −0.2°) against σ 0.5° per axis.
+  EXPECT_GT(rms_z, 0.2);
+  EXPECT_LT(rms_z, 1.5);
+  EXPECT_LT(old_within_2, leaking / 2);  // the old sigma missed them
 }
 
 // Nav–triax clock offset by cross-correlation of vertical accelerations (heave ±0.3 m): the simulator's

@@ -137,6 +137,8 @@ const std::vector<PField>& fields() {
             "installation: sensor → body pitch (seed appendix)"),
         num("mount_roll_deg", "deg", closed(-180, 180), AG_REF(engine.mount_roll_deg), "installation: sensor → body roll"),
         num("mount_yaw_deg", "deg", closed(-180, 180), AG_REF(engine.mount_yaw_deg), "installation: sensor → body yaw"),
+        num("mount_sigma_deg", "deg", closed(0, 10), AG_REF(engine.mount_sigma_deg),
+            "installation: 1σ of the mount pitch and roll (sigma at accelerations); 0.5 = not measured"),
         vec3("lever_arm_m", "m", closed(-100, 100), AG_REF(engine.lever_arm_m), "nav reference → sensor, body RFU"),
         num("iir_corner_hz", "Hz", closed(0, 100), AG_REF(engine.iir_corner_hz),
             "the electronics' 5-stage IIR corner (IA = 13); 0 = not modelled"),
@@ -522,8 +524,8 @@ const std::vector<Key>& process_keys() {
 }  // namespace schema
 
 const std::vector<std::string>& installation_keys() {
-  static const std::vector<std::string> kKeys = {"mount_pitch_deg", "mount_roll_deg", "mount_yaw_deg", "lever_arm_m",
-                                                 "iir_corner_hz",   "full_scale_g"};
+  static const std::vector<std::string> kKeys = {"mount_pitch_deg", "mount_roll_deg", "mount_yaw_deg", "mount_sigma_deg",
+                                                 "lever_arm_m",     "iir_corner_hz",  "full_scale_g"};
   return kKeys;
 }
 

@@ -37,6 +37,7 @@ void fill_installation(ProcessConfig& c, const scenarios::Sensor& s) {
   if (!c.was_set("mount_pitch_deg")) e.mount_pitch_deg = s.mount_enabled ? s.mount_pitch_deg : 0.0;
   if (!c.was_set("mount_roll_deg")) e.mount_roll_deg = s.mount_enabled ? s.mount_roll_deg : 0.0;
   if (!c.was_set("mount_yaw_deg")) e.mount_yaw_deg = s.mount_enabled ? s.mount_yaw_deg : 0.0;
+  if (!c.was_set("mount_sigma_deg")) e.mount_sigma_deg = 0.0;  // the angles are the simulator's own
   if (!c.was_set("lever_arm_m"))
     for (int i = 0; i < 3; ++i) e.lever_arm_m[i] = s.lever_arm_m[i];
   if (!c.was_set("iir_corner_hz")) e.iir_corner_hz = s.iir_enabled ? s.iir_corner_hz : 0.0;

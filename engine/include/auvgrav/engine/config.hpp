@@ -26,6 +26,12 @@ struct EngineConfig {
 
   // Sensor and mounting (sensor frame → body: R_mount = Yaw·Roll·Pitch, seed appendix).
   double mount_pitch_deg = 0.0, mount_roll_deg = 0.0, mount_yaw_deg = 0.0;
+  /// 1σ of the mount pitch and roll, deg: how well the angles above are known. An error δ (a rotation of
+  /// the sensor about its X and Y axes) moves SISG's gravity by δ·(u × a)/|u|², a the horizontal specific
+  /// force of accelerations and turns (the navigation's; the constant −g|δ|²/2 is the ties' b0): it enters
+  /// sigma_mps2 as σ_δ·|window mean of (u × a)_xy|/|u|², and with the tilt leak it sets kFlagTiltLeak. 0.5°: not measured
+  /// (the seed's external alignment is "within about 1 degree or less"); give the alignment survey's σ.
+  double mount_sigma_deg = 0.5;
   double lever_arm_m[3] = {0.0, 0.0, 0.0};  ///< nav reference → sensor, body RFU
   double iir_corner_hz = 0.16;              ///< the electronics' 5-stage IIR (IA = 13); 0 = not modelled
   double full_scale_g = 3.0;                ///< samples beyond this (or flagged) are rejected as clipped

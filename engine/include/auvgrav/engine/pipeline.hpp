@@ -79,6 +79,10 @@ struct EpochTerms {
   /// The horizontal components of the measured up direction in the sensor frame (as the leak uses them:
   /// u_x/|u|², u_y/|u|² in SISG, f_x/V, f_y/V in RISG). A horizontal bias b leaks in as b·(up_x, up_y).
   double up_x = 0, up_y = 0;
+  /// SISG: (u × a)_x, (u × a)_y / |u|², m/s², a the non-gravitational specific force the navigation
+  /// predicts (kinematic + Coriolis): a mount error δ (rad, about the sensor's X, Y) moves gravity by
+  /// δ_x·mount_x + δ_y·mount_y to first order (EngineConfig::mount_sigma_deg). 0 in RISG.
+  double mount_x = 0, mount_y = 0;
   /// RISG only: g·(1 − |IIR[M ẑ]|), the shortening of V by attitude motion within the sensor IIR's
   /// memory, which RISG does not correct (it enters sigma); 0 in SISG.
   double model_sigma_mps2 = 0;

@@ -19,7 +19,7 @@ enum TrackFlag : std::uint32_t {
   kFlagStatic = 1u << 4,        ///< vehicle static (tie or bench)
   kFlagRejectedInput = 1u << 5, ///< some input samples in the window were rejected
   kFlagNoCalibration = 1u << 6, ///< no drift/thermal calibration applied
-  kFlagTiltLeak = 1u << 7,      ///< tilted sensor: the horizontal-bias leak σ exceeds tilt_leak_flag_mps2
+  kFlagTiltLeak = 1u << 7,      ///< the attitude leaks: the horizontal biases' σ (tilt) with the mount angles' (accelerations) exceeds tilt_leak_flag_mps2
   /// Calibration provisional: an epoch in the window was corrected with a calibration still to be confirmed
   /// (onboard, the bench calibration extrapolated to the mission before the first tie; io/live_tie.hpp).
   kFlagCalibrationProvisional = 1u << 8,
