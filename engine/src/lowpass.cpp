@@ -99,26 +99,55 @@ double LowPassDesign::response(double f_hz) const {
   return a;
 }
 
+namespace {
+// The frequency grid of LowPassDesign::measure (shared with measure_3db, so both give the same figure).
+struct MeasureGrid {
+  double f_end, step;
+  std::size_t n;
+  MeasureGrid(double length, double dt_s, double sinc_cutoff_hz) {
+    const double nyquist_hz = 0.5 / dt_s;
+    f_end = std::min(nyquist_hz, std::max(sinc_cutoff_hz, 1.0 / length) + 60.0 / length);
+    step = std::max(1.0 / (32.0 * length), f_end / 8192.0);
+    n = static_cast<std::size_t>(std::ceil(f_end / step));
+  }
+  double f(std::size_t i) const { return i >= n ? f_end : static_cast<double>(i) * step; }
+};
+// First crossing of |H| = mag(f) below `level` in (lo, hi], refined by bisection (|H| ≥ level at lo).
+template <class Mag>
+double level_crossing(const Mag& mag, double lo, double hi, double level) {
+  for (int it = 0; it < 80 && hi - lo > 1e-15 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mag(mid) >= level ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+}  // namespace
+
+double LowPassDesign::measure_3db() const {
+  if (taps_.size() < 2) return kNaN;
+  const MeasureGrid grid(length_s(), dt_s_, sinc_cutoff_hz_);
+  auto mag = [&](double f) { return std::fabs(response(f)); };
+  const double l3 = std::sqrt(0.5);
+  double prev_f = 0.0;
+  for (std::size_t i = 1; i <= grid.n; ++i) {
+    const double f = grid.f(i);
+    if (mag(f) < l3) return level_crossing(mag, prev_f, f, l3);
+    prev_f = f;
+  }
+  return kNaN;
+}
+
 void LowPassDesign::measure() const {
   cutoff_3db_hz_ = cutoff_6db_hz_ = first_null_hz_ = stopband_attenuation_db_ = kNaN;
   const std::size_t n = taps_.size();
   if (n < 2) return;  // a single tap passes everything
   const double length = length_s();
-  const double nyquist_hz = 0.5 / dt_s_;
-  const double f_end = std::min(nyquist_hz, std::max(sinc_cutoff_hz_, 1.0 / length) + 60.0 / length);
-  const double step = std::max(1.0 / (32.0 * length), f_end / 8192.0);
-  const auto n_grid = static_cast<std::size_t>(std::ceil(f_end / step));
-  auto grid_f = [&](std::size_t i) { return i >= n_grid ? f_end : static_cast<double>(i) * step; };
+  const MeasureGrid grid(length, dt_s_, sinc_cutoff_hz_);
+  const double f_end = grid.f_end, step = grid.step;
+  const std::size_t n_grid = grid.n;
+  auto grid_f = [&](std::size_t i) { return grid.f(i); };
   auto mag = [&](double f) { return std::fabs(response(f)); };
-
-  // First crossing of |H| below `level` in (lo, hi], refined by bisection (|H| ≥ level at lo).
-  auto crossing = [&](double lo, double hi, double level) {
-    for (int it = 0; it < 80 && hi - lo > 1e-15 * hi; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (mag(mid) >= level ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-  };
+  auto crossing = [&](double lo, double hi, double level) { return level_crossing(mag, lo, hi, level); };
   // Golden-section search for an extremum of |H| in [lo, hi] (sign +1: maximum, −1: minimum).
   auto golden = [&](double lo, double hi, double sign) {
     const double r = 0.5 * (std::sqrt(5.0) - 1.0);
@@ -284,17 +313,30 @@ void weighted_rows_fixed(const double* taps, const double* x, std::size_t len, d
 }
 void weighted_rows(const double* taps, const double* x, std::size_t len, std::size_t channels, double* acc) {
   switch (channels) {
-    case 15: weighted_rows_fixed<15>(taps, x, len, acc); return;  // the pipeline's output filter
+    case 20: weighted_rows_fixed<20>(taps, x, len, acc); return;  // the pipeline's output filter (kOutN)
+    case 15: weighted_rows_fixed<15>(taps, x, len, acc); return;
     case 8: weighted_rows_fixed<8>(taps, x, len, acc); return;
     case 4: weighted_rows_fixed<4>(taps, x, len, acc); return;
     case 1: weighted_rows_fixed<1>(taps, x, len, acc); return;
     default: break;
   }
-  for (std::size_t c = 0; c < channels; ++c) acc[c] = 0.0;
-  for (std::size_t i = 0; i < len; ++i) {
-    const double h = taps[i];
-    const double* r = x + i * channels;
-    for (std::size_t c = 0; c < channels; ++c) acc[c] += h * r[c];
+  // Other counts: blocks of 4 channels in local accumulators (the same order per channel, bit for bit;
+  // accumulating through `acc` itself would store every partial sum, as the compiler cannot prove that
+  // acc and x do not alias).
+  std::size_t c0 = 0;
+  for (; c0 + 4 <= channels; c0 += 4) {
+    double a[4] = {};
+    for (std::size_t i = 0; i < len; ++i) {
+      const double h = taps[i];
+      const double* r = x + i * channels + c0;
+      for (std::size_t c = 0; c < 4; ++c) a[c] += h * r[c];
+    }
+    for (std::size_t c = 0; c < 4; ++c) acc[c0 + c] = a[c];
+  }
+  for (; c0 < channels; ++c0) {
+    double a = 0.0;
+    for (std::size_t i = 0; i < len; ++i) a += taps[i] * x[i * channels + c0];
+    acc[c0] = a;
   }
 }
 }  // namespace

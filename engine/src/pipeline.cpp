@@ -200,7 +200,8 @@ struct Pipeline::Impl {
   std::uint32_t pending_flags = 0;
   Ring<std::pair<std::int64_t, double>> temps{4096};
 
-  // Tide cache (1-s grid, linear interpolation).
+  // Tide cache: kTideStepNs grid, linear interpolation (see tide_correction).
+  static constexpr std::int64_t kTideStepNs = 60 * kNsPerSecond;
   std::int64_t tide_t0 = INT64_MIN;
   double tide_v0 = 0, tide_v1 = 0;
 
@@ -665,15 +666,22 @@ struct Pipeline::Impl {
     }
   }
 
+  // The Longman tide at the epoch, from the two grid nodes (multiples of kTideStepNs = 60 s) around it,
+  // both evaluated at the position of the first epoch in that interval, linear in time between them: two
+  // evaluations per minute instead of two per second. Error against evaluating every epoch directly:
+  // time curvature ≤ h²/8·|T̈| (|T̈| ≲ 3e-6 m/s² · (1.4e-4 /s)² → 3e-11 m/s² at h = 60 s) plus the
+  // position held over the interval (≲ 1e-12 m/s² per m moved: 2e-9 m/s² at 30 m/s): ≤ 2e-4 mGal.
+  // Checked against the direct evaluation on every epoch of a survey (engine_tide_grid_test).
   double tide_correction(std::int64_t t_ns, double lat, double lon, double depth) {
     if (!cfg.tide) return 0.0;
-    const std::int64_t sec = (t_ns / kNsPerSecond) * kNsPerSecond;
-    if (sec != tide_t0) {
-      tide_t0 = sec;
-      tide_v0 = models::longman_tide(sec, lat, lon, -depth).correction_mps2();
-      tide_v1 = models::longman_tide(sec + kNsPerSecond, lat, lon, -depth).correction_mps2();
+    std::int64_t node = (t_ns / kTideStepNs) * kTideStepNs;  // floor, also before 1970
+    if (node > t_ns) node -= kTideStepNs;
+    if (node != tide_t0) {
+      tide_t0 = node;
+      tide_v0 = models::longman_tide(node, lat, lon, -depth).correction_mps2();
+      tide_v1 = models::longman_tide(node + kTideStepNs, lat, lon, -depth).correction_mps2();
     }
-    return tide_v0 + (tide_v1 - tide_v0) * seconds_from_ns(t_ns - sec);
+    return tide_v0 + (tide_v1 - tide_v0) * (static_cast<double>(t_ns - node) / static_cast<double>(kTideStepNs));
   }
 
   void process_triax(const TriaxSample& s) {

@@ -97,7 +97,10 @@ class LowPassDesign {
   double delay_s() const { return 0.5 * static_cast<double>(taps_.size() - 1) * dt_s_; }
   /// Measured frequency where |H| first falls to 1/√2 (half power), Hz; NaN if not below Nyquist.
   double cutoff_3db_hz() const {
-    measure_once();
+    if (!measured_ && !measured_3db_) {  // alone, the same grid scan and bisection, stopped at the crossing
+      measured_3db_ = true;
+      cutoff_3db_hz_ = measure_3db();
+    }
     return cutoff_3db_hz_;
   }
   /// Measured frequency where |H| first falls to 1/2 (−6.02 dB), Hz; NaN if not below Nyquist.
@@ -132,6 +135,7 @@ class LowPassDesign {
     }
   }
   void measure() const;
+  double measure_3db() const;
 
   Kind kind_;
   double dt_s_;
@@ -139,6 +143,7 @@ class LowPassDesign {
   std::vector<double> taps_;
   mutable double cutoff_3db_hz_ = 0.0, cutoff_6db_hz_ = 0.0, first_null_hz_ = 0.0, stopband_attenuation_db_ = 0.0;
   mutable bool measured_ = false;
+  mutable bool measured_3db_ = false;  // cutoff_3db_hz_ alone (what a run summary asks for)
 };
 
 enum class LowPassMode {
