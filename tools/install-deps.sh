@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libgeographiclib-dev libceres-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
-  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libnetcdf-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libnetcdf-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.

@@ -3,9 +3,13 @@
 #include "auvgrav/models/time.hpp"
 
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+
+#include <fmt/format.h>  // fmt::detail::dragonbox::to_decimal (exported by libfmt)
 
 namespace auvgrav::io {
 namespace {
@@ -17,6 +21,113 @@ void two(char* p, std::int64_t v) {
   p[1] = static_cast<char>('0' + v % 10);
 }
 }  // namespace
+
+namespace {
+constexpr char kDigits2[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+constexpr std::uint64_t kPow10[20] = {1ULL,
+                                      10ULL,
+                                      100ULL,
+                                      1000ULL,
+                                      10000ULL,
+                                      100000ULL,
+                                      1000000ULL,
+                                      10000000ULL,
+                                      100000000ULL,
+                                      1000000000ULL,
+                                      10000000000ULL,
+                                      100000000000ULL,
+                                      1000000000000ULL,
+                                      10000000000000ULL,
+                                      100000000000000ULL,
+                                      1000000000000000ULL,
+                                      10000000000000000ULL,
+                                      100000000000000000ULL,
+                                      1000000000000000000ULL,
+                                      10000000000000000000ULL};
+// Number of decimal digits of d ≥ 1.
+int count_digits(std::uint64_t d) {
+  const int bits = 64 - __builtin_clzll(d);
+  const int t = (bits * 1233) >> 12;  // ≈ bits·log10(2)
+  return t + (d >= kPow10[t] ? 1 : 0);
+}
+// Exactly `width` ≤ 8 decimal digits of v < 10^width at p … p + width − 1 (32-bit arithmetic: the
+// compiler's division by 100 is a few instructions there, against ~15 for 64 bits).
+void write_width32(std::uint32_t v, int width, char* p) {
+  char* q = p + width;
+  while (width >= 2) {
+    const std::uint32_t r = (v % 100) * 2;
+    v /= 100;
+    *--q = kDigits2[r + 1];
+    *--q = kDigits2[r];
+    width -= 2;
+  }
+  if (width == 1) *--q = static_cast<char>('0' + v);
+}
+// Exactly `width` decimal digits of v (zero-padded; v < 10^width) at p … p + width − 1.
+void write_width(std::uint64_t v, int width, char* p) {
+  while (width > 8) {  // the low 8 digits, then the rest
+    write_width32(static_cast<std::uint32_t>(v % 100000000), 8, p + width - 8);
+    v /= 100000000;
+    width -= 8;
+  }
+  write_width32(static_cast<std::uint32_t>(v), width, p);
+}
+}  // namespace
+
+char* format_shortest(double v, char* out) {
+  if (!std::isfinite(v) || v == 0.0) return std::to_chars(out, out + 32, v).ptr;  // nan, inf, ±0
+  const auto dec = fmt::detail::dragonbox::to_decimal(v);  // v = significand · 10^exponent, shortest
+  char* const start = out;
+  if (std::signbit(v)) *out++ = '-';
+  const std::uint64_t d = dec.significand;
+  const int n = count_digits(d);
+  const int e = dec.exponent;
+  const int x = n - 1 + e;  // scientific exponent
+  const int ax = x < 0 ? -x : x;
+  const int sci_len = n + (n > 1 ? 1 : 0) + 2 + (ax >= 100 ? 3 : 2);
+  const int fix_len = e >= 0 ? n + e : (n + e > 0 ? n + 1 : 2 - e);
+  if (fix_len <= sci_len) {
+    if (e >= 0) {
+      // to_chars writes an integer's exact digits in fixed form; below 2^53 they are the shortest ones.
+      if (std::fabs(v) >= 9007199254740992.0) return std::to_chars(start, start + 32, v).ptr;
+      write_width(d, n, out);
+      for (int i = 0; i < e; ++i) out[n + i] = '0';
+      return out + n + e;
+    }
+    if (n + e > 0) {  // ddd.ddd
+      const int ip = n + e, fd = -e;
+      write_width(d / kPow10[fd], ip, out);
+      out[ip] = '.';
+      write_width(d % kPow10[fd], fd, out + ip + 1);
+      return out + n + 1;
+    }
+    const int zeros = -(n + e);  // 0.000ddd
+    out[0] = '0';
+    out[1] = '.';
+    for (int i = 0; i < zeros; ++i) out[2 + i] = '0';
+    write_width(d, n, out + 2 + zeros);
+    return out + 2 + zeros + n;
+  }
+  if (n > 1) {  // d.ddde±xx
+    write_width(d / kPow10[n - 1], 1, out);
+    out[1] = '.';
+    write_width(d % kPow10[n - 1], n - 1, out + 2);
+    out += n + 1;
+  } else {
+    *out++ = static_cast<char>('0' + d);
+  }
+  *out++ = 'e';
+  *out++ = x < 0 ? '-' : '+';
+  if (ax >= 100) {
+    write_width(static_cast<std::uint64_t>(ax), 3, out);
+    return out + 3;
+  }
+  write_width(static_cast<std::uint64_t>(ax), 2, out);
+  return out + 2;
+}
 
 std::size_t format_time(std::int64_t t_ns, char* out, std::int64_t& cached_day, char* cached_date) {
   std::int64_t day = t_ns / kNsPerDay;
@@ -88,8 +199,7 @@ CsvWriter& CsvWriter::time(std::int64_t t_ns) {
 CsvWriter& CsvWriter::num(double v) {
   reserve(40);
   sep();
-  const auto r = std::to_chars(buf_ + len_, buf_ + len_ + 32, v);
-  len_ = static_cast<std::size_t>(r.ptr - buf_);
+  len_ = static_cast<std::size_t>(format_shortest(v, buf_ + len_) - buf_);
   return *this;
 }
 

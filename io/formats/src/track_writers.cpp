@@ -1,5 +1,7 @@
 #include "auvgrav/io/formats/track_writers.hpp"
 
+#include "auvgrav/io/formats/csv.hpp"  // format_shortest
+
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 
@@ -70,11 +72,10 @@ class OutFile {
     std::memcpy(buf_.get() + len_, s.data(), s.size());
     len_ += s.size();
   }
-  /// Shortest round-trip form.
+  /// Shortest round-trip form (format_shortest: std::to_chars's text, faster).
   void num(double v) {
     reserve(32);
-    const auto r = std::to_chars(buf_.get() + len_, buf_.get() + len_ + 32, v);
-    len_ = static_cast<std::size_t>(r.ptr - buf_.get());
+    len_ = static_cast<std::size_t>(format_shortest(v, buf_.get() + len_) - buf_.get());
   }
   /// Fixed decimals; "-0.000" is written "0.000".
   void fixed(double v, int decimals) {

@@ -50,6 +50,13 @@ inline constexpr std::string_view kTruthHeader =
     "scale_mgal,misalignment_mgal,drift_mgal,thermal_mgal,noise_mgal,temp_degC,v_east_mps,v_north_mps,v_up_mps,"
     "heading_deg,pitch_deg,roll_deg,line_id,clipped";
 
+/// Shortest round-trip text of v, byte for byte what std::to_chars(first, last, v) writes (fixed or
+/// scientific, whichever is shorter, fixed on a tie), with the digits from Dragonbox (fmt's
+/// fmt::detail::dragonbox::to_decimal, about 3× fewer instructions than libstdc++'s to_chars). Checked
+/// against std::to_chars on millions of random doubles (io_shortest_double_test). Needs 32 chars at
+/// `out`; returns the end.
+char* format_shortest(double v, char* out);
+
 /// Buffered line writer with allocation-free number and time formatting (std::to_chars, shortest
 /// round-trip doubles; times as ISO 8601 with 9 fractional digits, the date part cached per day).
 class CsvWriter {
