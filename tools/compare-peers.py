@@ -12,9 +12,11 @@ ratios to auvgrav. Wall time is printed too but is not the figure to compare on 
   shipgrav        its array functions on the same CSVs (pandas read, eotvos_full, longman_tide_prediction,
                   wgs_grav, a 0.2224 mGal/m free-water term, scipy firwin Blackman low-pass + filtfilt,
                   CSV out), when `import shipgrav` works
-  dgp             DGP's transforms (dgp.lib.transform: gravity, filters), when `import dgp` works
+  dgp             DGP's dgp.lib.transform.gravity (eotvos_correction, latitude_correction,
+                  free_air_correction) and the same low-pass, when `import dgp` works
 
-A peer that is not installed is skipped with a message saying so (nothing is installed from the network).
+A peer that is not installed is skipped with a message saying so (nothing is installed from the network);
+one that fails (e.g. DGP's np.float under NumPy ≥ 1.24) is reported FAILED with its error, not timed.
 The peers' runs are the processing chain a user of each would write; their outputs are written but their
 accuracy is not compared here (tests/scenarios and the README's "Results" do that for auvgrav).
 
@@ -70,19 +72,18 @@ def peer_shipgrav(data, out):
 def peer_dgp(data, out):
     import numpy as np
     import pandas as pd
-    from dgp.lib.transform import gravity as dg  # noqa: F401 (the import is the presence check)
-    from dgp.lib.transform import filters as df
+    from dgp.lib.transform import gravity as dg  # eotvos_correction, latitude_correction, free_air_correction
     tr, nv, times = _load(data)
     frame = pd.DataFrame({"lat": nv["lat_deg"].to_numpy(), "long": nv["lon_deg"].to_numpy(),
-                          "ell_ht": -nv["depth_m"].to_numpy(), "gravity": tr["v_mps2"].to_numpy() * 1e5},
-                         index=times)
-    eot = dg.eotvos_correction(frame)
-    lat_corr = dg.latitude_correction(frame)
-    fac = dg.free_air_correction(frame)
-    faa = frame["gravity"].to_numpy() + np.asarray(eot).ravel()[: len(frame)] - np.asarray(lat_corr).ravel() \
-        + np.asarray(fac).ravel()
-    lp = df.lp_filter(pd.Series(faa, index=times), fs=1.0) if hasattr(df, "lp_filter") else _lowpass(faa)
-    pd.DataFrame({"faa_mgal": np.asarray(lp)}, index=times).to_csv(out)
+                          "ell_ht": -nv["depth_m"].to_numpy()}, index=times)
+    g = tr["v_mps2"].to_numpy() * 1e5
+    eot = dg.eotvos_correction(frame).to_numpy()
+    lat_corr = dg.latitude_correction(frame).to_numpy()  # −γ, mGal (added)
+    fac = dg.free_air_correction(frame).to_numpy()
+    # DGP's low-pass is firwin(window='blackman') + filtfilt, as _lowpass (its lp_filter's arguments
+    # differ between versions).
+    faa = _lowpass(g + eot + lat_corr + fac)
+    pd.DataFrame({"faa_mgal": faa}, index=times).to_csv(out)
     return len(frame)
 
 
