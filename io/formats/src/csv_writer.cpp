@@ -53,15 +53,28 @@ int count_digits(std::uint64_t d) {
   const int t = (bits * 1233) >> 12;  // ≈ bits·log10(2)
   return t + (d >= kPow10[t] ? 1 : 0);
 }
-// Exactly `width` ≤ 8 decimal digits of v < 10^width at p … p + width − 1 (32-bit arithmetic: the
-// compiler's division by 100 is a few instructions there, against ~15 for 64 bits).
+// Two digits of r < 100 at p.
+inline void two_digits(std::uint32_t r, char* p) { std::memcpy(p, kDigits2 + 2 * r, 2); }
+// Exactly 8 decimal digits of v < 10^8 at p (x/100 for x < 10^4 as (x·5243) >> 19, exact there).
+inline void write8(std::uint32_t v, char* p) {
+  const std::uint32_t hi = v / 10000, lo = v % 10000;
+  const std::uint32_t a = (hi * 5243) >> 19, c = (lo * 5243) >> 19;
+  two_digits(a, p);
+  two_digits(hi - 100 * a, p + 2);
+  two_digits(c, p + 4);
+  two_digits(lo - 100 * c, p + 6);
+}
+// Exactly `width` ≤ 8 decimal digits of v < 10^width at p … p + width − 1.
 void write_width32(std::uint32_t v, int width, char* p) {
+  if (width == 8) {
+    write8(v, p);
+    return;
+  }
   char* q = p + width;
   while (width >= 2) {
-    const std::uint32_t r = (v % 100) * 2;
+    q -= 2;
+    two_digits(v % 100, q);
     v /= 100;
-    *--q = kDigits2[r + 1];
-    *--q = kDigits2[r];
     width -= 2;
   }
   if (width == 1) *--q = static_cast<char>('0' + v);
@@ -69,7 +82,7 @@ void write_width32(std::uint32_t v, int width, char* p) {
 // Exactly `width` decimal digits of v (zero-padded; v < 10^width) at p … p + width − 1.
 void write_width(std::uint64_t v, int width, char* p) {
   while (width > 8) {  // the low 8 digits, then the rest
-    write_width32(static_cast<std::uint32_t>(v % 100000000), 8, p + width - 8);
+    write8(static_cast<std::uint32_t>(v % 100000000), p + width - 8);
     v /= 100000000;
     width -= 8;
   }
