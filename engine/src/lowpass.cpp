@@ -313,7 +313,8 @@ void weighted_rows_fixed(const double* taps, const double* x, std::size_t len, d
 }
 void weighted_rows(const double* taps, const double* x, std::size_t len, std::size_t channels, double* acc) {
   switch (channels) {
-    case 20: weighted_rows_fixed<20>(taps, x, len, acc); return;  // the pipeline's output filter (kOutN)
+    case 22: weighted_rows_fixed<22>(taps, x, len, acc); return;  // the pipeline's output filter (kOutN)
+    case 20: weighted_rows_fixed<20>(taps, x, len, acc); return;
     case 15: weighted_rows_fixed<15>(taps, x, len, acc); return;
     case 8: weighted_rows_fixed<8>(taps, x, len, acc); return;
     case 4: weighted_rows_fixed<4>(taps, x, len, acc); return;

@@ -52,6 +52,7 @@ using NavVec = std::array<double, kNavChannels>;
 enum Out : int {
   kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kModelSigma, kDepthNoiseVar, kVelNoise, kMountX, kMountY, kOutN
 };
+static_assert(kOutN == 22, "lowpass.cpp weighted_rows() has a fixed-width path for this channel count: keep them equal");
 
 struct NavNode {
   std::int64_t t_ns = 0;

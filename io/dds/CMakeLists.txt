@@ -8,6 +8,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(AUVGRAV_DDS_TYPES TriaxSample NavSolution GravityOutput EngineStatus)
 set(AUVGRAV_DDS_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(gen_srcs "")
+set(previous "")
 foreach(type ${AUVGRAV_DDS_TYPES})
   set(idl ${CMAKE_CURRENT_SOURCE_DIR}/idl/${type}.idl)
   set(outs
@@ -17,9 +18,12 @@ foreach(type ${AUVGRAV_DDS_TYPES})
     # fastddsgen refuses to write into a folder that does not exist yet.
     COMMAND ${CMAKE_COMMAND} -E make_directory ${AUVGRAV_DDS_GEN_DIR}
     COMMAND ${FASTDDSGEN} -replace -typeros2 -d ${AUVGRAV_DDS_GEN_DIR} ${idl}
-    DEPENDS ${idl}
+    # One fastddsgen at a time (each waits for the previous type's files): a fresh -j 2 build once
+    # compiled EngineStatusPubSubTypes.cxx before it was complete while two generators ran side by side.
+    DEPENDS ${idl} ${previous}
     COMMENT "fastddsgen ${type}.idl"
     VERBATIM)
+  set(previous ${outs})
   list(APPEND gen_srcs ${AUVGRAV_DDS_GEN_DIR}/${type}.cxx ${AUVGRAV_DDS_GEN_DIR}/${type}PubSubTypes.cxx)
   list(APPEND gen_hdrs ${AUVGRAV_DDS_GEN_DIR}/${type}.h ${AUVGRAV_DDS_GEN_DIR}/${type}PubSubTypes.h)
 endforeach()
