@@ -15,6 +15,7 @@ auvgrav_add_module(io
     config/src/yaml_strict.cpp
     config/src/process_config.cpp
     config/src/config_schema.cpp
+    config/src/input_profile_file.cpp
     formats/src/calibration_file.cpp
     formats/src/tumble_file.cpp
     formats/src/csv_writer.cpp
@@ -24,6 +25,7 @@ auvgrav_add_module(io
     recording/src/recording.cpp
     recording/src/recording_sources.cpp
     formats/src/csv_reader.cpp
+    formats/src/input_profile.cpp
     formats/src/binary.cpp
     formats/src/staged_file.cpp
     mission/src/input_checks.cpp

@@ -1,5 +1,6 @@
 // auvgrav process / fit / evaluate — post-mission reprocessing from files.
 
+#include "auvgrav/io/config/input_profile_file.hpp"
 #include "auvgrav/io/formats/calibration_file.hpp"
 #include "auvgrav/io/formats/tumble_file.hpp"
 #include "auvgrav/io/mission/evaluation.hpp"
@@ -36,6 +37,7 @@ struct InputOpts {
   std::optional<double> filter_length_s;
   std::string tumble;  // --tumble: a tumble calibration (calibrate tumble), applied to every triax sample
   double tumble_change_mgal = mgal_from_mps2(io::kDefaultTumbleChangeMps2);
+  std::vector<std::string> profiles, columns;  // --input-profile, --column (real loggers' files)
 };
 
 void add_input_options(CLI::App& sub, InputOpts& o, bool ties_required, bool allow_record = false) {
@@ -62,6 +64,13 @@ void add_input_options(CLI::App& sub, InputOpts& o, bool ties_required, bool all
                  "Tumble calibration (JSON from `auvgrav calibrate tumble`): raw -> aligned axes, bias and scale "
                  "removed on every triax sample; its X/Y bias sigma replaces noise.horizontal_bias_mps2")
       ->check(CLI::ExistingFile);
+  sub.add_option("--input-profile", o.profiles,
+                 "Input profile (YAML, README \"Inputs\"; e.g. io/formats/profiles/*.yaml) for the triax or nav "
+                 "files of a real logger; one per stream (its stream: key says which); repeatable")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--column", o.columns,
+                 "Column map [triax:|nav:]OURS=EXPR with scale or unit (e.g. ax_mps2=ACCX*1e-5, "
+                 "temp_degC=T[K], nav:depth_m=Z*-1); amends the stream's profile; repeatable");
   sub.add_option("--tumble-change-mgal", o.tumble_change_mgal,
                  "With --tumble: assumed 1-sigma change of the X/Y biases since the tumble (added to its sigma)")
       ->capture_default_str()
@@ -90,6 +99,42 @@ io::MissionInputs make_inputs(const InputOpts& o) {
   in.record = o.record;
   if (in.record.empty() && (in.triax.empty() || in.nav.empty()))
     throw UsageError("--triax and --nav are required (or --record with a live recording)");
+  if (o.profiles.empty() && o.columns.empty()) return in;
+  if (!in.record.empty()) throw UsageError("--input-profile / --column apply to --triax/--nav files, not --record");
+  // Real loggers' files (input_profile.hpp): a stream with a profile or a --column is read through it.
+  io::InputProfile tp, np;
+  tp.stream = "triax";
+  np.stream = "nav";
+  tp.name = np.name = "--column";
+  bool have_t = false, have_n = false;
+  for (const auto& f : o.profiles) {
+    io::InputProfile p = io::load_input_profile(f);
+    bool& have = p.stream == "triax" ? have_t : have_n;
+    if (have) throw UsageError("--input-profile '" + f + "': a second " + p.stream + " profile (one per stream)");
+    have = true;
+    (p.stream == "triax" ? tp : np) = std::move(p);
+  }
+  for (const auto& c : o.columns) {
+    const auto before_t = tp.columns.size(), before_n = np.columns.size();
+    try {
+      io::apply_column_option(c, tp, np);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    have_t = have_t || tp.columns.size() != before_t || c.rfind("triax:", 0) == 0;
+    have_n = have_n || np.columns.size() != before_n || c.rfind("nav:", 0) == 0;
+  }
+  try {
+    if (have_t) tp.validate();
+    if (have_n) np.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  for (const auto& [have, files] : {std::pair{have_t, &in.triax}, std::pair{have_n, &in.nav}})
+    for (const auto& f : *files)
+      if (have && io::is_binary_file(f)) throw UsageError("'" + f + "' is an AUVGRAV1 binary file: it takes no input profile");
+  if (have_t) in.triax_profile = std::make_shared<const io::InputProfile>(std::move(tp));
+  if (have_n) in.nav_profile = std::make_shared<const io::InputProfile>(std::move(np));
   return in;
 }
 
@@ -152,7 +197,9 @@ std::optional<std::pair<std::int64_t, std::int64_t>> triax_time_span(const std::
 
 /// Progress of `process` / `fit`: the pass, and the data time reached as a fraction of the triax span.
 io::PassProgress progress_for(Progress& p, const InputOpts& o, int passes) {
-  const auto span = o.record.empty() ? triax_time_span(o.triax) : std::nullopt;
+  // (With an input profile the first field need not be the time: no span, the progress shows the data time.)
+  const bool profiled = !o.profiles.empty() || !o.columns.empty();
+  const auto span = o.record.empty() && !profiled ? triax_time_span(o.triax) : std::nullopt;
   auto pass = std::make_shared<int>(1);
   const auto name = [passes](int k) { return passes == 1 ? "track" : (k == 1 ? "calibration fit" : "track"); };
   p.set_pass(1, passes, name(1));

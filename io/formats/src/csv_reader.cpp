@@ -1,4 +1,7 @@
 #include "auvgrav/io/formats/csv_reader.hpp"
+#include "auvgrav/io/formats/input_profile.hpp"
+
+#include "auvgrav/models/frames.hpp"
 
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
@@ -456,8 +459,12 @@ std::string join(const std::vector<std::string>& v) {
 class CsvStream {
  public:
   CsvStream(const char* kind, std::vector<std::string> paths, const std::vector<ColumnSpec>& spec,
-            const ColumnMap& map, bool strict)
-      : kind_(kind), paths_(std::move(paths)), spec_(spec), strict_(strict) {
+            const ColumnMap& map, bool strict, const InputProfile* dialect = nullptr)
+      : kind_(kind), paths_(std::move(paths)), spec_(spec), strict_(strict), dialect_(dialect) {
+    if (dialect_) {
+      for (const char c : dialect_->delimiters) is_delim_[static_cast<unsigned char>(c)] = true;
+      if (dialect_->whitespace) is_delim_[' '] = is_delim_['\t'] = true;
+    }
     if (paths_.empty()) throw std::invalid_argument(std::string(kind_) + " input: no files given");
     // The map's keys must be ours; two of ours may not read the same file column.
     for (const auto& entry : map) {
@@ -507,10 +514,16 @@ class CsvStream {
         continue;
       }
       if (blank(line)) continue;
+      // An input profile's lines (input_profile.hpp): comments and other sentences are not data; the
+      // checksum is checked and removed. The native formats pass one untaken branch here.
+      int pre = 1;
+      if (dialect_ && (pre = dialect_line(line)) == 0) continue;
       ++stats_.lines_read;
+      if (pre < 0) continue;  // a bad checksum, counted
       if (!windows_.empty() && skip_by_time(line)) continue;
       const Layout& lay = layouts_[file_index_];
-      const std::size_t n = split_fields(line.data(), line.size(), fields_.data(), fields_.size());
+      const std::size_t n = dialect_ ? split_dialect(line, fields_.data(), fields_.size())
+                                     : split_fields(line.data(), line.size(), fields_.data(), fields_.size());
       if (n != lay.n_fields) {
         if (wants_message()) {
           bad(BadLine::kFieldCount, std::to_string(n) + " fields, the header has " + std::to_string(lay.n_fields));
@@ -647,22 +660,33 @@ class CsvStream {
     std::string_view line;
     bool too_long = false;
     Layout lay;
-    for (;;) {
-      if (!f.next(line, too_long)) {
-        lay.empty = true;
-        return lay;
-      }
-      if (too_long) throw std::runtime_error("'" + path + "': header line longer than 1 MiB");
-      if (!blank(line)) break;
-    }
     std::vector<std::string> header;
-    const char* p = line.data();
-    const char* const e = p + line.size();
-    for (;;) {
-      const char* c = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(e - p)));
-      header.emplace_back(trim(p, c ? c : e));
-      if (!c) break;
-      p = c + 1;
+    if (dialect_ && !dialect_->names.empty()) {
+      header = dialect_->names;  // a file without a header line: the profile names its fields
+    } else {
+      if (dialect_) skip_preamble(f);
+      for (;;) {
+        if (!f.next(line, too_long)) {
+          lay.empty = true;
+          return lay;
+        }
+        if (too_long) throw std::runtime_error("'" + path + "': header line longer than 1 MiB");
+        if (!blank(line) && !(dialect_ && is_comment(line))) break;
+      }
+      if (dialect_) {
+        std::vector<std::string_view> v(4096);
+        const std::size_t n = split_dialect(line, v.data(), v.size());
+        for (std::size_t i = 0; i < std::min(n, v.size()); ++i) header.emplace_back(v[i]);
+      } else {
+        const char* p = line.data();
+        const char* const e = p + line.size();
+        for (;;) {
+          const char* c = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(e - p)));
+          header.emplace_back(trim(p, c ? c : e));
+          if (!c) break;
+          p = c + 1;
+        }
+      }
     }
     lay.n_fields = header.size();
     lay.index.assign(spec_.size(), -1);
@@ -699,10 +723,14 @@ class CsvStream {
     ++stats_.files_opened;
     first_in_file_ = true;
     samples_in_file_ = 0;
+    if (dialect_) {
+      skip_preamble(*file_);
+      if (!dialect_->names.empty()) return true;  // no header line
+    }
     if (!layouts_[file_index_].empty) {  // skip blank lines and the header
       std::string_view line;
       bool too_long = false;
-      while (file_->next(line, too_long) && blank(line)) {
+      while (file_->next(line, too_long) && (blank(line) || (dialect_ && is_comment(line)))) {
       }
     }
     return true;
@@ -723,6 +751,7 @@ class CsvStream {
 
   std::string column_label(std::size_t col) const {
     const std::string& theirs = file_names_[col];
+    if (col < our_names_.size() && our_names_[col] != theirs) return "'" + theirs + "' (" + our_names_[col] + ")";
     return theirs == spec_[col].name ? "'" + theirs + "'" : "'" + theirs + "' (" + spec_[col].name + ")";
   }
 
@@ -764,6 +793,127 @@ class CsvStream {
   ReaderStats stats_;
   TimeWindows windows_;  // light read; empty: read every line in full
   std::size_t window_cursor_ = 0;
+  const InputProfile* dialect_;  // null: the native formats
+  bool is_delim_[256] = {};
+  std::vector<std::string> our_names_;
+
+  // --- input profiles (input_profile.hpp) ---
+ public:
+  /// A bad time found by the caller (profile time formats): counted as kBadTime with the column named.
+  bool bad_time(std::size_t col, const std::string& why) {
+    bad(BadLine::kBadTime, wants_message() ? "bad time in column " + column_label(col) + ": " + why : std::string());
+    return false;
+  }
+  bool wants_detail() const { return wants_message(); }
+  /// Our name of each spec column, for messages (profiled streams, whose spec holds the file's names).
+  void set_our_names(std::vector<std::string> v) { our_names_ = std::move(v); }
+
+ private:
+  bool is_comment(std::string_view line) const {
+    if (dialect_->comment.empty()) return false;
+    const std::string_view t = trim(line.data(), line.data() + line.size());
+    return t.substr(0, dialect_->comment.size()) == dialect_->comment;
+  }
+  void skip_preamble(LineFile& f) {
+    std::string_view line;
+    bool too_long = false;
+    for (std::uint32_t i = 0; i < dialect_->skip_lines; ++i)
+      if (!f.next(line, too_long)) return;
+  }
+  // 0: not data (comment, another sentence); 1: data (checksum removed); -1: bad checksum (counted).
+  int dialect_line(std::string_view& line) {
+    if (is_comment(line)) return 0;
+    const InputProfile& d = *dialect_;
+    if (!d.sentence.empty()) {
+      const std::string_view t = trim(line.data(), line.data() + line.size());
+      if (t.size() <= d.sentence.size() || t.substr(0, d.sentence.size()) != d.sentence ||
+          !is_delim_[static_cast<unsigned char>(t[d.sentence.size()])])
+        return 0;
+      line = t;
+    }
+    if (d.checksum == InputProfile::Checksum::kNone) return 1;
+    const std::size_t star = line.rfind('*');
+    if (d.checksum == InputProfile::Checksum::kStrip) {
+      if (star != std::string_view::npos) line = line.substr(0, star);
+      return 1;
+    }
+    if (d.checksum == InputProfile::Checksum::kNovatelCrc32) {
+      // NovAtel ASCII: "#...*xxxxxxxx", the CRC-32 (reflected polynomial 0xEDB88320, initial 0, no final
+      // XOR) of the bytes between '#' and '*', eight hex digits.
+      const std::string_view tl =
+          star == std::string_view::npos ? std::string_view() : trim(line.data() + star + 1, line.data() + line.size());
+      std::uint32_t want32 = 0;
+      const auto r32 = std::from_chars(tl.data(), tl.data() + tl.size(), want32, 16);
+      if (star == std::string_view::npos || tl.size() != 8 || r32.ptr != tl.data() + 8 || line.empty() || line[0] != '#') {
+        bad(BadLine::kNotANumber, wants_message() ? "checksum: no NovAtel '*xxxxxxxx' CRC at the end of the line" : std::string());
+        return -1;
+      }
+      std::uint32_t c = 0;
+      for (std::size_t i = 1; i < star; ++i) {
+        c ^= static_cast<unsigned char>(line[i]);
+        for (int k = 0; k < 8; ++k) c = (c & 1u) ? (c >> 1) ^ 0xEDB88320u : c >> 1;
+      }
+      if (c != want32) {
+        if (wants_message()) {
+          char m[96];
+          std::snprintf(m, sizeof m, "checksum: the line's CRC-32 is %08x, its '*' field says %08x", c, want32);
+          bad(BadLine::kNotANumber, m);
+        } else {
+          bad(BadLine::kNotANumber, {});
+        }
+        return -1;
+      }
+      line = line.substr(0, star);
+      return 1;
+    }
+    // NMEA: "$...*hh", hh = XOR of the bytes between '$' and '*', two hex digits.
+    const std::string_view tail = star == std::string_view::npos ? std::string_view() : trim(line.data() + star + 1, line.data() + line.size());
+    unsigned want = 0;
+    const auto r = std::from_chars(tail.data(), tail.data() + tail.size(), want, 16);
+    if (star == std::string_view::npos || tail.size() != 2 || r.ptr != tail.data() + 2 || line.empty() || line[0] != '$') {
+      bad(BadLine::kNotANumber, wants_message() ? "checksum: no NMEA '*hh' at the end of the line" : std::string());
+      return -1;
+    }
+    unsigned x = 0;
+    for (std::size_t i = 1; i < star; ++i) x ^= static_cast<unsigned char>(line[i]);
+    if (x != want) {
+      if (wants_message()) {
+        char m[96];
+        std::snprintf(m, sizeof m, "checksum: the line's XOR is %02X, its '*hh' says %02X", x, want);
+        bad(BadLine::kNotANumber, m);
+      } else {
+        bad(BadLine::kNotANumber, {});
+      }
+      return -1;
+    }
+    line = line.substr(0, star);
+    return 1;
+  }
+  // Splits at any delimiter character (whitespace: runs of spaces/tabs, no leading empty field).
+  std::size_t split_dialect(std::string_view line, std::string_view* out, std::size_t cap) const {
+    const char* p = line.data();
+    const char* const e = p + line.size();
+    std::size_t n = 0;
+    if (dialect_->whitespace) {
+      for (;;) {
+        while (p != e && is_delim_[static_cast<unsigned char>(*p)]) ++p;
+        if (p == e) return n;
+        const char* b = p;
+        while (p != e && !is_delim_[static_cast<unsigned char>(*p)]) ++p;
+        if (n < cap) out[n] = {b, static_cast<std::size_t>(p - b)};
+        ++n;
+      }
+    }
+    const char* b = p;
+    for (; p != e; ++p) {
+      if (!is_delim_[static_cast<unsigned char>(*p)]) continue;
+      if (n < cap) out[n] = trim(b, p);
+      ++n;
+      b = p + 1;
+    }
+    if (n < cap) out[n] = trim(b, e);
+    return n + 1;
+  }
 };
 
 const std::vector<ColumnSpec>& triax_spec() {
@@ -938,6 +1088,217 @@ std::vector<GravityTie> read_ties(const std::string& path, const ColumnMap& map)
     lines.push_back(s.line_no());
   }
   return ties;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Readers over an input profile (input_profile.hpp): the same CsvStream, with the profile's dialect.
+
+namespace {
+
+// The file columns a profiled reader asks its stream for, and where each of ours sits among them.
+class ProfiledColumns {
+ public:
+  static constexpr int kAbsent = -1;
+  ProfiledColumns(const InputProfile& p, const std::vector<std::string>& ours, const std::vector<std::string>& optional)
+      : profile_(p) {
+    p.validate();
+    add(p.time_column, true);
+    ours_.push_back("time");
+    if (p.time_format == TimeFormat::kGpsWeekSeconds) {
+      week_ = add(p.gps_week_column, true);
+      ours_.push_back("GPS week");
+    }
+    for (const auto& k : ours) {
+      if (k == "time") continue;
+      const bool mapped = p.columns.count(k) > 0;
+      const bool opt = std::find(optional.begin(), optional.end(), k) != optional.end();
+      if (!mapped && opt && k == "v_down_mps") {  // only as a mapped column
+        index_[k] = kAbsent;
+        continue;
+      }
+      const ColumnSource src = p.source(k);
+      index_[k] = add(src.column, mapped || !opt);
+      ours_.push_back(k);
+      source_[k] = src;
+    }
+    for (const auto& n : names_) spec_.push_back({n.c_str(), true});
+    for (std::size_t i = 0; i < spec_.size(); ++i) spec_[i].required = required_[i];
+  }
+  const std::vector<ColumnSpec>& spec() const { return spec_; }
+  int index(const std::string& k) const { return index_.at(k); }
+  int week() const { return week_; }
+  const ColumnSource& source(const std::string& k) const { return source_.at(k); }
+  const InputProfile& profile() const { return profile_; }
+  const std::vector<std::string>& ours() const { return ours_; }
+
+ private:
+  int add(const std::string& name, bool required) {
+    names_.push_back(name);
+    required_.push_back(required);
+    return static_cast<int>(names_.size() - 1);
+  }
+  InputProfile profile_;
+  std::vector<std::string> names_;  // the spec's names point into these (not changed after construction)
+  std::vector<bool> required_;
+  std::vector<std::string> ours_;
+  std::vector<ColumnSpec> spec_;
+  std::map<std::string, int> index_;
+  std::map<std::string, ColumnSource> source_;
+  int week_ = kAbsent;
+};
+
+// The reading shared by both streams: the time in the profile's format, scaled numbers.
+struct ProfiledReading {
+  ProfiledReading(const char* kind, const std::vector<std::string>& paths, const InputProfile& p,
+                  const std::vector<std::string>& ours, const std::vector<std::string>& optional)
+      : cols(p, ours, optional), s(kind, paths, cols.spec(), {}, false, &cols.profile()) {
+    s.set_our_names(cols.ours());
+  }
+
+  bool has(const std::string& k) const {
+    const int i = cols.index(k);
+    return i >= 0 && s.has(static_cast<std::size_t>(i));
+  }
+  bool value(const std::string& k, double& v) {
+    const auto col = static_cast<std::size_t>(cols.index(k));
+    if (!s.number(col, v)) return false;
+    const ColumnSource& src = cols.source(k);
+    v = v * src.scale + src.offset;
+    return true;
+  }
+  bool u32(const std::string& k, std::uint32_t& v) { return s.u32(static_cast<std::size_t>(cols.index(k)), v); }
+  bool time(std::int64_t& t_ns) {
+    const InputProfile& p = cols.profile();
+    const std::string_view text = s.field(0);
+    switch (p.time_format) {
+      case TimeFormat::kAuto: return s.time(0, t_ns);
+      case TimeFormat::kIso:
+        if (!looks_iso(text)) return s.bad_time(0, "not ISO 8601 (the profile's time format): " + quoted(text));
+        return s.time(0, t_ns);
+      case TimeFormat::kUnix:
+        if (!parse_unix_seconds(text, t_ns)) return s.bad_time(0, "not Unix seconds (the profile's time format): " + quoted(text));
+        return true;
+      case TimeFormat::kStrftime: {
+        std::string why;
+        if (parse_strftime_utc_ns(text, p.time_pattern, t_ns, s.wants_detail() ? &why : nullptr)) return true;
+        return s.bad_time(0, why);
+      }
+      case TimeFormat::kGpsWeekSeconds: {
+        std::int64_t sow_ns = 0;
+        if (!parse_unix_seconds(text, sow_ns) || sow_ns < 0 || sow_ns > 604800 * kNsPerSecond)
+          return s.bad_time(0, "GPS seconds of week not a number in [0, 604800]: " + quoted(text));
+        const auto wcol = static_cast<std::size_t>(cols.week());
+        double week = 0;
+        if (!s.number(wcol, week)) return false;
+        if (!(week >= 0 && week < 100000 && week == std::floor(week)))
+          return s.bad_time(wcol, "GPS week not a whole number in [0, 100000): " + quoted(s.field(wcol)));
+        t_ns = utc_ns_from_gps(static_cast<std::int64_t>(week), sow_ns, p.leap_seconds);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  ProfiledColumns cols;
+  CsvStream s;
+};
+
+class ProfiledTriaxReader final : public TriaxSource {
+ public:
+  ProfiledTriaxReader(const std::vector<std::string>& paths, const InputProfile& p)
+      : r_("triax", paths, p, TriaxReader::columns(), {"v_mps2", "seq", "status"}), frd_(p.sensor_frd) {}
+  bool next(TriaxSample& out) override {
+    while (r_.s.next_line()) {
+      TriaxSample x;
+      if (!r_.time(x.t_ns) || !r_.value("ax_mps2", x.ax_mps2) || !r_.value("ay_mps2", x.ay_mps2) ||
+          !r_.value("az_mps2", x.az_mps2) || !r_.value("temp_degC", x.temp_degC))
+        continue;
+      const bool has_v = r_.has("v_mps2");
+      if (has_v && !r_.value("v_mps2", x.v_mps2)) continue;
+      const bool has_seq = r_.has("seq");
+      if (has_seq && !r_.u32("seq", x.seq)) continue;
+      if (r_.has("status") && !r_.u32("status", x.status)) continue;
+      if (frd_) {  // forward, right, down → our X (starboard), Y (forward), Z (up): models/frames.hpp
+        const Eigen::Vector3d f = models::enu_from_ned(Eigen::Vector3d(x.ax_mps2, x.ay_mps2, x.az_mps2));
+        x.ax_mps2 = f.x();
+        x.ay_mps2 = f.y();
+        x.az_mps2 = f.z();
+      }
+      if (!has_v) x.v_mps2 = std::sqrt(x.ax_mps2 * x.ax_mps2 + x.ay_mps2 * x.ay_mps2 + x.az_mps2 * x.az_mps2);
+      r_.s.accept(x.t_ns);
+      if (!has_seq) x.seq = counter_++;
+      out = x;
+      return true;
+    }
+    return false;
+  }
+  const ReaderStats& stats() const override { return r_.s.stats(); }
+
+ private:
+  ProfiledReading r_;
+  bool frd_;
+  std::uint32_t counter_ = 0;
+};
+
+class ProfiledNavReader final : public NavSource {
+ public:
+  ProfiledNavReader(const std::vector<std::string>& paths, const InputProfile& p)
+      : r_("nav", paths, p, profile_columns("nav"), {"v_up_mps", "v_down_mps", "quality"}),
+        ned_(p.nav_ned), rad_(p.radians) {}
+  bool next(NavSample& out) override {
+    constexpr double kDeg = 180.0 / M_PI;
+    while (r_.s.next_line()) {
+      NavSample x;
+      if (!r_.time(x.t_ns) || !r_.value("lat_deg", x.lat_deg) || !r_.value("lon_deg", x.lon_deg) ||
+          !r_.value("depth_m", x.depth_m) || !r_.value("v_east_mps", x.v_east_mps) ||
+          !r_.value("v_north_mps", x.v_north_mps))
+        continue;
+      const char* vk = ned_ ? "v_down_mps" : "v_up_mps";
+      if (r_.has(vk)) {
+        if (!r_.value(vk, x.v_up_mps)) continue;
+        if (ned_) x.v_up_mps = -x.v_up_mps;
+      }
+      if (!r_.value("heading_deg", x.heading_deg) || !r_.value("pitch_deg", x.pitch_deg) ||
+          !r_.value("roll_deg", x.roll_deg))
+        continue;
+      if (r_.has("quality") && !r_.u32("quality", x.quality)) continue;
+      if (rad_) {
+        x.lat_deg *= kDeg;
+        x.lon_deg *= kDeg;
+        x.heading_deg *= kDeg;
+        x.pitch_deg *= kDeg;
+        x.roll_deg *= kDeg;
+      }
+      const auto col = [&](const char* k) { return static_cast<std::size_t>(r_.cols.index(k)); };
+      if (!r_.s.in_range(col("lat_deg"), x.lat_deg, -90, 90, "deg") ||
+          !r_.s.in_range(col("lon_deg"), x.lon_deg, -360, 360, "deg") ||
+          !r_.s.in_range(col("heading_deg"), x.heading_deg, -360, 360, "deg"))
+        continue;
+      r_.s.accept(x.t_ns);
+      out = x;
+      return true;
+    }
+    return false;
+  }
+  const ReaderStats& stats() const override { return r_.s.stats(); }
+
+ private:
+  ProfiledReading r_;
+  bool ned_, rad_;
+};
+
+}  // namespace
+
+std::unique_ptr<TriaxSource> open_profiled_triax(const std::vector<std::string>& paths, const InputProfile& profile) {
+  if (profile.stream != "triax")
+    throw std::invalid_argument("input profile '" + profile.name + "' is for " + profile.stream + ", not triax");
+  return std::make_unique<ProfiledTriaxReader>(paths, profile);
+}
+
+std::unique_ptr<NavSource> open_profiled_nav(const std::vector<std::string>& paths, const InputProfile& profile) {
+  if (profile.stream != "nav")
+    throw std::invalid_argument("input profile '" + profile.name + "' is for " + profile.stream + ", not nav");
+  return std::make_unique<ProfiledNavReader>(paths, profile);
 }
 
 }  // namespace auvgrav::io

@@ -54,12 +54,14 @@ void check_one_kind(const MissionInputs& in) {
 std::unique_ptr<TriaxSource> open_mission_triax(const MissionInputs& in) {
   check_one_kind(in);
   if (!in.record.empty()) return std::make_unique<RecordingTriaxSource>(in.record);
+  if (in.triax_profile) return open_profiled_triax(in.triax, *in.triax_profile);
   return open_triax(in.triax, in.triax_map);
 }
 
 std::unique_ptr<NavSource> open_mission_nav(const MissionInputs& in) {
   check_one_kind(in);
   if (!in.record.empty()) return std::make_unique<RecordingNavSource>(in.record);
+  if (in.nav_profile) return open_profiled_nav(in.nav, *in.nav_profile);
   return open_nav(in.nav, in.nav_map);
 }
 

@@ -10,6 +10,7 @@
 #include "auvgrav/engine/static_detector.hpp"
 #include "auvgrav/engine/time_offset.hpp"
 #include "auvgrav/io/formats/csv_reader.hpp"
+#include "auvgrav/io/formats/input_profile.hpp"
 #include "auvgrav/io/config/process_config.hpp"
 #include "auvgrav/models/conventions.hpp"
 
@@ -26,6 +27,8 @@ struct MissionInputs {
   std::vector<std::string> nav;    ///< navigation files
   std::string ties;                ///< ties.csv (may be empty)
   ColumnMap triax_map, nav_map;
+  /// Input profiles (input_profile.hpp): when set, that stream's CSV files are read through it.
+  std::shared_ptr<const InputProfile> triax_profile, nav_profile;
   /// A live recording folder (or .db3, recording.hpp): when set, triax and nav come from it
   /// (recording_sources.hpp) and `triax`/`nav` must be empty.
   std::string record;
