@@ -143,3 +143,5 @@ auvgrav_stress(dvl_noise_5x 519 navigation.velocity_noise_mps=0.05)
 # The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
 add_subdirectory(report)
 auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan options of these tests
+# Input profiles end to end (issue 14): the test writes a real logger's layouts from the simulated CSV.
+target_link_libraries(cli_input_profile_cli_test PRIVATE auvgrav::io)

@@ -168,6 +168,9 @@ void InputProfile::validate() const {
                                   (c.first == "time" ? " (the time column is set under time:)" : "") +
                                   " (known: " + join(keys) + ")");
     if (c.second.column.empty()) throw std::invalid_argument(where + ": empty file column for '" + c.first + "'");
+    if ((c.first == "seq" || c.first == "status" || c.first == "quality") &&
+        (c.second.scale != 1.0 || c.second.offset != 0.0))
+      throw std::invalid_argument(where + ": '" + c.first + "' is an integer column: no scale, offset or unit");
     if (!std::isfinite(c.second.scale) || c.second.scale == 0 || !std::isfinite(c.second.offset))
       throw std::invalid_argument(where + ": scale of '" + c.first + "' must be finite and non-zero");
   }
