@@ -517,12 +517,12 @@ class CsvStream {
       // An input profile's lines (input_profile.hpp): comments and other sentences are not data; the
       // checksum is checked and removed. The native formats pass one untaken branch here.
       int pre = 1;
-      if (dialect_ && (pre = dialect_line(line)) == 0) continue;
+      if (__builtin_expect(dialect_ != nullptr, 0) && (pre = dialect_line(line)) == 0) continue;
       ++stats_.lines_read;
       if (pre < 0) continue;  // a bad checksum, counted
       if (!windows_.empty() && skip_by_time(line)) continue;
       const Layout& lay = layouts_[file_index_];
-      const std::size_t n = dialect_ ? split_dialect(line, fields_.data(), fields_.size())
+      const std::size_t n = __builtin_expect(dialect_ != nullptr, 0) ? split_dialect(line, fields_.data(), fields_.size())
                                      : split_fields(line.data(), line.size(), fields_.data(), fields_.size());
       if (n != lay.n_fields) {
         if (wants_message()) {
@@ -821,7 +821,8 @@ class CsvStream {
       if (!f.next(line, too_long)) return;
   }
   // 0: not data (comment, another sentence); 1: data (checksum removed); -1: bad checksum (counted).
-  int dialect_line(std::string_view& line) {
+  // (Out of line and cold, like split_dialect: the native formats' next_line keeps its shape.)
+  [[gnu::noinline, gnu::cold]] int dialect_line(std::string_view& line) {
     if (is_comment(line)) return 0;
     const InputProfile& d = *dialect_;
     if (!d.sentence.empty()) {
@@ -890,7 +891,8 @@ class CsvStream {
     return 1;
   }
   // Splits at any delimiter character (whitespace: runs of spaces/tabs, no leading empty field).
-  std::size_t split_dialect(std::string_view line, std::string_view* out, std::size_t cap) const {
+  [[gnu::noinline, gnu::cold]] std::size_t split_dialect(std::string_view line, std::string_view* out,
+                                                          std::size_t cap) const {
     const char* p = line.data();
     const char* const e = p + line.size();
     std::size_t n = 0;
