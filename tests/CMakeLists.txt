@@ -145,3 +145,4 @@ add_subdirectory(report)
 auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan options of these tests
 # Input profiles end to end (issue 14): the test writes a real logger's layouts from the simulated CSV.
 target_link_libraries(cli_input_profile_cli_test PRIVATE auvgrav::io)
+target_link_libraries(cli_crossovers_netcdf_test PRIVATE auvgrav::io)  # read_track on both files

@@ -159,12 +159,12 @@ void add_crossovers(CLI::App& app, Context& ctx) {
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("crossovers", "Crossover errors between/within gravity tracks, and their line adjustment");
-  sub->add_option("tracks", o->tracks, "Tracks: anomaly.csv, MGD77T (.m77t) or delimited text")->required()->check(CLI::ExistingFile);
+  sub->add_option("tracks", o->tracks, "Tracks: anomaly.csv, anomaly.nc, MGD77T (.m77t) or delimited text")->required()->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Output folder")->required();
   sub->add_option("--kind", o->kind, "internal (a track with itself), external (between tracks) or both")
       ->check(CLI::IsMember({"internal", "external", "both"}));
-  sub->add_option("--format", o->format, "Track format: auto, anomaly, m77t, delimited")
-      ->check(CLI::IsMember({"auto", "anomaly", "m77t", "delimited"}));
+  sub->add_option("--format", o->format, "Track format: auto, anomaly, netcdf, m77t, delimited")
+      ->check(CLI::IsMember({"auto", "anomaly", "netcdf", "m77t", "delimited"}));
   sub->add_option("--field", o->field, "Value column: anomaly.csv column (anomaly_mgal), MGD77T field (faa, gobs, ...)");
   sub->add_option("--columns", o->columns, "Delimited tracks: the fields in order, e.g. lon,lat,time,value (also line, -)")
       ->delimiter(',');
@@ -201,6 +201,7 @@ void add_crossovers(CLI::App& app, Context& ctx) {
     ropt.format = o->format == "anomaly" ? io::TrackFormat::kAnomalyCsv
                   : o->format == "m77t"  ? io::TrackFormat::kMgd77t
                   : o->format == "delimited" ? io::TrackFormat::kDelimited
+                  : o->format == "netcdf"    ? io::TrackFormat::kNetcdf
                                              : io::TrackFormat::kAuto;
     ropt.field = o->field;
     ropt.columns = o->columns;
@@ -244,7 +245,8 @@ void add_crossovers(CLI::App& app, Context& ctx) {
               std::ifstream probe(o->tracks[i]);
               std::string first;
               std::getline(probe, first);
-              if (first.rfind("time,lat_deg,lon_deg", 0) != 0) ro.exclude_flags = 0;
+              const bool netcdf = first.rfind("CDF", 0) == 0 || first.rfind("\x89HDF", 0) == 0;  // anomaly.nc has flags
+              if (first.rfind("time,lat_deg,lon_deg", 0) != 0 && !netcdf) ro.exclude_flags = 0;
             }
             tracks[i] = io::read_track(o->tracks[i], ro, &infos[i]);
             tracks[i].name = o->tracks[i];

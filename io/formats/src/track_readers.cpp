@@ -6,6 +6,8 @@
 #include "auvgrav/io/formats/track_writers.hpp"
 #include "auvgrav/models/time.hpp"
 
+#include <netcdf.h>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -189,6 +191,119 @@ crossovers::Track read_anomaly(const std::string& path, std::ifstream& in, const
 }
 
 // ---------------------------------------------------------------------------------------------------
+// anomaly.nc (netcdf_track.hpp): the same track as anomaly.csv, read by variable name. Records are the
+// obs index; an error names the file, "obs N" and the variable.
+
+class NcFile {
+ public:
+  explicit NcFile(const std::string& path) : path_(path) {
+    check(nc_open(path.c_str(), NC_NOWRITE, &id_), "", "cannot open as NetCDF");
+  }
+  ~NcFile() { nc_close(id_); }
+  NcFile(const NcFile&) = delete;
+  NcFile& operator=(const NcFile&) = delete;
+  void check(int status, const std::string& var, const std::string& what) const {
+    if (status != NC_NOERR)
+      throw std::runtime_error(path_ + ": " + (var.empty() ? "" : var + ": ") + what + ": " + nc_strerror(status));
+  }
+  int var(const std::string& name, bool required = true) const {
+    int v = -1;
+    const int s = nc_inq_varid(id_, name.c_str(), &v);
+    if (s == NC_ENOTVAR && !required) return -1;
+    if (s == NC_ENOTVAR) throw std::runtime_error(path_ + ": " + name + ": no such variable (not an auvgrav anomaly.nc?)");
+    check(s, name, "variable");
+    return v;
+  }
+  std::size_t obs() const {
+    int dim = -1;
+    check(nc_inq_dimid(id_, "obs", &dim), "", "no obs dimension (not an auvgrav anomaly.nc?)");
+    std::size_t n = 0;
+    check(nc_inq_dimlen(id_, dim, &n), "obs", "length");
+    return n;
+  }
+  // A 1-D variable along obs, as doubles (or ints).
+  void check_along_obs(int v, const std::string& name) const {
+    int nd = 0, dim = -1, obs_dim = -1;
+    check(nc_inq_varndims(id_, v, &nd), name, "dimensions");
+    check(nc_inq_dimid(id_, "obs", &obs_dim), "", "obs");
+    if (nd == 1) check(nc_inq_vardimid(id_, v, &dim), name, "dimensions");
+    if (nd != 1 || dim != obs_dim) throw std::runtime_error(path_ + ": " + name + ": not a variable along obs");
+  }
+  std::vector<double> doubles(const std::string& name, std::size_t n) const {
+    const int v = var(name);
+    check_along_obs(v, name);
+    nc_type type = NC_NAT;
+    check(nc_inq_vartype(id_, v, &type), name, "type");
+    if (type != NC_DOUBLE && type != NC_FLOAT)
+      throw std::invalid_argument(path_ + ": " + name + ": not a numeric value variable");
+    std::vector<double> out(n);
+    if (n) check(nc_get_var_double(id_, v, out.data()), name, "read");
+    return out;
+  }
+  std::vector<int> ints(const std::string& name, std::size_t n) const {
+    const int v = var(name, false);
+    if (v < 0) return {};
+    check_along_obs(v, name);
+    std::vector<int> out(n);
+    if (n) check(nc_get_var_int(id_, v, out.data()), name, "read");
+    return out;
+  }
+  std::string text_att(const std::string& var_name, const char* att) const {
+    const int v = var(var_name);
+    std::size_t len = 0;
+    if (nc_inq_attlen(id_, v, att, &len) != NC_NOERR) return {};
+    std::string s(len, '\0');
+    check(nc_get_att_text(id_, v, att, s.data()), var_name, att);
+    return s;
+  }
+
+ private:
+  std::string path_;
+  int id_ = -1;
+};
+
+crossovers::Track read_netcdf(const std::string& path, const TrackReadOptions& opt, TrackReadInfo& info) {
+  const NcFile nc(path);
+  const std::string field = opt.field.empty() ? "anomaly_mgal" : opt.field;
+  if (field == "time" || field == "flags" || field == "line_id" || field == "trajectory")
+    throw std::invalid_argument(path + ": field '" + field + "' is not a value variable of this anomaly.nc");
+  const std::string units = nc.text_att("time", "units");
+  if (units != "seconds since 1970-01-01T00:00:00Z")
+    throw std::runtime_error(path + ": time: units '" + units + "', expected 'seconds since 1970-01-01T00:00:00Z'");
+  const std::size_t n = nc.obs();
+  const auto time = nc.doubles("time", n), lat = nc.doubles("lat", n), lon = nc.doubles("lon", n);
+  const auto value = nc.doubles(field, n);
+  const auto line = nc.ints("line_id", n), flags = nc.ints("flags", n);
+  if (opt.exclude_flags != 0 && flags.empty()) throw std::runtime_error(path + ": no flags variable to exclude flagged values by");
+  info.field = field;
+  crossovers::Track t;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string rec = "obs " + std::to_string(i) + ": ";
+    if (!std::isfinite(time[i]) || std::fabs(time[i]) > 9.2e9) throw std::runtime_error(path + ": " + rec + "time: not a finite time");
+    // written as seconds exact to 1 µs (netcdf_track.hpp): back to ns on the µs
+    const std::int64_t tns = std::llround(time[i] * 1e6) * 1000;
+    if (!t.t_ns.empty() && tns < t.t_ns.back()) throw std::runtime_error(path + ": " + rec + "time: time runs backwards");
+    if (!(lat[i] >= -90 && lat[i] <= 90)) throw std::runtime_error(path + ": " + rec + "lat: outside [-90, 90]");
+    if (!std::isfinite(lon[i])) throw std::runtime_error(path + ": " + rec + "lon: not finite");
+    t.t_ns.push_back(tns);
+    t.lat_deg.push_back(lat[i]);
+    t.lon_deg.push_back(lon[i]);
+    double v = std::isfinite(value[i]) ? value[i] : std::nan("");
+    if (opt.exclude_flags != 0 && std::isfinite(v)) {
+      if (flags[i] < 0) throw std::runtime_error(path + ": " + rec + "flags: negative");
+      if ((static_cast<std::uint32_t>(flags[i]) & opt.exclude_flags) != 0) {
+        v = std::nan("");
+        ++info.excluded;
+      }
+    }
+    t.value.push_back(v);
+    if (!line.empty()) t.line_id.push_back(line[i] >= 0 ? line[i] : crossovers::kNoLine);
+  }
+  if (std::all_of(t.line_id.begin(), t.line_id.end(), [](std::int64_t l) { return l == crossovers::kNoLine; })) t.line_id.clear();
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------------
 // MGD77T
 
 constexpr std::array<std::pair<const char*, int>, 20> kMgd77tFields{{
@@ -344,6 +459,7 @@ const char* to_string(TrackFormat f) {
     case TrackFormat::kAnomalyCsv: return "anomaly.csv";
     case TrackFormat::kMgd77t: return "mgd77t";
     case TrackFormat::kDelimited: return "delimited";
+    case TrackFormat::kNetcdf: return "netcdf";
     case TrackFormat::kAuto: break;
   }
   return "auto";
@@ -360,7 +476,10 @@ crossovers::Track read_track(const std::string& path, const TrackReadOptions& op
     in.clear();
     in.seekg(0);
     const std::string_view f = trim(first);
-    if (f.rfind("time,lat_deg,lon_deg", 0) == 0) {
+    // NetCDF: classic "CDF\1|2|5" or NetCDF-4 (HDF5's signature "\x89HDF\r\n\x1a\n").
+    if (first.rfind("CDF", 0) == 0 || first.rfind("\x89HDF", 0) == 0) {
+      fmt = TrackFormat::kNetcdf;
+    } else if (f.rfind("time,lat_deg,lon_deg", 0) == 0) {
       fmt = TrackFormat::kAnomalyCsv;
     } else if (std::filesystem::path(path).extension() == ".m77t" || f.rfind("SURVEY_ID\t", 0) == 0 ||
                std::count(first.begin(), first.end(), '\t') >= 5) {
@@ -373,7 +492,8 @@ crossovers::Track read_track(const std::string& path, const TrackReadOptions& op
     throw std::invalid_argument(path + ": --columns is for delimited tracks; this file is " + to_string(fmt));
   }
   info.format = fmt;
-  crossovers::Track t = fmt == TrackFormat::kAnomalyCsv ? read_anomaly(path, in, opt, info)
+  crossovers::Track t = fmt == TrackFormat::kNetcdf       ? read_netcdf(path, opt, info)
+                        : fmt == TrackFormat::kAnomalyCsv ? read_anomaly(path, in, opt, info)
                         : fmt == TrackFormat::kMgd77t  ? read_mgd77t(path, in, opt, info)
                                                        : read_delimited(path, in, opt, info);
   t.name = base_name(path);

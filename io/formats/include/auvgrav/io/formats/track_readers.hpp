@@ -18,6 +18,10 @@
 ///     '#' or '>' (GMT segment headers) skipped; `columns` names the fields in order: lon, lat, value and
 ///     optionally time (ISO 8601 UTC or Unix seconds), line (integer line id), and "-" to skip a field.
 ///     Default: lon,lat,value. A first line whose value field is not a number is taken as a header.
+///   - anomaly.nc (netcdf_track.hpp; picked by the NetCDF magic): the variables time (seconds since
+///     1970-01-01T00:00:00Z, back to ns on the µs it is exact to), lat, lon, line_id, flags and the value
+///     variable (`field`, by default anomaly_mgal: any double variable along obs). Values equal to
+///     anomaly.csv's within the µs of time. An error names "obs N" and the variable.
 /// A malformed line (a field count, a number that does not parse, a latitude outside [−90, 90], a bad time)
 /// is refused: std::runtime_error "file:line: field: reason".
 
@@ -29,7 +33,7 @@
 
 namespace auvgrav::io {
 
-enum class TrackFormat { kAuto, kAnomalyCsv, kMgd77t, kDelimited };
+enum class TrackFormat { kAuto, kAnomalyCsv, kMgd77t, kDelimited, kNetcdf };
 
 struct TrackReadOptions {
   TrackFormat format = TrackFormat::kAuto;
