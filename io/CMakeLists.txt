@@ -26,6 +26,7 @@ auvgrav_add_module(io
     recording/src/recording_sources.cpp
     formats/src/csv_reader.cpp
     formats/src/input_profile.cpp
+    formats/src/input_profile_readers.cpp
     formats/src/binary.cpp
     formats/src/staged_file.cpp
     mission/src/input_checks.cpp

@@ -1,8 +1,6 @@
 #include "auvgrav/io/formats/csv_reader.hpp"
 #include "auvgrav/io/formats/input_profile.hpp"
 
-#include "auvgrav/models/frames.hpp"
-
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 #include "csv_fast_paths.hpp"
@@ -26,6 +24,7 @@ namespace auvgrav::io {
 // ---------------------------------------------------------------------------------------------------------
 // ReaderStats
 
+#ifndef AUVGRAV_CSV_STREAM_ONLY
 const char* to_string(BadLine reason) {
   switch (reason) {
     case BadLine::kFieldCount: return "field_count";
@@ -55,6 +54,7 @@ void ReaderStats::add_bad(BadLine r, std::string_view where, std::string_view de
     messages.push_back(std::move(m));
   }
 }
+#endif  // AUVGRAV_CSV_STREAM_ONLY
 
 namespace {
 
@@ -749,7 +749,7 @@ class CsvStream {
 
   std::string where() const { return file_->path() + ":" + std::to_string(file_->line_no()); }
 
-  std::string column_label(std::size_t col) const {
+  [[gnu::noinline, gnu::cold]] std::string column_label(std::size_t col) const {  // (error path: kept out of u32/number)
     const std::string& theirs = file_names_[col];
     if (col < our_names_.size() && our_names_[col] != theirs) return "'" + theirs + "' (" + our_names_[col] + ")";
     return theirs == spec_[col].name ? "'" + theirs + "'" : "'" + theirs + "' (" + spec_[col].name + ")";
@@ -820,6 +820,19 @@ class CsvStream {
     for (std::uint32_t i = 0; i < dialect_->skip_lines; ++i)
       if (!f.next(line, too_long)) return;
   }
+  // Hex digits → value. Not std::from_chars<unsigned>(…, 16): that instantiation is shared with parse_u32,
+  // and using it here took it out of line from TriaxReader::next (+19 M instructions on 432 k lines, callgrind).
+  static bool hex_digits(std::string_view s, std::uint32_t& v) {
+    v = 0;
+    for (const char c : s) {
+      const unsigned d = c >= '0' && c <= '9' ? static_cast<unsigned>(c - '0')
+                         : c >= 'a' && c <= 'f' ? static_cast<unsigned>(c - 'a' + 10)
+                         : c >= 'A' && c <= 'F' ? static_cast<unsigned>(c - 'A' + 10) : 16u;
+      if (d > 15) return false;
+      v = v * 16 + d;
+    }
+    return !s.empty();
+  }
   // 0: not data (comment, another sentence); 1: data (checksum removed); -1: bad checksum (counted).
   // (Out of line and cold, like split_dialect: the native formats' next_line keeps its shape.)
   [[gnu::noinline, gnu::cold]] int dialect_line(std::string_view& line) {
@@ -844,8 +857,7 @@ class CsvStream {
       const std::string_view tl =
           star == std::string_view::npos ? std::string_view() : trim(line.data() + star + 1, line.data() + line.size());
       std::uint32_t want32 = 0;
-      const auto r32 = std::from_chars(tl.data(), tl.data() + tl.size(), want32, 16);
-      if (star == std::string_view::npos || tl.size() != 8 || r32.ptr != tl.data() + 8 || line.empty() || line[0] != '#') {
+      if (star == std::string_view::npos || tl.size() != 8 || !hex_digits(tl, want32) || line.empty() || line[0] != '#') {
         bad(BadLine::kNotANumber, wants_message() ? "checksum: no NovAtel '*xxxxxxxx' CRC at the end of the line" : std::string());
         return -1;
       }
@@ -869,9 +881,8 @@ class CsvStream {
     }
     // NMEA: "$...*hh", hh = XOR of the bytes between '$' and '*', two hex digits.
     const std::string_view tail = star == std::string_view::npos ? std::string_view() : trim(line.data() + star + 1, line.data() + line.size());
-    unsigned want = 0;
-    const auto r = std::from_chars(tail.data(), tail.data() + tail.size(), want, 16);
-    if (star == std::string_view::npos || tail.size() != 2 || r.ptr != tail.data() + 2 || line.empty() || line[0] != '$') {
+    std::uint32_t want = 0;
+    if (star == std::string_view::npos || tail.size() != 2 || !hex_digits(tail, want) || line.empty() || line[0] != '$') {
       bad(BadLine::kNotANumber, wants_message() ? "checksum: no NMEA '*hh' at the end of the line" : std::string());
       return -1;
     }
@@ -945,6 +956,7 @@ std::vector<std::string> names(const std::vector<ColumnSpec>& spec) {
 
 }  // namespace
 
+#ifndef AUVGRAV_CSV_STREAM_ONLY  // (input_profile_readers.cpp includes this file for CsvStream alone)
 namespace detail {
 bool fast_iso_time(std::string_view s, DateCache& cache, std::int64_t& t_ns) { return fast_iso(s, cache, t_ns); }
 bool unix_seconds_time(std::string_view s, std::int64_t& t_ns) { return parse_unix_seconds(s, t_ns); }
@@ -1092,215 +1104,5 @@ std::vector<GravityTie> read_ties(const std::string& path, const ColumnMap& map)
   return ties;
 }
 
-// ---------------------------------------------------------------------------------------------------------
-// Readers over an input profile (input_profile.hpp): the same CsvStream, with the profile's dialect.
-
-namespace {
-
-// The file columns a profiled reader asks its stream for, and where each of ours sits among them.
-class ProfiledColumns {
- public:
-  static constexpr int kAbsent = -1;
-  ProfiledColumns(const InputProfile& p, const std::vector<std::string>& ours, const std::vector<std::string>& optional)
-      : profile_(p) {
-    p.validate();
-    add(p.time_column, true);
-    ours_.push_back("time");
-    if (p.time_format == TimeFormat::kGpsWeekSeconds) {
-      week_ = add(p.gps_week_column, true);
-      ours_.push_back("GPS week");
-    }
-    for (const auto& k : ours) {
-      if (k == "time") continue;
-      const bool mapped = p.columns.count(k) > 0;
-      const bool opt = std::find(optional.begin(), optional.end(), k) != optional.end();
-      if (!mapped && opt && k == "v_down_mps") {  // only as a mapped column
-        index_[k] = kAbsent;
-        continue;
-      }
-      const ColumnSource src = p.source(k);
-      index_[k] = add(src.column, mapped || !opt);
-      ours_.push_back(k);
-      source_[k] = src;
-    }
-    for (const auto& n : names_) spec_.push_back({n.c_str(), true});
-    for (std::size_t i = 0; i < spec_.size(); ++i) spec_[i].required = required_[i];
-  }
-  const std::vector<ColumnSpec>& spec() const { return spec_; }
-  int index(const std::string& k) const { return index_.at(k); }
-  int week() const { return week_; }
-  const ColumnSource& source(const std::string& k) const { return source_.at(k); }
-  const InputProfile& profile() const { return profile_; }
-  const std::vector<std::string>& ours() const { return ours_; }
-
- private:
-  int add(const std::string& name, bool required) {
-    names_.push_back(name);
-    required_.push_back(required);
-    return static_cast<int>(names_.size() - 1);
-  }
-  InputProfile profile_;
-  std::vector<std::string> names_;  // the spec's names point into these (not changed after construction)
-  std::vector<bool> required_;
-  std::vector<std::string> ours_;
-  std::vector<ColumnSpec> spec_;
-  std::map<std::string, int> index_;
-  std::map<std::string, ColumnSource> source_;
-  int week_ = kAbsent;
-};
-
-// The reading shared by both streams: the time in the profile's format, scaled numbers.
-struct ProfiledReading {
-  ProfiledReading(const char* kind, const std::vector<std::string>& paths, const InputProfile& p,
-                  const std::vector<std::string>& ours, const std::vector<std::string>& optional)
-      : cols(p, ours, optional), s(kind, paths, cols.spec(), {}, false, &cols.profile()) {
-    s.set_our_names(cols.ours());
-  }
-
-  bool has(const std::string& k) const {
-    const int i = cols.index(k);
-    return i >= 0 && s.has(static_cast<std::size_t>(i));
-  }
-  bool value(const std::string& k, double& v) {
-    const auto col = static_cast<std::size_t>(cols.index(k));
-    if (!s.number(col, v)) return false;
-    const ColumnSource& src = cols.source(k);
-    v = v * src.scale + src.offset;
-    return true;
-  }
-  bool u32(const std::string& k, std::uint32_t& v) { return s.u32(static_cast<std::size_t>(cols.index(k)), v); }
-  bool time(std::int64_t& t_ns) {
-    const InputProfile& p = cols.profile();
-    const std::string_view text = s.field(0);
-    switch (p.time_format) {
-      case TimeFormat::kAuto: return s.time(0, t_ns);
-      case TimeFormat::kIso:
-        if (!looks_iso(text)) return s.bad_time(0, "not ISO 8601 (the profile's time format): " + quoted(text));
-        return s.time(0, t_ns);
-      case TimeFormat::kUnix:
-        if (!parse_unix_seconds(text, t_ns)) return s.bad_time(0, "not Unix seconds (the profile's time format): " + quoted(text));
-        return true;
-      case TimeFormat::kStrftime: {
-        std::string why;
-        if (parse_strftime_utc_ns(text, p.time_pattern, t_ns, s.wants_detail() ? &why : nullptr)) return true;
-        return s.bad_time(0, why);
-      }
-      case TimeFormat::kGpsWeekSeconds: {
-        std::int64_t sow_ns = 0;
-        if (!parse_unix_seconds(text, sow_ns) || sow_ns < 0 || sow_ns > 604800 * kNsPerSecond)
-          return s.bad_time(0, "GPS seconds of week not a number in [0, 604800]: " + quoted(text));
-        const auto wcol = static_cast<std::size_t>(cols.week());
-        double week = 0;
-        if (!s.number(wcol, week)) return false;
-        if (!(week >= 0 && week < 100000 && week == std::floor(week)))
-          return s.bad_time(wcol, "GPS week not a whole number in [0, 100000): " + quoted(s.field(wcol)));
-        t_ns = utc_ns_from_gps(static_cast<std::int64_t>(week), sow_ns, p.leap_seconds);
-        return true;
-      }
-    }
-    return false;
-  }
-
-  ProfiledColumns cols;
-  CsvStream s;
-};
-
-class ProfiledTriaxReader final : public TriaxSource {
- public:
-  ProfiledTriaxReader(const std::vector<std::string>& paths, const InputProfile& p)
-      : r_("triax", paths, p, TriaxReader::columns(), {"v_mps2", "seq", "status"}), frd_(p.sensor_frd) {}
-  bool next(TriaxSample& out) override {
-    while (r_.s.next_line()) {
-      TriaxSample x;
-      if (!r_.time(x.t_ns) || !r_.value("ax_mps2", x.ax_mps2) || !r_.value("ay_mps2", x.ay_mps2) ||
-          !r_.value("az_mps2", x.az_mps2) || !r_.value("temp_degC", x.temp_degC))
-        continue;
-      const bool has_v = r_.has("v_mps2");
-      if (has_v && !r_.value("v_mps2", x.v_mps2)) continue;
-      const bool has_seq = r_.has("seq");
-      if (has_seq && !r_.u32("seq", x.seq)) continue;
-      if (r_.has("status") && !r_.u32("status", x.status)) continue;
-      if (frd_) {  // forward, right, down → our X (starboard), Y (forward), Z (up): models/frames.hpp
-        const Eigen::Vector3d f = models::enu_from_ned(Eigen::Vector3d(x.ax_mps2, x.ay_mps2, x.az_mps2));
-        x.ax_mps2 = f.x();
-        x.ay_mps2 = f.y();
-        x.az_mps2 = f.z();
-      }
-      if (!has_v) x.v_mps2 = std::sqrt(x.ax_mps2 * x.ax_mps2 + x.ay_mps2 * x.ay_mps2 + x.az_mps2 * x.az_mps2);
-      r_.s.accept(x.t_ns);
-      if (!has_seq) x.seq = counter_++;
-      out = x;
-      return true;
-    }
-    return false;
-  }
-  const ReaderStats& stats() const override { return r_.s.stats(); }
-
- private:
-  ProfiledReading r_;
-  bool frd_;
-  std::uint32_t counter_ = 0;
-};
-
-class ProfiledNavReader final : public NavSource {
- public:
-  ProfiledNavReader(const std::vector<std::string>& paths, const InputProfile& p)
-      : r_("nav", paths, p, profile_columns("nav"), {"v_up_mps", "v_down_mps", "quality"}),
-        ned_(p.nav_ned), rad_(p.radians) {}
-  bool next(NavSample& out) override {
-    constexpr double kDeg = 180.0 / M_PI;
-    while (r_.s.next_line()) {
-      NavSample x;
-      if (!r_.time(x.t_ns) || !r_.value("lat_deg", x.lat_deg) || !r_.value("lon_deg", x.lon_deg) ||
-          !r_.value("depth_m", x.depth_m) || !r_.value("v_east_mps", x.v_east_mps) ||
-          !r_.value("v_north_mps", x.v_north_mps))
-        continue;
-      const char* vk = ned_ ? "v_down_mps" : "v_up_mps";
-      if (r_.has(vk)) {
-        if (!r_.value(vk, x.v_up_mps)) continue;
-        if (ned_) x.v_up_mps = -x.v_up_mps;
-      }
-      if (!r_.value("heading_deg", x.heading_deg) || !r_.value("pitch_deg", x.pitch_deg) ||
-          !r_.value("roll_deg", x.roll_deg))
-        continue;
-      if (r_.has("quality") && !r_.u32("quality", x.quality)) continue;
-      if (rad_) {
-        x.lat_deg *= kDeg;
-        x.lon_deg *= kDeg;
-        x.heading_deg *= kDeg;
-        x.pitch_deg *= kDeg;
-        x.roll_deg *= kDeg;
-      }
-      const auto col = [&](const char* k) { return static_cast<std::size_t>(r_.cols.index(k)); };
-      if (!r_.s.in_range(col("lat_deg"), x.lat_deg, -90, 90, "deg") ||
-          !r_.s.in_range(col("lon_deg"), x.lon_deg, -360, 360, "deg") ||
-          !r_.s.in_range(col("heading_deg"), x.heading_deg, -360, 360, "deg"))
-        continue;
-      r_.s.accept(x.t_ns);
-      out = x;
-      return true;
-    }
-    return false;
-  }
-  const ReaderStats& stats() const override { return r_.s.stats(); }
-
- private:
-  ProfiledReading r_;
-  bool ned_, rad_;
-};
-
-}  // namespace
-
-std::unique_ptr<TriaxSource> open_profiled_triax(const std::vector<std::string>& paths, const InputProfile& profile) {
-  if (profile.stream != "triax")
-    throw std::invalid_argument("input profile '" + profile.name + "' is for " + profile.stream + ", not triax");
-  return std::make_unique<ProfiledTriaxReader>(paths, profile);
-}
-
-std::unique_ptr<NavSource> open_profiled_nav(const std::vector<std::string>& paths, const InputProfile& profile) {
-  if (profile.stream != "nav")
-    throw std::invalid_argument("input profile '" + profile.name + "' is for " + profile.stream + ", not nav");
-  return std::make_unique<ProfiledNavReader>(paths, profile);
-}
-
+#endif  // AUVGRAV_CSV_STREAM_ONLY
 }  // namespace auvgrav::io
