@@ -313,6 +313,25 @@ TEST(ShippedProfiles, NovatelInspvaaCrc32AndGpsTime) {
   EXPECT_NE(r->stats().messages[0].find(f + ":2: checksum"), std::string::npos) << r->stats().messages[0];
 }
 
+TEST_F(InputProfileTest, MissingColumnNamesBothNames) {
+  const std::string f = write("t.csv", "time,AX,ay_mps2,az_mps2,temp_degC\n2026-01-01T00:00:00Z,1,2,3,4\n");
+  InputProfile p = parse_input_profile("stream: triax\ncolumns: {ax_mps2: \"ACCX*1e-5\"}\n", "p.yaml");
+  try {
+    open_profiled_triax({f}, p);
+    FAIL() << "a missing column was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'ACCX' (mapped from ax_mps2)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+  }
+  // Without a v_mps2 column the total is computed; here every other column is present: it reads.
+  p = parse_input_profile("stream: triax\ncolumns: {ax_mps2: \"AX*0.5\"}\n", "p.yaml");
+  auto r = open_profiled_triax({f}, p);
+  TriaxSample s;
+  ASSERT_TRUE(r->next(s));
+  EXPECT_DOUBLE_EQ(s.ax_mps2, 0.5);
+  EXPECT_DOUBLE_EQ(s.v_mps2, std::sqrt(0.25 + 4 + 9));
+}
+
 TEST(ShippedProfiles, WrongStreamIsRefused) {
   EXPECT_THROW(open_profiled_triax({kInputs + "vnins_sample.txt"}, load_input_profile(kProfiles + "vectornav_vnins.yaml")),
                std::invalid_argument);

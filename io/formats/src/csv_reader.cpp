@@ -459,8 +459,10 @@ std::string join(const std::vector<std::string>& v) {
 class CsvStream {
  public:
   CsvStream(const char* kind, std::vector<std::string> paths, const std::vector<ColumnSpec>& spec,
-            const ColumnMap& map, bool strict, const InputProfile* dialect = nullptr)
-      : kind_(kind), paths_(std::move(paths)), spec_(spec), strict_(strict), dialect_(dialect) {
+            const ColumnMap& map, bool strict, const InputProfile* dialect = nullptr,
+            std::vector<std::string> our_names = {})
+      : kind_(kind), paths_(std::move(paths)), spec_(spec), strict_(strict), dialect_(dialect),
+        our_names_(std::move(our_names)) {
     if (dialect_) {
       for (const char c : dialect_->delimiters) is_delim_[static_cast<unsigned char>(c)] = true;
       if (dialect_->whitespace) is_delim_[' '] = is_delim_['\t'] = true;
@@ -702,8 +704,8 @@ class CsvStream {
         found = static_cast<int>(k);
       }
       if (found < 0 && spec_[i].required) {
-        const std::string label = want == spec_[i].name ? "'" + want + "'"
-                                                        : "'" + want + "' (mapped from " + spec_[i].name + ")";
+        const std::string ours = i < our_names_.size() ? our_names_[i] : std::string(spec_[i].name);
+        const std::string label = want == ours ? "'" + want + "'" : "'" + want + "' (mapped from " + ours + ")";
         throw std::runtime_error("'" + path + "': missing " + std::string(kind_) + " column " + label +
                                  "; header found (line " + std::to_string(f.line_no()) + "): " + join(header));
       }
@@ -805,8 +807,6 @@ class CsvStream {
     return false;
   }
   bool wants_detail() const { return wants_message(); }
-  /// Our name of each spec column, for messages (profiled streams, whose spec holds the file's names).
-  void set_our_names(std::vector<std::string> v) { our_names_ = std::move(v); }
 
  private:
   bool is_comment(std::string_view line) const {

@@ -75,9 +75,7 @@ class ProfiledColumns {
 struct ProfiledReading {
   ProfiledReading(const char* kind, const std::vector<std::string>& paths, const InputProfile& p,
                   const std::vector<std::string>& ours, const std::vector<std::string>& optional)
-      : cols(p, ours, optional), s(kind, paths, cols.spec(), {}, false, &cols.profile()) {
-    s.set_our_names(cols.ours());
-  }
+      : cols(p, ours, optional), s(kind, paths, cols.spec(), {}, false, &cols.profile(), cols.ours()) {}
 
   bool has(const std::string& k) const {
     const int i = cols.index(k);
