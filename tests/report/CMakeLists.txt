@@ -3,6 +3,7 @@
 auvgrav_add_test(report_psd_cli_test SOURCES psd_cli_test.cpp LIBS auvgrav_test_cli)
 auvgrav_add_test(report_decimate_test SOURCES decimate_test.cpp LIBS auvgrav::io)
 auvgrav_add_test(report_cli_test SOURCES report_cli_test.cpp LIBS auvgrav_test_cli)
+auvgrav_add_test(report_netcdf_test SOURCES report_netcdf_test.cpp LIBS auvgrav_test_cli)  # a folder with anomaly.nc only
 # The report in headless Chromium, network off: no console errors, every plot drawn, a screenshot of each
 # section (build/tests/report/browser/report-<section>.png). About 25 s on 2 shared cores.
 find_package(Python3 COMPONENTS Interpreter)

@@ -240,6 +240,11 @@ class NcFile {
     if (n) check(nc_get_var_double(id_, v, out.data()), name, "read");
     return out;
   }
+  bool is_int(const std::string& name) const {
+    nc_type type = NC_NAT;
+    check(nc_inq_vartype(id_, var(name), &type), name, "type");
+    return type == NC_INT || type == NC_SHORT || type == NC_BYTE || type == NC_INT64 || type == NC_UINT;
+  }
   std::vector<int> ints(const std::string& name, std::size_t n) const {
     const int v = var(name, false);
     if (v < 0) return {};
@@ -262,16 +267,28 @@ class NcFile {
   int id_ = -1;
 };
 
+std::vector<std::int64_t> netcdf_times(const NcFile& nc, const std::string& path, std::size_t n) {
+  const std::string units = nc.text_att("time", "units");
+  if (units != "seconds since 1970-01-01T00:00:00Z")
+    throw std::runtime_error(path + ": time: units '" + units + "', expected 'seconds since 1970-01-01T00:00:00Z'");
+  const auto time = nc.doubles("time", n);
+  std::vector<std::int64_t> t(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(time[i]) || std::fabs(time[i]) > 9.2e9)
+      throw std::runtime_error(path + ": obs " + std::to_string(i) + ": time: not a finite time");
+    t[i] = std::llround(time[i] * 1e6) * 1000;  // exact to 1 µs (netcdf_track.hpp): back to ns on the µs
+  }
+  return t;
+}
+
 crossovers::Track read_netcdf(const std::string& path, const TrackReadOptions& opt, TrackReadInfo& info) {
   const NcFile nc(path);
   const std::string field = opt.field.empty() ? "anomaly_mgal" : opt.field;
   if (field == "time" || field == "flags" || field == "line_id" || field == "trajectory")
     throw std::invalid_argument(path + ": field '" + field + "' is not a value variable of this anomaly.nc");
-  const std::string units = nc.text_att("time", "units");
-  if (units != "seconds since 1970-01-01T00:00:00Z")
-    throw std::runtime_error(path + ": time: units '" + units + "', expected 'seconds since 1970-01-01T00:00:00Z'");
   const std::size_t n = nc.obs();
-  const auto time = nc.doubles("time", n), lat = nc.doubles("lat", n), lon = nc.doubles("lon", n);
+  const auto times = netcdf_times(nc, path, n);
+  const auto lat = nc.doubles("lat", n), lon = nc.doubles("lon", n);
   const auto value = nc.doubles(field, n);
   const auto line = nc.ints("line_id", n), flags = nc.ints("flags", n);
   if (opt.exclude_flags != 0 && flags.empty()) throw std::runtime_error(path + ": no flags variable to exclude flagged values by");
@@ -279,9 +296,7 @@ crossovers::Track read_netcdf(const std::string& path, const TrackReadOptions& o
   crossovers::Track t;
   for (std::size_t i = 0; i < n; ++i) {
     const std::string rec = "obs " + std::to_string(i) + ": ";
-    if (!std::isfinite(time[i]) || std::fabs(time[i]) > 9.2e9) throw std::runtime_error(path + ": " + rec + "time: not a finite time");
-    // written as seconds exact to 1 µs (netcdf_track.hpp): back to ns on the µs
-    const std::int64_t tns = std::llround(time[i] * 1e6) * 1000;
+    const std::int64_t tns = times[i];
     if (!t.t_ns.empty() && tns < t.t_ns.back()) throw std::runtime_error(path + ": " + rec + "time: time runs backwards");
     if (!(lat[i] >= -90 && lat[i] <= 90)) throw std::runtime_error(path + ": " + rec + "lat: outside [-90, 90]");
     if (!std::isfinite(lon[i])) throw std::runtime_error(path + ": " + rec + "lon: not finite");
@@ -453,6 +468,22 @@ crossovers::Track read_delimited(const std::string& path, std::ifstream& in, con
 }
 
 }  // namespace
+
+NetcdfTrackColumns read_netcdf_track_columns(const std::string& path, const std::vector<std::string>& names) {
+  const NcFile nc(path);
+  const std::size_t n = nc.obs();
+  NetcdfTrackColumns c;
+  c.t_ns = netcdf_times(nc, path, n);
+  for (const auto& name : names) {
+    if (nc.is_int(name)) {
+      const auto v = nc.ints(name, n);
+      c.values.emplace_back(v.begin(), v.end());
+    } else {
+      c.values.push_back(nc.doubles(name, n));
+    }
+  }
+  return c;
+}
 
 const char* to_string(TrackFormat f) {
   switch (f) {

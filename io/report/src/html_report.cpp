@@ -3,6 +3,7 @@
 #include "auvgrav/engine/track.hpp"
 #include "auvgrav/io/formats/csv_reader.hpp"
 #include "auvgrav/io/formats/staged_file.hpp"
+#include "auvgrav/io/formats/track_readers.hpp"
 #include "auvgrav/io/mission/evaluation.hpp"
 #include "auvgrav/io/report/decimate.hpp"
 #include "auvgrav/io/report/triax_psd.hpp"
@@ -81,6 +82,18 @@ struct Track {
 };
 
 Track read_track(const fs::path& p) {
+  if (p.extension() == ".nc") {  // anomaly.nc (netcdf_track.hpp): the same columns under its variable names
+    const auto c = read_netcdf_track_columns(
+        p.string(), {"lat", "lon", "depth", "line_id", "g_obs_mgal", "kinematic_mgal", "eotvos_mgal", "free_water_mgal",
+                     "tide_mgal", "drift_mgal", "thermal_mgal", "anomaly_mgal", "sigma_mgal", "half_wavelength_m", "flags"});
+    Track k;
+    k.t_ns = c.t_ns;
+    std::vector<double>* cols[] = {&k.lat,  &k.lon,   &k.depth, &k.line,    &k.g_obs, &k.kin,   &k.eot, &k.fw,
+                                   &k.tide, &k.drift, &k.thermal, &k.anom, &k.sigma, &k.hw};
+    for (std::size_t j = 0; j < 14; ++j) *cols[j] = c.values[j];
+    for (const double f : c.values[14]) k.flags.push_back(std::isfinite(f) && f >= 0 ? static_cast<std::uint32_t>(f) : 0u);
+    return k;
+  }
   detail::Table t(p.string(), {"time", "lat_deg", "lon_deg", "depth_m", "line_id", "g_obs_mgal", "kinematic_mgal",
                                "eotvos_mgal", "free_water_mgal", "tide_mgal", "drift_mgal", "thermal_mgal",
                                "anomaly_mgal", "sigma_mgal", "half_wavelength_m", "flags"});
@@ -182,20 +195,24 @@ std::string find_input(const std::string& given, const std::vector<fs::path>& ba
 
 struct Layout {
   fs::path track, sim, root;
+  fs::path track_file;  // track/anomaly.csv, or anomaly.nc when the folder has only that
   std::vector<std::pair<std::string, fs::path>> without;  // budget runs
 };
+
+// A track folder: anomaly.csv, or anomaly.nc alone (the report reads either; the evaluation needs the CSV).
+bool has_track(const fs::path& d) { return fs::exists(d / "anomaly.csv") || fs::exists(d / "anomaly.nc"); }
 
 Layout locate(const fs::path& dir) {
   Layout l;
   l.root = dir;
-  if (fs::exists(dir / "anomaly.csv")) {
+  if (has_track(dir)) {
     l.track = dir;
     if (fs::exists(dir.parent_path() / "sim" / "truth.csv") && dir.filename() == "track") l.sim = dir.parent_path() / "sim";
     if (fs::exists(dir / "sim")) l.sim = dir / "sim";
-  } else if (fs::exists(dir / "track" / "anomaly.csv")) {
+  } else if (has_track(dir / "track")) {
     l.track = dir / "track";
     l.sim = dir / "sim";
-  } else if (fs::exists(dir / "all" / "track" / "anomaly.csv")) {
+  } else if (has_track(dir / "all" / "track")) {
     l.track = dir / "all" / "track";
     l.sim = dir / "all" / "sim";
     std::vector<fs::path> subs;
@@ -207,10 +224,11 @@ Layout locate(const fs::path& dir) {
         l.without.emplace_back(n.substr(8), s / "track" / "anomaly.csv");
     }
   } else {
-    throw std::runtime_error("'" + dir.string() + "' has no anomaly.csv (nor track/anomaly.csv, all/track/anomaly.csv): "
+    throw std::runtime_error("'" + dir.string() + "' has no anomaly.csv or anomaly.nc (nor in track/, all/track/): "
                              "give the output folder of process, live or scenario run");
   }
   if (!fs::exists(l.track / "summary.json")) throw std::runtime_error("'" + (l.track / "summary.json").string() + "' not found");
+  l.track_file = l.track / (fs::exists(l.track / "anomaly.csv") ? "anomaly.csv" : "anomaly.nc");
   return l;
 }
 
@@ -267,8 +285,8 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
   };
 
   const json summary = read_json_file(L.track / "summary.json");
-  const Track k = read_track(L.track / "anomaly.csv");
-  if (k.size() == 0) throw std::runtime_error("'" + (L.track / "anomaly.csv").string() + "' has no output point");
+  const Track k = read_track(L.track_file);
+  if (k.size() == 0) throw std::runtime_error("'" + L.track_file.string() + "' has no output point");
   res.track_points = k.size();
   const std::int64_t t0 = k.t_ns.front();
   std::vector<double> th(k.size());
@@ -616,6 +634,8 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
   }
   if (truth.empty()) {
     miss("evaluation", "no truth file (give --truth truth.csv; scenario run folders have sim/truth.csv)");
+  } else if (L.track_file.extension() == ".nc") {
+    miss("evaluation", "the folder has anomaly.nc only: the evaluation against the truth reads anomaly.csv");
   } else {
     const TrackFilterSpec spec = read_filter_spec((L.track / "summary.json").string());
     fs::path scratch_dir = fs::path(res.out).parent_path();

@@ -60,4 +60,14 @@ crossovers::Track read_track(const std::string& path, const TrackReadOptions& op
 
 const char* to_string(TrackFormat f);
 
+/// anomaly.nc's variables along obs, by name (netcdf_track.hpp), for readers that want more than one value
+/// (the QC report): time as ns (on the µs it is exact to), every other name as doubles (int variables such
+/// as line_id and flags converted; fill values kept: NaN, line_id −1).
+/// @throws std::runtime_error naming the file and the variable (missing, not along obs, wrong time units).
+struct NetcdfTrackColumns {
+  std::vector<std::int64_t> t_ns;
+  std::vector<std::vector<double>> values;  ///< in the order of `names`
+};
+NetcdfTrackColumns read_netcdf_track_columns(const std::string& path, const std::vector<std::string>& names);
+
 }  // namespace auvgrav::io
