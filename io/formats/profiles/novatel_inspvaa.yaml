@@ -3,7 +3,7 @@
 #   #INSPVAA, port, sequence, % idle, time status, week, seconds, receiver status, reserved,
 #   receiver software build ; week, seconds of week, latitude, longitude (deg), ellipsoidal height (m),
 #   north, east, up velocity (m/s), roll, pitch, azimuth (deg), INS status *xxxxxxxx (CRC-32).
-# Where the layout comes from (README "Inputs"): NovAtel's OEM7 / SPAN logs reference (INSPVA); the
+# Where the layout comes from (README, "Real loggers' files: input profiles"): NovAtel's OEM7 / SPAN logs reference (INSPVA); the
 # field order as in the public ROS message novatel_gps_msgs/Inspva (week, seconds, latitude, longitude,
 # height, north/east/up velocity, roll, pitch, azimuth, status) and the gearbox InsPvaData docs
 # (IMU axes X right, Y forward, Z up; roll right-handed about Y, pitch right-handed about X, azimuth

@@ -1,5 +1,5 @@
 # A generic triax logger export (not a vendor format: Paroscientific's triaxial ASCII output layout is
-# not published, README "Inputs"): whitespace-separated columns with a header line, '#' comments, the
+# not found in a public source, README "Real loggers' files"): whitespace-separated columns with a header line, '#' comments, the
 # time as one field "YYYY-MM-DD_hh:mm:ss.fffffffff" (UTC),
 # accelerations in micro-g on forward-right-down axes, the temperature in kelvin. A template to copy.
 stream: triax

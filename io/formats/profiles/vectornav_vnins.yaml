@@ -3,7 +3,7 @@
 #   $VNINS, GPS time of week (s), GPS week, INS status (hex), yaw, pitch, roll (deg), latitude,
 #   longitude (deg), altitude (m above the WGS-84 ellipsoid), velocity north, east, down (m/s),
 #   attitude, position, velocity uncertainty, then *hh = the XOR of the bytes between '$' and '*'.
-# Where the layout comes from (README "Inputs"): the VN-200 user manual (register 63); the same field
+# Where the layout comes from (README, "Real loggers' files: input profiles"): the VN-200 user manual (register 63); the same field
 # order in public drivers' message definitions, e.g. github.com/dawonn/vectornav msg/Ins.msg (time,
 # week, status, yaw, pitch, roll, latitude, longitude, altitude, velocities N/E/D, uncertainties).
 # VectorNav's body frame is forward-right-down and its yaw/pitch/roll the 3-2-1 Euler angles (heading
