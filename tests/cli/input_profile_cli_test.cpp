@@ -1,4 +1,4 @@
-// `auvgrav process` on real loggers' layouts through the shipped input profiles (README "Inputs"): the
+// `auvgrav process` on real loggers' layouts through the shipped input profiles (README "Real loggers' files"): the
 // simulated mission's nav.csv is rewritten as VectorNav $VNINS sentences (GPS week + seconds of week,
 // NED velocities, altitude, NMEA checksums) and its triax.csv as the whitespace FRD micro-g / kelvin logger
 // layout of io/formats/profiles/triax_logger_frd.yaml; processing those must give the anomaly of the native

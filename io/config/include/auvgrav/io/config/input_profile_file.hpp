@@ -1,6 +1,6 @@
 #pragma once
 /// @file input_profile_file.hpp
-/// Input profiles as strict YAML files (io/formats/input_profile.hpp; README "Inputs"; shipped ones in
+/// Input profiles as strict YAML files (io/formats/input_profile.hpp; README "Real loggers' files"; shipped ones in
 /// io/formats/profiles/). Unknown or duplicate keys, YAML 1.1 leniency ("yes", quoted numbers) and
 /// inconsistent settings are refused as ScenarioError "file:line: key: message".
 ///

@@ -1,6 +1,6 @@
 #pragma once
 /// @file input_profile.hpp
-/// Input profiles: how to read a real logger's triax or navigation file (README "Inputs"). A profile
+/// Input profiles: how to read a real logger's triax or navigation file (README "Real loggers' files"). A profile
 /// says how lines split (delimiters, whitespace, names for a file without a header, comment lines,
 /// NMEA-style sentence and checksum), how time is written (ISO 8601, Unix seconds, GPS week + seconds
 /// of week, a strptime pattern), where each of our columns comes from with its unit or scale, and the
