@@ -1,4 +1,5 @@
 #include "auvgrav/io/formats/csv_reader.hpp"
+#include "auvgrav/io/formats/input_profile.hpp"
 
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
@@ -23,6 +24,7 @@ namespace auvgrav::io {
 // ---------------------------------------------------------------------------------------------------------
 // ReaderStats
 
+#ifndef AUVGRAV_CSV_STREAM_ONLY
 const char* to_string(BadLine reason) {
   switch (reason) {
     case BadLine::kFieldCount: return "field_count";
@@ -52,6 +54,7 @@ void ReaderStats::add_bad(BadLine r, std::string_view where, std::string_view de
     messages.push_back(std::move(m));
   }
 }
+#endif  // AUVGRAV_CSV_STREAM_ONLY
 
 namespace {
 
@@ -456,8 +459,14 @@ std::string join(const std::vector<std::string>& v) {
 class CsvStream {
  public:
   CsvStream(const char* kind, std::vector<std::string> paths, const std::vector<ColumnSpec>& spec,
-            const ColumnMap& map, bool strict)
-      : kind_(kind), paths_(std::move(paths)), spec_(spec), strict_(strict) {
+            const ColumnMap& map, bool strict, const InputProfile* dialect = nullptr,
+            std::vector<std::string> our_names = {})
+      : kind_(kind), paths_(std::move(paths)), spec_(spec), strict_(strict), dialect_(dialect),
+        our_names_(std::move(our_names)) {
+    if (dialect_) {
+      for (const char c : dialect_->delimiters) is_delim_[static_cast<unsigned char>(c)] = true;
+      if (dialect_->whitespace) is_delim_[' '] = is_delim_['\t'] = true;
+    }
     if (paths_.empty()) throw std::invalid_argument(std::string(kind_) + " input: no files given");
     // The map's keys must be ours; two of ours may not read the same file column.
     for (const auto& entry : map) {
@@ -507,10 +516,16 @@ class CsvStream {
         continue;
       }
       if (blank(line)) continue;
+      // An input profile's lines (input_profile.hpp): comments and other sentences are not data; the
+      // checksum is checked and removed. The native formats pass one untaken branch here.
+      int pre = 1;
+      if (__builtin_expect(dialect_ != nullptr, 0) && (pre = dialect_line(line)) == 0) continue;
       ++stats_.lines_read;
+      if (pre < 0) continue;  // a bad checksum, counted
       if (!windows_.empty() && skip_by_time(line)) continue;
       const Layout& lay = layouts_[file_index_];
-      const std::size_t n = split_fields(line.data(), line.size(), fields_.data(), fields_.size());
+      const std::size_t n = __builtin_expect(dialect_ != nullptr, 0) ? split_dialect(line, fields_.data(), fields_.size())
+                                     : split_fields(line.data(), line.size(), fields_.data(), fields_.size());
       if (n != lay.n_fields) {
         if (wants_message()) {
           bad(BadLine::kFieldCount, std::to_string(n) + " fields, the header has " + std::to_string(lay.n_fields));
@@ -647,22 +662,33 @@ class CsvStream {
     std::string_view line;
     bool too_long = false;
     Layout lay;
-    for (;;) {
-      if (!f.next(line, too_long)) {
-        lay.empty = true;
-        return lay;
-      }
-      if (too_long) throw std::runtime_error("'" + path + "': header line longer than 1 MiB");
-      if (!blank(line)) break;
-    }
     std::vector<std::string> header;
-    const char* p = line.data();
-    const char* const e = p + line.size();
-    for (;;) {
-      const char* c = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(e - p)));
-      header.emplace_back(trim(p, c ? c : e));
-      if (!c) break;
-      p = c + 1;
+    if (dialect_ && !dialect_->names.empty()) {
+      header = dialect_->names;  // a file without a header line: the profile names its fields
+    } else {
+      if (dialect_) skip_preamble(f);
+      for (;;) {
+        if (!f.next(line, too_long)) {
+          lay.empty = true;
+          return lay;
+        }
+        if (too_long) throw std::runtime_error("'" + path + "': header line longer than 1 MiB");
+        if (!blank(line) && !(dialect_ && is_comment(line))) break;
+      }
+      if (dialect_) {
+        std::vector<std::string_view> v(4096);
+        const std::size_t n = split_dialect(line, v.data(), v.size());
+        for (std::size_t i = 0; i < std::min(n, v.size()); ++i) header.emplace_back(v[i]);
+      } else {
+        const char* p = line.data();
+        const char* const e = p + line.size();
+        for (;;) {
+          const char* c = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(e - p)));
+          header.emplace_back(trim(p, c ? c : e));
+          if (!c) break;
+          p = c + 1;
+        }
+      }
     }
     lay.n_fields = header.size();
     lay.index.assign(spec_.size(), -1);
@@ -678,8 +704,8 @@ class CsvStream {
         found = static_cast<int>(k);
       }
       if (found < 0 && spec_[i].required) {
-        const std::string label = want == spec_[i].name ? "'" + want + "'"
-                                                        : "'" + want + "' (mapped from " + spec_[i].name + ")";
+        const std::string ours = i < our_names_.size() ? our_names_[i] : std::string(spec_[i].name);
+        const std::string label = want == ours ? "'" + want + "'" : "'" + want + "' (mapped from " + ours + ")";
         throw std::runtime_error("'" + path + "': missing " + std::string(kind_) + " column " + label +
                                  "; header found (line " + std::to_string(f.line_no()) + "): " + join(header));
       }
@@ -699,10 +725,14 @@ class CsvStream {
     ++stats_.files_opened;
     first_in_file_ = true;
     samples_in_file_ = 0;
+    if (dialect_) {
+      skip_preamble(*file_);
+      if (!dialect_->names.empty()) return true;  // no header line
+    }
     if (!layouts_[file_index_].empty) {  // skip blank lines and the header
       std::string_view line;
       bool too_long = false;
-      while (file_->next(line, too_long) && blank(line)) {
+      while (file_->next(line, too_long) && (blank(line) || (dialect_ && is_comment(line)))) {
       }
     }
     return true;
@@ -721,8 +751,9 @@ class CsvStream {
 
   std::string where() const { return file_->path() + ":" + std::to_string(file_->line_no()); }
 
-  std::string column_label(std::size_t col) const {
+  [[gnu::noinline, gnu::cold]] std::string column_label(std::size_t col) const {  // (error path: kept out of u32/number)
     const std::string& theirs = file_names_[col];
+    if (col < our_names_.size() && our_names_[col] != theirs) return "'" + theirs + "' (" + our_names_[col] + ")";
     return theirs == spec_[col].name ? "'" + theirs + "'" : "'" + theirs + "' (" + spec_[col].name + ")";
   }
 
@@ -764,6 +795,138 @@ class CsvStream {
   ReaderStats stats_;
   TimeWindows windows_;  // light read; empty: read every line in full
   std::size_t window_cursor_ = 0;
+  const InputProfile* dialect_;  // null: the native formats
+  bool is_delim_[256] = {};
+  std::vector<std::string> our_names_;
+
+  // --- input profiles (input_profile.hpp) ---
+ public:
+  /// A bad time found by the caller (profile time formats): counted as kBadTime with the column named.
+  bool bad_time(std::size_t col, const std::string& why) {
+    bad(BadLine::kBadTime, wants_message() ? "bad time in column " + column_label(col) + ": " + why : std::string());
+    return false;
+  }
+  bool wants_detail() const { return wants_message(); }
+
+ private:
+  bool is_comment(std::string_view line) const {
+    if (dialect_->comment.empty()) return false;
+    const std::string_view t = trim(line.data(), line.data() + line.size());
+    return t.substr(0, dialect_->comment.size()) == dialect_->comment;
+  }
+  void skip_preamble(LineFile& f) {
+    std::string_view line;
+    bool too_long = false;
+    for (std::uint32_t i = 0; i < dialect_->skip_lines; ++i)
+      if (!f.next(line, too_long)) return;
+  }
+  // Hex digits → value. Not std::from_chars<unsigned>(…, 16): that instantiation is shared with parse_u32,
+  // and using it here took it out of line from TriaxReader::next (+19 M instructions on 432 k lines, callgrind).
+  static bool hex_digits(std::string_view s, std::uint32_t& v) {
+    v = 0;
+    for (const char c : s) {
+      const unsigned d = c >= '0' && c <= '9' ? static_cast<unsigned>(c - '0')
+                         : c >= 'a' && c <= 'f' ? static_cast<unsigned>(c - 'a' + 10)
+                         : c >= 'A' && c <= 'F' ? static_cast<unsigned>(c - 'A' + 10) : 16u;
+      if (d > 15) return false;
+      v = v * 16 + d;
+    }
+    return !s.empty();
+  }
+  // 0: not data (comment, another sentence); 1: data (checksum removed); -1: bad checksum (counted).
+  // (Out of line and cold, like split_dialect: the native formats' next_line keeps its shape.)
+  [[gnu::noinline, gnu::cold]] int dialect_line(std::string_view& line) {
+    if (is_comment(line)) return 0;
+    const InputProfile& d = *dialect_;
+    if (!d.sentence.empty()) {
+      const std::string_view t = trim(line.data(), line.data() + line.size());
+      if (t.size() <= d.sentence.size() || t.substr(0, d.sentence.size()) != d.sentence ||
+          !is_delim_[static_cast<unsigned char>(t[d.sentence.size()])])
+        return 0;
+      line = t;
+    }
+    if (d.checksum == InputProfile::Checksum::kNone) return 1;
+    const std::size_t star = line.rfind('*');
+    if (d.checksum == InputProfile::Checksum::kStrip) {
+      if (star != std::string_view::npos) line = line.substr(0, star);
+      return 1;
+    }
+    if (d.checksum == InputProfile::Checksum::kNovatelCrc32) {
+      // NovAtel ASCII: "#...*xxxxxxxx", the CRC-32 (reflected polynomial 0xEDB88320, initial 0, no final
+      // XOR) of the bytes between '#' and '*', eight hex digits.
+      const std::string_view tl =
+          star == std::string_view::npos ? std::string_view() : trim(line.data() + star + 1, line.data() + line.size());
+      std::uint32_t want32 = 0;
+      if (star == std::string_view::npos || tl.size() != 8 || !hex_digits(tl, want32) || line.empty() || line[0] != '#') {
+        bad(BadLine::kNotANumber, wants_message() ? "checksum: no NovAtel '*xxxxxxxx' CRC at the end of the line" : std::string());
+        return -1;
+      }
+      std::uint32_t c = 0;
+      for (std::size_t i = 1; i < star; ++i) {
+        c ^= static_cast<unsigned char>(line[i]);
+        for (int k = 0; k < 8; ++k) c = (c & 1u) ? (c >> 1) ^ 0xEDB88320u : c >> 1;
+      }
+      if (c != want32) {
+        if (wants_message()) {
+          char m[96];
+          std::snprintf(m, sizeof m, "checksum: the line's CRC-32 is %08x, its '*' field says %08x", c, want32);
+          bad(BadLine::kNotANumber, m);
+        } else {
+          bad(BadLine::kNotANumber, {});
+        }
+        return -1;
+      }
+      line = line.substr(0, star);
+      return 1;
+    }
+    // NMEA: "$...*hh", hh = XOR of the bytes between '$' and '*', two hex digits.
+    const std::string_view tail = star == std::string_view::npos ? std::string_view() : trim(line.data() + star + 1, line.data() + line.size());
+    std::uint32_t want = 0;
+    if (star == std::string_view::npos || tail.size() != 2 || !hex_digits(tail, want) || line.empty() || line[0] != '$') {
+      bad(BadLine::kNotANumber, wants_message() ? "checksum: no NMEA '*hh' at the end of the line" : std::string());
+      return -1;
+    }
+    unsigned x = 0;
+    for (std::size_t i = 1; i < star; ++i) x ^= static_cast<unsigned char>(line[i]);
+    if (x != want) {
+      if (wants_message()) {
+        char m[96];
+        std::snprintf(m, sizeof m, "checksum: the line's XOR is %02X, its '*hh' says %02X", x, want);
+        bad(BadLine::kNotANumber, m);
+      } else {
+        bad(BadLine::kNotANumber, {});
+      }
+      return -1;
+    }
+    line = line.substr(0, star);
+    return 1;
+  }
+  // Splits at any delimiter character (whitespace: runs of spaces/tabs, no leading empty field).
+  [[gnu::noinline, gnu::cold]] std::size_t split_dialect(std::string_view line, std::string_view* out,
+                                                          std::size_t cap) const {
+    const char* p = line.data();
+    const char* const e = p + line.size();
+    std::size_t n = 0;
+    if (dialect_->whitespace) {
+      for (;;) {
+        while (p != e && is_delim_[static_cast<unsigned char>(*p)]) ++p;
+        if (p == e) return n;
+        const char* b = p;
+        while (p != e && !is_delim_[static_cast<unsigned char>(*p)]) ++p;
+        if (n < cap) out[n] = {b, static_cast<std::size_t>(p - b)};
+        ++n;
+      }
+    }
+    const char* b = p;
+    for (; p != e; ++p) {
+      if (!is_delim_[static_cast<unsigned char>(*p)]) continue;
+      if (n < cap) out[n] = trim(b, p);
+      ++n;
+      b = p + 1;
+    }
+    if (n < cap) out[n] = trim(b, e);
+    return n + 1;
+  }
 };
 
 const std::vector<ColumnSpec>& triax_spec() {
@@ -793,6 +956,7 @@ std::vector<std::string> names(const std::vector<ColumnSpec>& spec) {
 
 }  // namespace
 
+#ifndef AUVGRAV_CSV_STREAM_ONLY  // (input_profile_readers.cpp includes this file for CsvStream alone)
 namespace detail {
 bool fast_iso_time(std::string_view s, DateCache& cache, std::int64_t& t_ns) { return fast_iso(s, cache, t_ns); }
 bool unix_seconds_time(std::string_view s, std::int64_t& t_ns) { return parse_unix_seconds(s, t_ns); }
@@ -940,4 +1104,5 @@ std::vector<GravityTie> read_ties(const std::string& path, const ColumnMap& map)
   return ties;
 }
 
+#endif  // AUVGRAV_CSV_STREAM_ONLY
 }  // namespace auvgrav::io
