@@ -58,6 +58,10 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
           -P ${PROJECT_SOURCE_DIR}/cmake/embed-report-assets.cmake
   DEPENDS ${report_assets} ${PROJECT_SOURCE_DIR}/cmake/embed-report-assets.cmake
   COMMENT "Vendoring the report's Chart.js and Leaflet")
+# The chunks of each asset are concatenated by the compiler into one literal longer than the 65 536
+# characters the standard requires compilers to support (GCC and clang take any length); clang's -Wpedantic
+# says so (-Woverlength-strings), which -Werror made a build failure of the clang (sanitizer) build.
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 target_include_directories(auvgrav_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/report/src)
 foreach(room ${AUVGRAV_IO_ROOMS})
   target_include_directories(auvgrav_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${room}/include>)
