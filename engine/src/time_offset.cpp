@@ -15,6 +15,14 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<TriaxSample>& triax, c
     r.message = "too few samples (need >= 100 triax and nav)";
     return r;
   }
+  // The mean triax interval sets the 120-s window below; a file whose last time is not after its first
+  // (reversed, or all one time) has none, and 60 / dt_mean would not fit a size_t (UB; UBSan found it on a
+  // reversed triax file, tests/cli/process_checks_test.cpp).
+  const double span_s = seconds_from_ns(triax.back().t_ns - triax.front().t_ns);
+  if (!(span_s > 0) || !std::isfinite(span_s)) {
+    r.message = "the triax times do not increase (the last is not after the first)";
+    return r;
+  }
   // Predicted vertical acceleration at nav epochs: a_U = −d̈ (3-point, uneven grid), then the IIR model.
   std::vector<double> tn, an;
   tn.reserve(nav.size());
@@ -33,7 +41,7 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<TriaxSample>& triax, c
   // Measured: V minus its 120-s running mean (the vertical specific force dominates V).
   const std::size_t n = triax.size();
   std::vector<double> tt(n), fm(n);
-  double dt_mean = seconds_from_ns(triax.back().t_ns - triax.front().t_ns) / static_cast<double>(n - 1);
+  const double dt_mean = span_s / static_cast<double>(n - 1);
   const std::size_t half = std::max<std::size_t>(1, static_cast<std::size_t>(60.0 / dt_mean));
   std::vector<double> prefix(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + triax[i].v_mps2;
