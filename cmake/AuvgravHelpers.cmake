@@ -76,6 +76,9 @@ endfunction()
 # it at the end of every CMakeLists.txt that registers tests (CMake 3.25 sets test properties per directory).
 set(AUVGRAV_DDS_ASAN_OPTIONS "new_delete_type_mismatch=0" CACHE STRING
     "ASan options added for tests labelled dds only (Debian Fast DDS 2.9; tools/sanitizers/README.md)")
+# Tests' wall-clock bounds on waiting (e.g. live's --idle-exit-s) are this many times longer under the
+# sanitizers (tests/support/time_scale.hpp); assertions on results are not scaled.
+set(AUVGRAV_SANITIZE_TIME_SCALE 4 CACHE STRING "AUVGRAV_TEST_TIME_SCALE of the tests in a sanitizer build")
 function(auvgrav_sanitizer_test_environment)
   if(NOT AUVGRAV_SANITIZE)
     return()
@@ -91,6 +94,7 @@ function(auvgrav_sanitizer_test_environment)
     if("dds" IN_LIST labels AND AUVGRAV_DDS_ASAN_OPTIONS)
       set(a "${a}:${AUVGRAV_DDS_ASAN_OPTIONS}")
     endif()
-    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=${a}" "LSAN_OPTIONS=${lsan}" "UBSAN_OPTIONS=${ubsan}")
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=${a}" "LSAN_OPTIONS=${lsan}" "UBSAN_OPTIONS=${ubsan}"
+                 "AUVGRAV_TEST_TIME_SCALE=${AUVGRAV_SANITIZE_TIME_SCALE}")
   endforeach()
 endfunction()

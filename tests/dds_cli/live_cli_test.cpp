@@ -8,6 +8,7 @@
 #include "run_cli.hpp"
 #include "../support/dds_domain.hpp"
 #include "../support/files.hpp"
+#include "../support/time_scale.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -49,8 +50,8 @@ struct LiveProcess {
   std::thread thread;
   LiveProcess(const std::string& out, int dom, std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {"live",        "--out",          out,   "--domain-id",      std::to_string(dom),
-                                     "--transport", "shm",            "--idle-exit-s", "3", "--max-duration-s",
-                                     "150",         "--json"};
+                                     "--transport", "shm",            "--idle-exit-s", auvgrav::test::scaled_seconds_arg(3),
+                                     "--max-duration-s", "150", "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
     thread = std::thread([this, args] { result = run_cli(args); });
   }
