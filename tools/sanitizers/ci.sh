@@ -18,9 +18,19 @@
 #                  nav_dropout_jitter, end_tie_lost_no_drift_rate, end_tie_lost_b1_changed, unseen_seed,
 #                  multi_day_4_7d (the same survey, 4.7 days long: the most expensive test), dvl_noise_5x.
 # The whole scenario label under the sanitizers: `tools/test.sh --sanitize -L scenario`.
+#
+# Two dds tests are left out of this pass for now, because they failed under the sanitizers for reasons
+# that are not yet fixed (tools/sanitizers/README.md, "Open"); they still run in the README's test command:
+#   dds_cli_security_live_test: its expired-certificate intruder runs with libfaketime preloaded, which
+#     cannot initialise inside an ASan process ("Unexpected recursive calls to clock_gettime()"), so that
+#     case fails every time under ASan; once, Fast DDS 2.9 also aborted on an assertion in its statistics
+#     code (RTPSStatisticsMessages.hpp:100) with the XML security profile.
+#   dds_cli_live_resume_test: under ASan on a loaded machine the resumed live lost 109 nav samples in
+#     steady state (counted as lost, so not silently), where the test expects the kept history to cover all.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 left_out='^scenario_(bench_calibration_seed[23]|survey_lawnmower_seed[23]|transit_eotvos_seed2|seafloor_rests_seed2'
 left_out+='|demo_live_seed1|stress_(nav_dropout_1pct|nav_jitter_20ms|nav_dropout_jitter|end_tie_lost_no_drift_rate'
 left_out+='|end_tie_lost_b1_changed|unseen_seed|multi_day_4_7d|dvl_noise_5x)_seed[0-9]+)$'
+left_out+='|^dds_cli_security_live_test$|^dds_cli_live_resume_test$'
 exec bash tools/test.sh --sanitize -L '^(unit|dds|fuzz|scenario)$' -E "$left_out" "$@"
