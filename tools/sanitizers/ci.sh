@@ -16,7 +16,9 @@
 #                  demo_live 1; strong_motion 2 is kept (1 s);
 #   stress variants whose path a kept one already takes: nav_dropout_1pct, nav_jitter_20ms,
 #                  nav_dropout_jitter, end_tie_lost_no_drift_rate, end_tie_lost_b1_changed, unseen_seed,
-#                  multi_day_4_7d (the same survey, 4.7 days long: the most expensive test), dvl_noise_5x.
+#                  multi_day_4_7d (the same survey, 4.7 days long: the most expensive test), dvl_noise_5x;
+#   scenario_ensemble_coverage: 16 short surveys of the kept code paths (a statistical check of sigma over
+#                  seeds, ~3 min in Release, ~25 min under the sanitizers).
 # The whole scenario label under the sanitizers: `tools/test.sh --sanitize -L scenario`.
 #
 # Two dds tests are left out of this pass for now, because they failed under the sanitizers for reasons
@@ -32,5 +34,6 @@ cd "$(dirname "$0")/../.."
 left_out='^scenario_(bench_calibration_seed[23]|survey_lawnmower_seed[23]|transit_eotvos_seed2|seafloor_rests_seed2'
 left_out+='|demo_live_seed1|stress_(nav_dropout_1pct|nav_jitter_20ms|nav_dropout_jitter|end_tie_lost_no_drift_rate'
 left_out+='|end_tie_lost_b1_changed|unseen_seed|multi_day_4_7d|dvl_noise_5x)_seed[0-9]+)$'
+left_out+='|^scenario_ensemble_coverage$'
 left_out+='|^dds_cli_security_live_test$|^dds_cli_live_resume_test$'
 exec bash tools/test.sh --sanitize -L '^(unit|dds|fuzz|scenario)$' -E "$left_out" "$@"
