@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The sanitizer pass that .ci/run runs after the README's test command: `tools/test.sh --sanitize` (clang,
+# The sanitizer pass meant for CI after the README's test command (.ci/run does not call it yet; its header
+# says why): `tools/test.sh --sanitize` (clang,
 # ASan + UBSan with leak checking, build-asan/) over the labels unit, dds and fuzz in full and over a
 # subset of scenario. Extra arguments go to ctest (after the selection).
 #

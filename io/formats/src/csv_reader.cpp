@@ -465,7 +465,7 @@ class CsvStream {
         our_names_(std::move(our_names)) {
     if (dialect_) {
       for (const char c : dialect_->delimiters) is_delim_[static_cast<unsigned char>(c)] = true;
-      if (dialect_->whitespace) is_delim_[' '] = is_delim_['\t'] = true;
+      if (dialect_->whitespace) is_delim_[static_cast<unsigned char>(' ')] = is_delim_[static_cast<unsigned char>('\t')] = true;
     }
     if (paths_.empty()) throw std::invalid_argument(std::string(kind_) + " input: no files given");
     // The map's keys must be ours; two of ours may not read the same file column.
