@@ -39,7 +39,9 @@ using namespace std::chrono_literals;
 namespace {
 
 const std::string kScenario = std::string(AUVGRAV_SOURCE_DIR) + "/tests/data/scenarios/dds_short.yaml";
-constexpr const char* kPublishUntilS = "500";  // 500 triax (1 Hz) + 5000 nav (10 Hz): 5 s at x100
+constexpr const char* kPublishUntilS = "1000";  // 1000 triax (1 Hz) + 10000 nav (10 Hz): 10 s at x100
+// (6 s of stream after the 2.5-s partitions: under load the rediscovery once took longer than the 1.5 s
+// that 5 s left, and the samples after the partition, never received, could not be counted)
 
 int domain(int offset) { return auvgrav::test::reserved_dds_domain(200, 224, offset); }
 
