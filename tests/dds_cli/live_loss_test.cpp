@@ -13,6 +13,7 @@
 #include "auvgrav/io/recording/recording.hpp"
 #include "auvgrav/models/time.hpp"
 #include "run_cli.hpp"
+#include "checkpoint_inputs.hpp"
 #include "spawned.hpp"
 #include "../support/dds_domain.hpp"
 #include "../support/files.hpp"
@@ -51,14 +52,7 @@ struct TempDir : auvgrav::test::TempDir {
 
 using Env = std::vector<std::pair<std::string, std::string>>;
 
-std::uint64_t checkpoint_inputs(const std::string& out) {
-  try {
-    const auto j = nlohmann::json::parse(slurp(fs::path(out) / "checkpoint.json"));
-    return j.at("inputs_recorded").at("triax").get<std::uint64_t>() + j.at("inputs_recorded").at("nav").get<std::uint64_t>();
-  } catch (const std::exception&) {
-    return 0;
-  }
-}
+using auvgrav::test::checkpoint_inputs;
 
 struct Outcome {
   CliResult live, sim;

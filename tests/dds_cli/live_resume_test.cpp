@@ -14,6 +14,7 @@
 // Real processes over shared memory on this host; every wait is bounded and the temp folder removed.
 #include "auvgrav/io/recording/recording.hpp"
 #include "run_cli.hpp"
+#include "checkpoint_inputs.hpp"
 #include "spawned.hpp"
 #include "../support/dds_domain.hpp"
 #include "../support/files.hpp"
@@ -67,15 +68,7 @@ std::vector<std::string> live_args(const std::string& out, int dom, std::vector<
   return a;
 }
 
-// Inputs recorded so far, from the checkpoint (0 while there is none).
-std::uint64_t checkpoint_inputs(const std::string& out) {
-  try {
-    const auto j = nlohmann::json::parse(slurp(fs::path(out) / "checkpoint.json"));
-    return j.at("inputs_recorded").at("triax").get<std::uint64_t>() + j.at("inputs_recorded").at("nav").get<std::uint64_t>();
-  } catch (const std::exception&) {
-    return 0;
-  }
-}
+using auvgrav::test::checkpoint_inputs;
 
 struct Row {
   std::int64_t t_ms = 0;

@@ -22,15 +22,7 @@ namespace {
 
 Scenario quiet() { return test::quiet_scenario(); }
 
-Leg leg(Leg::Kind kind, double heading, double speed, double depth, double duration) {
-  Leg l;
-  l.kind = kind;
-  l.heading_deg = heading;
-  l.speed_mps = speed;
-  l.depth_m = depth;
-  l.duration_s = duration;
-  return l;
-}
+using test::leg;
 
 struct Result {
   std::vector<engine::TrackPoint> track;

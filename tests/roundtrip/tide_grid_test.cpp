@@ -20,15 +20,7 @@ using namespace auvgrav::scenarios;
 
 namespace {
 
-Leg leg(Leg::Kind kind, double heading, double speed, double depth, double duration) {
-  Leg l;
-  l.kind = kind;
-  l.heading_deg = heading;
-  l.speed_mps = speed;
-  l.depth_m = depth;
-  l.duration_s = duration;
-  return l;
-}
+using test::leg;
 
 struct Feed : SimulationSink {
   engine::Pipeline* p = nullptr;

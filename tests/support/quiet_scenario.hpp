@@ -25,4 +25,15 @@ inline scenarios::Scenario quiet_scenario() {
   return s;
 }
 
+/// A leg of the trajectory plan: kind, heading (deg), speed (m/s), depth (m), duration (s).
+inline scenarios::Leg leg(scenarios::Leg::Kind kind, double heading, double speed, double depth, double duration) {
+  scenarios::Leg l;
+  l.kind = kind;
+  l.heading_deg = heading;
+  l.speed_mps = speed;
+  l.depth_m = depth;
+  l.duration_s = duration;
+  return l;
+}
+
 }  // namespace auvgrav::test
