@@ -48,6 +48,15 @@ void report_live(Report& report, const io::OnboardSummary& s) {
   report.add("output_latency_count", static_cast<double>(s.output_latency.count));
   report.add("output_latency_p50_s", s.output_latency.p50_s, "s");
   report.add("output_latency_p99_s", s.output_latency.p99_s, "s");
+  const std::pair<const char*, const io::LatencySummary*> parts[] = {
+      {"transport", &s.transport_latency}, {"nav_wait", &s.nav_wait_latency},
+      {"queue", &s.queue_latency},         {"engine", &s.engine_latency},
+      {"all_but_nav_wait", &s.all_but_nav_wait_latency}, {"record_call", &s.record_call}};
+  for (const auto& [name, l] : parts) {
+    report.add(std::string("latency_") + name + "_p50_s", l->p50_s, "s");
+    report.add(std::string("latency_") + name + "_p99_s", l->p99_s, "s");
+    report.add(std::string("latency_") + name + "_max_s", l->max_s, "s");
+  }
   report.add("latency_note", std::string(io::kOnboardLatencyNote));
   report.add("elapsed_s", s.elapsed_s, "s");
   report.add("triax_samples_per_s", s.elapsed_s > 0 ? static_cast<double>(s.counters.triax_in) / s.elapsed_s : 0.0);

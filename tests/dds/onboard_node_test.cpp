@@ -149,6 +149,17 @@ TEST(OnboardNode, RunsInAThreadReceivesEverythingStopsOnRequestAndReplaysIdentic
   EXPECT_GE(summary.checkpoints, 2u);
   EXPECT_FALSE(summary.resume);
   EXPECT_GT(summary.latency.count, 0u);
+  // The breakdown splits every counted epoch's latency: each part is counted for each of them, none is
+  // negative, and the parts other than the wait for the navigation cannot exceed the whole (they add up to it).
+  for (const io::LatencySummary* part :
+       {&summary.transport_latency, &summary.nav_wait_latency, &summary.queue_latency, &summary.engine_latency,
+        &summary.all_but_nav_wait_latency}) {
+    EXPECT_EQ(part->count, summary.latency.count);
+    EXPECT_GE(part->p50_s, 0.0);
+    EXPECT_LE(part->p50_s, part->p99_s + 1e-12);
+  }
+  EXPECT_LE(summary.all_but_nav_wait_latency.max_s, summary.latency.max_s * 1.013);  // histogram bins ±1.2 %
+  EXPECT_EQ(summary.record_call.count, pub.triax + pub.nav);
 
   const io::RecordingStats rs = io::RecordingReader(summary.recording_dir).stats();
   EXPECT_EQ(rs.triax, pub.triax);

@@ -28,7 +28,15 @@ const char* const kOnboardLatencyNote =
     "latency_*: triax sample source time stamp -> wall time its epoch was processed; output_latency_*: -> wall "
     "time of the first gravity output after it. The causal low-pass adds filter_delay_s on top: the output "
     "that first includes a sample is stamped filter_delay_s before it, so the gravity value *at* a sample's "
-    "time is published filter_delay_s (data time) later.";
+    "time is published filter_delay_s (data time) later. latency_breakdown splits latency per epoch: transport "
+    "(source stamp -> received by this participant, Fast DDS's reception stamp; across machines it includes "
+    "the clock offset), nav_wait (-> the input that completed the epoch's window was received: the physical "
+    "wait for the navigation the epoch needs, velocity_smoothing_s / 2 ahead plus the next fix), queue (that "
+    "input received, or the triax sample if later -> taken by live's loop: backlog, checkpoints and status "
+    "publishing stall it), engine "
+    "(taken -> epoch processed: its recording and the engine's work); all_but_nav_wait = transport + queue "
+    "+ engine. record_call: one recorder call (SQLite insert; the commit is in checkpoint_*). Epochs that only "
+    "the end of the stream completes (processed at the stop) are not counted.";
 
 const char* const kOnboardLossNote =
     "triax_lost: samples that never arrived, from the gaps of the triax seq (exact); nav_lost: from the gaps of "
@@ -240,8 +248,17 @@ struct OnboardNode::Impl {
   // Latency: from a triax sample's source time stamp (the writer's clock) to the wall time the engine
   // processed its epoch (EpochTap), and to the wall time of the first gravity output after that
   // (the output that includes it; its time stamp is filter_delay_s earlier than the newest sample).
-  std::deque<std::pair<std::int64_t, std::int64_t>> pending;  // (t_ns, source_time_ns) of pushed triax
+  struct Pending {
+    std::int64_t t_ns, source_ns, receive_ns;
+  };
+  std::deque<Pending> pending;  // pushed triax, oldest first
+  // The input being pushed (wall ns): when it was received and when the loop took it; the epochs it
+  // completes are attributed to it (0 while a resume replays the recording: no latency then).
+  std::int64_t cur_receive_ns = 0, cur_taken_ns = 0;
+  bool finishing = false;
   LatencyHistogram epoch_latency, output_latency;
+  LatencyHistogram transport_latency, nav_wait_latency, queue_latency, engine_latency, all_but_nav_wait_latency,
+      record_call;
   std::int64_t newest_processed_source_ns = 0;
   bool output_pending = false;
   std::optional<engine::Pipeline> pipeline;  // last: its callbacks use everything above
@@ -361,11 +378,30 @@ OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
   status_writer.emplace(*node);
   const auto on_epoch = [this](const engine::EpochTerms& e) {
     if (tie) on_tie_epoch(*tie, *pipeline, e, "live", o.log);
-    while (!pending.empty() && pending.front().first != e.t_sensor_ns) pending.pop_front();  // rejected ones
+    while (!pending.empty() && pending.front().t_ns != e.t_sensor_ns) pending.pop_front();  // rejected ones
     if (pending.empty()) return;
+    if (finishing) {  // the end of the stream completes these epochs, not an input: no latency
+      pending.pop_front();
+      return;
+    }
     const std::int64_t now = wall_ns();
-    epoch_latency.add(seconds_from_ns(now - pending.front().second));
-    newest_processed_source_ns = pending.front().second;
+    const Pending& p = pending.front();
+    epoch_latency.add(seconds_from_ns(now - p.source_ns));
+    if (cur_taken_ns > 0) {
+      const double transport = seconds_from_ns(p.receive_ns - p.source_ns);
+      // The input that completed the epoch may have been received before the triax sample (the topics are
+      // taken in turn): then nothing was waited for, and the queue counts from the triax sample's reception.
+      // The four parts add up to the whole latency exactly.
+      const std::int64_t ready_ns = std::max(cur_receive_ns, p.receive_ns);
+      const double queue = seconds_from_ns(cur_taken_ns - ready_ns);
+      const double engine = seconds_from_ns(now - cur_taken_ns);
+      transport_latency.add(transport);
+      nav_wait_latency.add(seconds_from_ns(ready_ns - p.receive_ns));
+      queue_latency.add(queue);
+      engine_latency.add(engine);
+      all_but_nav_wait_latency.add(transport + queue + engine);
+    }
+    newest_processed_source_ns = p.source_ns;
     output_pending = true;
     pending.pop_front();
   };
@@ -541,9 +577,12 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
           if (first_new[0]) ++boundary_duplicates[0];
         } else {
           on_new(0, s.t_ns, s.seq, in.writer_id);
+          cur_receive_ns = in.receive_time_ns;
+          cur_taken_ns = wall_ns();
           recorder->record(s, in.receive_time_ns);
+          record_call.add(seconds_from_ns(wall_ns() - cur_taken_ns));
           last_t[0] = s.t_ns;
-          pending.emplace_back(s.t_ns, in.source_time_ns);
+          pending.push_back({s.t_ns, in.source_time_ns, in.receive_time_ns});
           if (pending.size() > 1000000) pending.pop_front();  // bounded (a long navigation outage)
           pl.push_triax(s);
         }
@@ -554,7 +593,10 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
           if (first_new[1]) ++boundary_duplicates[1];
         } else {
           on_new(1, s.t_ns, 0, in.writer_id);
+          cur_receive_ns = in.receive_time_ns;
+          cur_taken_ns = wall_ns();
           recorder->record(s, in.receive_time_ns);
+          record_call.add(seconds_from_ns(wall_ns() - cur_taken_ns));
           last_t[1] = s.t_ns;
           pl.push_nav(s);
         }
@@ -620,6 +662,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   // files are complete; a later --resume cuts the tail off again and continues the sequence.
   last_tracks = checkpoint();
   const std::uint64_t seq_outputs = outputs;
+  finishing = true;
   pl.finish();
   if (tie) finish_ties(*tie, "live", o.log);
   gravity->wait_for_acknowledgments(std::chrono::milliseconds(2000));
@@ -641,6 +684,12 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   s.filter_delay_s = pl.filter_delay_s();
   s.latency = latency_summary(epoch_latency);
   s.output_latency = latency_summary(output_latency);
+  s.transport_latency = latency_summary(transport_latency);
+  s.nav_wait_latency = latency_summary(nav_wait_latency);
+  s.queue_latency = latency_summary(queue_latency);
+  s.engine_latency = latency_summary(engine_latency);
+  s.all_but_nav_wait_latency = latency_summary(all_but_nav_wait_latency);
+  s.record_call = latency_summary(record_call);
   s.elapsed_s = elapsed;
   s.checkpoints = checkpoints;
   s.checkpoint_mean_s = checkpoints ? checkpoint_total_s / static_cast<double>(checkpoints) : 0.0;
@@ -679,6 +728,9 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
                           {"seq_restarts", l.seq_restarts},
                           {"out_of_order", l.out_of_order},
                           {"dds_sample_lost", l.dds_sample_lost}};
+  };
+  const auto latency_json = [](const LatencySummary& l) {
+    return nlohmann::json{{"count", l.count}, {"p50_s", l.p50_s}, {"p99_s", l.p99_s}, {"max_s", l.max_s}};
   };
   nlohmann::json resume_json = nullptr;
   if (ck) {
@@ -739,6 +791,13 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
        {"output_latency_p99_s", s.output_latency.p99_s},
        {"filter_delay_s", s.filter_delay_s},
        {"latency_note", kOnboardLatencyNote},
+       {"latency_breakdown",
+        {{"transport", latency_json(s.transport_latency)},
+         {"nav_wait", latency_json(s.nav_wait_latency)},
+         {"queue", latency_json(s.queue_latency)},
+         {"engine", latency_json(s.engine_latency)},
+         {"all_but_nav_wait", latency_json(s.all_but_nav_wait_latency)},
+         {"record_call", latency_json(s.record_call)}}},
        {"checkpoints", s.checkpoints},
        {"checkpoint_mean_s", s.checkpoint_mean_s},
        {"checkpoint_max_s", s.checkpoint_max_s},

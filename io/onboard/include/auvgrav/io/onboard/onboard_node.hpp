@@ -165,6 +165,13 @@ struct OnboardSummary {
   /// latency: triax sample source time stamp → wall time its epoch was processed; output_latency: → wall time
   /// of the first gravity output after it (kOnboardLatencyNote).
   LatencySummary latency, output_latency;
+  /// latency split per epoch (kOnboardLatencyNote): transport (source stamp → received), nav_wait (received →
+  /// the input that completed the epoch's window was received: the physical wait for the navigation the
+  /// epoch needs), queue (that input received, or the triax sample if later → taken by live's loop), engine
+  /// (taken → epoch processed: recording it and the engine's work); the four add up to latency.
+  /// all_but_nav_wait = transport + queue + engine. record_call: one recorder call (any input), s.
+  LatencySummary transport_latency, nav_wait_latency, queue_latency, engine_latency, all_but_nav_wait_latency,
+      record_call;
   double elapsed_s = 0;  ///< listening, s
   std::uint64_t checkpoints = 0;
   double checkpoint_mean_s = 0, checkpoint_max_s = 0;
