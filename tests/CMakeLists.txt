@@ -21,8 +21,9 @@ auvgrav_add_test_dir(thermal LIBS auvgrav::thermal)
 auvgrav_add_test_dir(drift LIBS auvgrav::drift Ceres::ceres)
 auvgrav_add_test_dir(scenarios LIBS auvgrav::scenarios)
 auvgrav_add_test_dir(io LIBS auvgrav::io)
-# The live node's loss accounting (a private header of io/onboard).
+# The live node's loss accounting and checkpoint writer (private headers of io/onboard).
 target_include_directories(io_stream_tracker_test PRIVATE ${PROJECT_SOURCE_DIR}/io/onboard/src)
+target_include_directories(io_checkpoint_writer_test PRIVATE ${PROJECT_SOURCE_DIR}/io/onboard/src)
 auvgrav_add_test_dir(dds LIBS auvgrav::io LABELS dds)
 # The 10 000-sample burst (dds_process_test, TenThousandBurst*) was a known issue until issue #5: Fast DDS
 # 2.9's KEEP_ALL write() returned false long before max_blocking_time (io/dds/src/dds.cpp now offers the sample

@@ -45,6 +45,7 @@ void report_live(Report& report, const io::OnboardSummary& s) {
   report.add("latency_p50_s", s.latency.p50_s, "s");
   report.add("latency_p99_s", s.latency.p99_s, "s");
   report.add("latency_max_s", s.latency.max_s, "s");
+  report.add("latency_epochs_at_stop", static_cast<double>(s.latency_epochs_at_stop));
   report.add("output_latency_count", static_cast<double>(s.output_latency.count));
   report.add("output_latency_p50_s", s.output_latency.p50_s, "s");
   report.add("output_latency_p99_s", s.output_latency.p99_s, "s");
@@ -63,6 +64,9 @@ void report_live(Report& report, const io::OnboardSummary& s) {
   report.add("checkpoints", static_cast<double>(s.checkpoints));
   report.add("checkpoint_mean_s", s.checkpoint_mean_s, "s");
   report.add("checkpoint_max_s", s.checkpoint_max_s, "s");
+  report.add("checkpoint_write_mean_s", s.checkpoint_write_mean_s, "s");
+  report.add("checkpoint_write_max_s", s.checkpoint_write_max_s, "s");
+  report.add("checkpoints_superseded", static_cast<double>(s.checkpoints_superseded));
   if (s.resume) {
     const io::ResumeSummary& r = *s.resume;
     report.add("resumed", 1.0);
@@ -106,9 +110,9 @@ void add_live(CLI::App& app, Context& ctx) {
                 "Subscribe to triax/nav VOLATILE (to match third-party VOLATILE writers); the default "
                 "TRANSIENT_LOCAL receives the publishers' history on a restart");
   sub->add_option("--sync", o->sync,
-                  "full: every recording commit and checkpoint is fsync'ed (track files too), so a power loss "
-                  "cannot leave a checkpoint ahead of the recording; normal: SQLite synchronous=NORMAL, safe "
-                  "against a process crash only")
+                  "full: before each checkpoint the recording and the track files are fsync'ed, then the "
+                  "checkpoint (off the live loop), so a power loss cannot leave a checkpoint ahead of them; "
+                  "normal: nothing is fsync'ed, safe against a process crash only")
       ->check(CLI::IsMember({"full", "normal"}))
       ->capture_default_str();
   // Loss and the exit code (README, "Loss accounting"): every lost sample is counted and warned about; a

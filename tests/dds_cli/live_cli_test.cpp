@@ -146,7 +146,12 @@ TEST_F(LiveRun, EveryPublishedSampleIsReceivedAndRecordedAndReplayIsIdentical) {
   EXPECT_EQ(metadata_count(rec, "/auvgrav/nav"), n_nav);
   EXPECT_EQ(metadata_count(rec, "/auvgrav/gravity"), l["outputs"].get<std::uint64_t>());
   // Latency figures are present and plausible.
-  EXPECT_EQ(l["latency_count"].get<std::uint64_t>(), l["triax_used"].get<std::uint64_t>());
+  // Every used epoch is counted, but those only the end of the stream completed (the nav look-ahead of
+  // velocity_smoothing_s / 2 never came): 15 s of 1 Hz triax here.
+  EXPECT_EQ(l["latency_count"].get<std::uint64_t>() + l["latency_epochs_at_stop"].get<std::uint64_t>(),
+            l["triax_used"].get<std::uint64_t>());
+  EXPECT_GE(l["latency_epochs_at_stop"].get<std::uint64_t>(), 10u);
+  EXPECT_LE(l["latency_epochs_at_stop"].get<std::uint64_t>(), 20u);
   EXPECT_GT(l["latency_p50_s"].get<double>(), 0.0);
   EXPECT_GE(l["latency_p99_s"].get<double>(), l["latency_p50_s"].get<double>());
   EXPECT_GT(l["filter_delay_s"].get<double>(), 0.0);

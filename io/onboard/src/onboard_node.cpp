@@ -236,6 +236,7 @@ struct OnboardNode::Impl {
   // In creation order (destroyed in reverse, as before the node was a class).
   std::optional<Recorder> recorder;
   std::optional<TrackWriterSet> writers;
+  std::optional<onboard::CheckpointWriter> checkpoint_writer;  // after the files it makes durable
   std::optional<DdsNode> node;
   std::optional<InputSubscriber> inputs;
   std::optional<GravityWriter> gravity;
@@ -256,6 +257,7 @@ struct OnboardNode::Impl {
   // completes are attributed to it (0 while a resume replays the recording: no latency then).
   std::int64_t cur_receive_ns = 0, cur_taken_ns = 0;
   bool finishing = false;
+  std::uint64_t epochs_at_stop = 0;
   LatencyHistogram epoch_latency, output_latency;
   LatencyHistogram transport_latency, nav_wait_latency, queue_latency, engine_latency, all_but_nav_wait_latency,
       record_call;
@@ -287,7 +289,8 @@ struct OnboardNode::Impl {
 
   explicit Impl(OnboardConfig config);
   OnboardSummary run(const StopToken& stop);
-  void write_checkpoint(bool clean, const TrackSetPosition& tracks, std::uint64_t seq_outputs);
+  std::string checkpoint_text(bool clean, const TrackSetPosition& tracks, std::uint64_t seq_outputs);
+  std::vector<std::filesystem::path> durable_files() const;
   TrackSetPosition checkpoint();
   OnboardStatus current_status(OnboardStatus::Phase phase, double elapsed_s) const;
   void set_status(OnboardStatus s) {
@@ -345,7 +348,10 @@ OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
   std::filesystem::create_directories(o.out_dir);
   RecorderOptions ropt;
   ropt.append = o.resume;
-  ropt.synchronous_full = o.sync_full;
+  // NORMAL even with --sync full: a FULL commit fsyncs inside the recorder's lock, which stalls the live
+  // loop (and its latency) for the disk's time. The checkpoint writer fsyncs the WAL instead, off the loop,
+  // before each checkpoint, so what a checkpoint counts is durable all the same.
+  ropt.synchronous_full = false;
   recorder.emplace(rec_dir, ropt);
   if (ck) {
     const auto at = recorder->stats_at_open();
@@ -368,6 +374,7 @@ OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
   topt.append = o.resume;
   if (ck) topt.cut_to = ck->tracks;
   writers.emplace(o.out_dir, topt);
+  checkpoint_writer.emplace(ckpt_path, durable_files(), o.sync_full);
   rec_abs = std::filesystem::absolute(rec_dir).lexically_normal().string();
   rec_rel = onboard::recording_relative_to_out(o.out_dir, rec_dir);
   node.emplace(o.dds);
@@ -381,6 +388,7 @@ OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
     while (!pending.empty() && pending.front().t_ns != e.t_sensor_ns) pending.pop_front();  // rejected ones
     if (pending.empty()) return;
     if (finishing) {  // the end of the stream completes these epochs, not an input: no latency
+      ++epochs_at_stop;
       pending.pop_front();
       return;
     }
@@ -445,7 +453,12 @@ OnboardStatus OnboardNode::Impl::current_status(OnboardStatus::Phase phase, doub
   return s;
 }
 
-void OnboardNode::Impl::write_checkpoint(bool clean, const TrackSetPosition& tracks, std::uint64_t seq_outputs) {
+std::vector<std::filesystem::path> OnboardNode::Impl::durable_files() const {
+  return {recorder->db_path(), recorder->db_path() + "-wal", writers->csv_path(), writers->geojson_path(),
+          writers->mgd77t_path()};
+}
+
+std::string OnboardNode::Impl::checkpoint_text(bool clean, const TrackSetPosition& tracks, std::uint64_t seq_outputs) {
   const RecordingStats rs = recorder->stats();
   nlohmann::json j = {
       {"format", onboard::kCheckpointFormat},
@@ -465,16 +478,17 @@ void OnboardNode::Impl::write_checkpoint(bool clean, const TrackSetPosition& tra
       {"note", "auvgrav live --resume reads this; tracks: file sizes and points up to the last checkpoint "
                "(cut back to them on resume); clean: written after a clean stop, whose filter-tail outputs "
                "(after these positions) are replaced on resume"}};
-  onboard::write_atomically(ckpt_path, j.dump(2) + "\n");
+  return j.dump(2) + "\n";
 }
 
-// A checkpoint: the recording committed first, then the track files flushed (so everything the
-// checkpoint counts is on disk before it is written).
+// A checkpoint: the recording committed first, then the track files flushed to the OS; the checkpoint
+// writer makes them durable (--sync full) before it writes checkpoint.json, off this thread, so everything
+// the checkpoint counts is on disk before it is written. checkpoint_*_s: this thread's time.
 TrackSetPosition OnboardNode::Impl::checkpoint() {
   const auto t0 = std::chrono::steady_clock::now();
   recorder->flush();
-  const TrackSetPosition tracks = writers->flush(o.sync_full);
-  write_checkpoint(false, tracks, outputs);
+  const TrackSetPosition tracks = writers->flush(false);
+  checkpoint_writer->submit(checkpoint_text(false, tracks, outputs));
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++checkpoints;
   checkpoint_total_s += dt;
@@ -668,7 +682,11 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   gravity->wait_for_acknowledgments(std::chrono::milliseconds(2000));
   recorder->close();
   writers->close();
-  write_checkpoint(true, last_tracks, seq_outputs);
+  checkpoint_writer->drain();  // the clean checkpoint comes last
+  if (o.sync_full) {
+    for (const auto& f : durable_files()) onboard::fsync_path(f);
+  }
+  onboard::write_atomically(ckpt_path, checkpoint_text(true, last_tracks, seq_outputs), o.sync_full);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_live_summary(o.process, tie ? tie->current() : o.calibration, pl, outputs, elapsed, o.out_dir,
                      calibration_source(o.calibration, tie.get()));
@@ -684,6 +702,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   s.filter_delay_s = pl.filter_delay_s();
   s.latency = latency_summary(epoch_latency);
   s.output_latency = latency_summary(output_latency);
+  s.latency_epochs_at_stop = epochs_at_stop;
   s.transport_latency = latency_summary(transport_latency);
   s.nav_wait_latency = latency_summary(nav_wait_latency);
   s.queue_latency = latency_summary(queue_latency);
@@ -694,6 +713,10 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   s.checkpoints = checkpoints;
   s.checkpoint_mean_s = checkpoints ? checkpoint_total_s / static_cast<double>(checkpoints) : 0.0;
   s.checkpoint_max_s = checkpoint_max_s;
+  const std::uint64_t written = checkpoint_writer->written();
+  s.checkpoint_write_mean_s = written ? checkpoint_writer->total_s() / static_cast<double>(written) : 0.0;
+  s.checkpoint_write_max_s = checkpoint_writer->max_s();
+  s.checkpoints_superseded = checkpoint_writer->superseded();
   s.ties = tie;
   for (int k = 0; k < 2; ++k) {
     LossSummary& l = k == 0 ? s.triax_loss : s.nav_loss;
@@ -786,6 +809,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
        {"latency_p50_s", s.latency.p50_s},
        {"latency_p99_s", s.latency.p99_s},
        {"latency_max_s", s.latency.max_s},
+       {"latency_epochs_at_stop", s.latency_epochs_at_stop},
        {"output_latency_count", s.output_latency.count},
        {"output_latency_p50_s", s.output_latency.p50_s},
        {"output_latency_p99_s", s.output_latency.p99_s},
@@ -801,6 +825,9 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
        {"checkpoints", s.checkpoints},
        {"checkpoint_mean_s", s.checkpoint_mean_s},
        {"checkpoint_max_s", s.checkpoint_max_s},
+       {"checkpoint_write_mean_s", s.checkpoint_write_mean_s},
+       {"checkpoint_write_max_s", s.checkpoint_write_max_s},
+       {"checkpoints_superseded", s.checkpoints_superseded},
        {"sync", o.sync_full ? "full" : "normal"},
        {"resume", resume_json}});
   set_phase(OnboardStatus::Phase::kStopped, elapsed);

@@ -69,21 +69,113 @@ std::string ties_fingerprint_text(const std::string& ties_file, double tie_b1_ch
   return t.str();
 }
 
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
+void write_atomically(const std::filesystem::path& path, const std::string& text, bool durable) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
   bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-  ok = ::fsync(fd) == 0 && ok;
+  if (durable) ok = ::fsync(fd) == 0 && ok;
   ok = ::close(fd) == 0 && ok;
   if (!ok) throw std::runtime_error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+  if (!durable) return;
   const int dfd = ::open(path.parent_path().empty() ? "." : path.parent_path().c_str(), O_RDONLY | O_DIRECTORY);
   if (dfd >= 0) {
     ::fsync(dfd);
     ::close(dfd);
+  }
+}
+
+void fsync_path(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) return;
+    throw std::runtime_error("cannot open '" + path.string() + "' to sync it: " + std::strerror(errno));
+  }
+  const bool ok = ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!ok) throw std::runtime_error("cannot sync '" + path.string() + "': " + std::strerror(err));
+}
+
+CheckpointWriter::CheckpointWriter(std::filesystem::path checkpoint, std::vector<std::filesystem::path> durable_files,
+                                   bool durable)
+    : path_(std::move(checkpoint)), files_(std::move(durable_files)), durable_(durable), worker_([this] { run(); }) {}
+
+CheckpointWriter::~CheckpointWriter() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
+}
+
+void CheckpointWriter::submit(std::string text) {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (error_) std::rethrow_exception(error_);
+    if (pending_) ++superseded_;
+    pending_ = std::move(text);
+  }
+  cv_.notify_all();
+}
+
+void CheckpointWriter::drain() {
+  std::unique_lock<std::mutex> lock(m_);
+  idle_cv_.wait(lock, [this] { return (!pending_ && !busy_) || error_; });
+  if (error_) std::rethrow_exception(error_);
+}
+
+std::uint64_t CheckpointWriter::written() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return written_;
+}
+std::uint64_t CheckpointWriter::superseded() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return superseded_;
+}
+double CheckpointWriter::total_s() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return total_s_;
+}
+double CheckpointWriter::max_s() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return max_s_;
+}
+
+void CheckpointWriter::run() {
+  std::unique_lock<std::mutex> lock(m_);
+  for (;;) {
+    cv_.wait(lock, [this] { return stop_ || (pending_ && !error_); });
+    if (!pending_ || error_) return;  // stop_ with nothing (more) to write
+    std::string text = std::move(*pending_);
+    pending_.reset();
+    busy_ = true;
+    lock.unlock();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::exception_ptr failed;
+    try {
+      if (durable_) {
+        for (const auto& f : files_) fsync_path(f);
+      }
+      write_atomically(path_, text, durable_);
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    lock.lock();
+    busy_ = false;
+    if (failed) {
+      error_ = failed;
+    } else {
+      ++written_;
+      total_s_ += dt;
+      max_s_ = std::max(max_s_, dt);
+    }
+    idle_cv_.notify_all();
   }
 }
 

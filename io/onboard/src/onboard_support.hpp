@@ -11,10 +11,16 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
+#include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace auvgrav::io::onboard {
@@ -70,8 +76,48 @@ std::string ties_fingerprint_text(const std::string& ties_file, double tie_b1_ch
 
 inline nlohmann::json position_json(const TrackFilePosition& p) { return {{"bytes", p.bytes}, {"points", p.points}}; }
 
-// Writes `text` to `path` atomically: path.tmp, fsync, rename, fsync of the folder.
-void write_atomically(const std::filesystem::path& path, const std::string& text);
+// Writes `text` to `path` atomically: path.tmp, (durable: fsync), rename, (durable: fsync of the folder).
+// Without durable, the file is complete or absent after a process crash, not after a power loss.
+void write_atomically(const std::filesystem::path& path, const std::string& text, bool durable = true);
+
+// fsync of a file by its path (its own descriptor: fsync makes the file's data durable, whoever wrote it).
+// A missing file is skipped (e.g. a SQLite WAL not created yet); @throws std::runtime_error on an error.
+void fsync_path(const std::filesystem::path& path);
+
+// Writes checkpoint.json off the live loop. The loop commits the recording and flushes the track files to
+// the OS (fast, no fsync), composes the checkpoint and submits it; this worker then makes those files
+// durable (fsync of each of `durable_files`, with durable) and only then writes the checkpoint atomically,
+// so a checkpoint is never ahead of what is on disk. A checkpoint submitted while the worker is busy
+// replaces one still waiting (the newest wins; counted in superseded). A failure is rethrown by the next
+// submit() or drain().
+class CheckpointWriter {
+ public:
+  CheckpointWriter(std::filesystem::path checkpoint, std::vector<std::filesystem::path> durable_files, bool durable);
+  ~CheckpointWriter();
+  CheckpointWriter(const CheckpointWriter&) = delete;
+  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
+  void submit(std::string text);
+  /// Waits until everything submitted is written; @throws what the worker met.
+  void drain();
+  std::uint64_t written() const;
+  std::uint64_t superseded() const;
+  double total_s() const;  ///< the worker's time (fsyncs and the write), summed
+  double max_s() const;
+
+ private:
+  void run();
+  std::filesystem::path path_;
+  std::vector<std::filesystem::path> files_;
+  bool durable_;
+  mutable std::mutex m_;
+  std::condition_variable cv_, idle_cv_;
+  std::optional<std::string> pending_;
+  bool busy_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::uint64_t written_ = 0, superseded_ = 0;
+  double total_s_ = 0, max_s_ = 0;
+  std::thread worker_;
+};
 
 // What --resume needs from OUT/checkpoint.json. The file is untrusted input (it may come from a copied,
 // moved or edited folder): every field is checked for presence, type and range, and a failure names the

@@ -9,8 +9,10 @@
 /// With ties (live_tie.hpp) it re-estimates the bench calibration's b0 at each mission tie.
 ///
 /// Checkpoint and resume: every OnboardConfig::checkpoint_s and on a clean stop the node commits the
-/// recording, flushes the track files and writes OUT/checkpoint.json atomically (temporary file, fsync,
-/// rename): the recording, the configuration fingerprint, the inputs recorded, the last sample times, the
+/// recording, flushes the track files to the OS and composes OUT/checkpoint.json; a writer thread then
+/// fsyncs the recording (its WAL) and the track files (sync_full) and writes the checkpoint atomically
+/// (temporary file, fsync, rename), so the live loop does not wait for the disk. The checkpoint holds the
+/// recording, the configuration fingerprint, the inputs recorded, the last sample times, the
 /// outputs written and each track file's position. With OnboardConfig::resume the constructor checks the
 /// checkpoint against the configuration and the recording, opens the recording for append and cuts the
 /// track files back to the checkpoint (repairing a partial tail); run() then replays the recording through
@@ -102,8 +104,9 @@ struct OnboardConfig {
   bool durable_inputs = true;
   bool resume = false;         ///< continue the interrupted run in out_dir (see the file comment)
   double checkpoint_s = 1;     ///< checkpoint at most this often, s (> 0)
-  /// true: every recording commit and checkpoint is fsync'ed (track files too), so a power loss cannot leave
-  /// a checkpoint ahead of the recording; false: SQLite synchronous=NORMAL, safe against a process crash only.
+  /// true: before each checkpoint the recording and the track files are fsync'ed (off the live loop), and
+  /// the checkpoint too, so a power loss cannot leave a checkpoint ahead of them; false: nothing is
+  /// fsync'ed (SQLite synchronous=NORMAL), safe against a process crash only.
   bool sync_full = true;
   /// Stop when no input arrived for this long after the publishers left, s (0 = only the stop token).
   /// With idle_exit_s > 0 and no input at all within wait_for_publishers_s + idle_exit_s, run() throws.
@@ -165,6 +168,9 @@ struct OnboardSummary {
   /// latency: triax sample source time stamp → wall time its epoch was processed; output_latency: → wall time
   /// of the first gravity output after it (kOnboardLatencyNote).
   LatencySummary latency, output_latency;
+  /// Epochs only the end of the stream completed (processed at the stop, the look-ahead never came): not
+  /// in the latency figures.
+  std::uint64_t latency_epochs_at_stop = 0;
   /// latency split per epoch (kOnboardLatencyNote): transport (source stamp → received), nav_wait (received →
   /// the input that completed the epoch's window was received: the physical wait for the navigation the
   /// epoch needs), queue (that input received, or the triax sample if later → taken by live's loop), engine
@@ -174,7 +180,12 @@ struct OnboardSummary {
       record_call;
   double elapsed_s = 0;  ///< listening, s
   std::uint64_t checkpoints = 0;
+  /// The live loop's time per checkpoint (commit, flush to the OS, compose): what it stalls the inputs.
   double checkpoint_mean_s = 0, checkpoint_max_s = 0;
+  /// The checkpoint writer's time (fsyncs with sync_full, then checkpoint.json), off the loop; checkpoints
+  /// replaced by a newer one while the writer was busy are counted in checkpoints_superseded.
+  double checkpoint_write_mean_s = 0, checkpoint_write_max_s = 0;
+  std::uint64_t checkpoints_superseded = 0;
   std::optional<ResumeSummary> resume;
   std::shared_ptr<const LiveTieCalibration> ties;  ///< null without ties_file
 };
