@@ -36,6 +36,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(netCDF REQUIRED CONFIG)   # netcdf-c (libnetcdf-dev): anomaly.nc (io/formats/netcdf_track.hpp)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)   # libssl-dev: SHA-256 of the RIHS01 type hashes in recordings
 find_package(fmt REQUIRED)   # libfmt-dev: Dragonbox shortest doubles for the CSV writers (io/formats/csv.hpp)
 
 # --- modules, in dependency order (each depends only on those above it) ---

@@ -24,6 +24,7 @@ auvgrav_add_module(io
     dds/src/dds_test_faults.cpp
     recording/src/recording.cpp
     recording/src/recording_sources.cpp
+    recording/src/ros2_type_hash.cpp
     formats/src/csv_reader.cpp
     formats/src/input_profile.cpp
     formats/src/input_profile_readers.cpp
@@ -45,7 +46,7 @@ auvgrav_add_module(io
     report/src/html_report.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
   PUBLIC_DEPS auvgrav::models auvgrav::engine auvgrav::scenarios auvgrav::drift auvgrav::crossovers auvgrav::tumble
-  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3 netCDF::netcdf fmt::fmt)
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json auvgrav_dds_types SQLite::SQLite3 netCDF::netcdf fmt::fmt OpenSSL::Crypto)
 # The report's chart and map libraries come from Debian (libjs-chart.js, libjs-leaflet; tools/install-deps.sh)
 # and are inlined, with our report script and style, into a generated source at build time (README, "QC report").
 set(AUVGRAV_CHARTJS /usr/share/javascript/chart.js/chart.min.js CACHE FILEPATH "Chart.js 3 (UMD, minified) for the HTML report")

@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev libgeographiclib-dev libceres-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libnetcdf-dev libfmt-dev
+  libssl-dev  # SHA-256 (libcrypto) of the RIHS01 type hashes in recordings
   libgtest-dev libgmock-dev libbenchmark-dev
   # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.

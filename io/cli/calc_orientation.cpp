@@ -92,7 +92,7 @@ void add_calc_level(CLI::App& calc, Context& ctx) {
     ctx.report.add("roll_rad", lv.roll_rad, "rad");
     ctx.report.add("roll_deg", deg_from_rad(lv.roll_rad), "deg");
     ctx.report.add("matrix", row_major(lv.matrix));
-    ctx.report.add("levelled", std::vector<double>{lv.levelled.x(), lv.levelled.y(), lv.levelled.z()}, "m/s^2");
+    ctx.report.add("levelled_mps2", std::vector<double>{lv.levelled.x(), lv.levelled.y(), lv.levelled.z()}, "m/s^2");
   });
 }
 

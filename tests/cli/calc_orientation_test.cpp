@@ -63,7 +63,7 @@ TEST(CliLevel, LevelsTheReading) {
   auto r = run_cli({"calc", "level", "--ax", "0.50386", "--ay", "-0.49723", "--az", "9.77445", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = r.json();
-  const auto lev = j["levelled"].get<std::vector<double>>();
+  const auto lev = j["levelled_mps2"].get<std::vector<double>>();
   const auto m = j["matrix"].get<std::vector<double>>();
   ASSERT_EQ(lev.size(), 3u);
   ASSERT_EQ(m.size(), 9u);

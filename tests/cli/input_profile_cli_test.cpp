@@ -173,6 +173,38 @@ TEST(CliInputProfile, ShippedProfilesGiveTheNativeAnomaly) {
   const Table w = read_csv(dir / "wrong" / "anomaly.csv");
   ASSERT_FALSE(w.rows.empty());
   EXPECT_GT(std::fabs(std::stod(w.rows[w.rows.size() / 2][an]) - std::stod(a.rows[a.rows.size() / 2][an])), 1000.0);
+
+  // `convert` takes the same profiles and columns: the AUVGRAV1 files it writes give process exactly the
+  // samples the profiled read gave (the same anomaly.csv, every field as text), and it says which profile.
+  r = run_cli({"convert", "--nav", (dir / "nav_vnins.txt").string(), "--input-profile",
+               kSrc + "/io/formats/profiles/vectornav_vnins.yaml", "--out", (dir / "nav.bin").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["samples_written"], jp["nav_in"]);
+  EXPECT_EQ(r.json()["input_profile"], kSrc + "/io/formats/profiles/vectornav_vnins.yaml");
+  r = run_cli({"convert", "--triax", (dir / "triax_frd.txt").string(), "--input-profile",
+               kSrc + "/io/formats/profiles/triax_logger_frd.yaml", "--column", "v_mps2=V[ug]", "--column", "seq=SEQ",
+               "--column", "status=STATUS", "--out", (dir / "triax.bin").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["samples_written"], jp["triax_in"]);
+  auto bin = common;
+  bin.insert(bin.begin(), {"process", "--triax", (dir / "triax.bin").string(), "--nav", (dir / "nav.bin").string(),
+                           "--out", (dir / "from_bin").string()});
+  r = run_cli(bin);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table c = read_csv(dir / "from_bin" / "anomaly.csv");
+  EXPECT_EQ(c.header, b.header);
+  EXPECT_EQ(c.rows, b.rows);
+  // A profile of the other stream, or a column of the other stream, is refused with the reason.
+  r = run_cli({"convert", "--triax", (dir / "triax_frd.txt").string(), "--input-profile",
+               kSrc + "/io/formats/profiles/vectornav_vnins.yaml", "--out", (dir / "x.bin").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a nav profile"), std::string::npos) << r.err;
+  r = run_cli({"convert", "--triax", (dir / "triax_frd.txt").string(), "--input-profile",
+               kSrc + "/io/formats/profiles/triax_logger_frd.yaml", "--column", "nav:depth_m=Z*-1", "--out",
+               (dir / "x.bin").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a nav column"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "x.bin"));
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,5 @@
 // `auvgrav report` on a folder that holds anomaly.nc but not anomaly.csv (netcdf_track.hpp): the same
-// sections and points as the same folder with anomaly.csv; the evaluation, which reads the CSV, is said to
-// be missing rather than run.
+// sections and points as the same folder with anomaly.csv, and the same evaluation against the truth.
 #include "run_cli.hpp"
 
 #include <gtest/gtest.h>
@@ -50,5 +49,21 @@ TEST(ReportNetcdf, AFolderWithAnomalyNcOnlyGivesTheSameReport) {
   const std::string pa = page("csv_only"), pb = page("nc_only");
   EXPECT_GT(pa.size(), 10000u);
   EXPECT_TRUE(pa == pb) << "the reports differ";
+
+  // With the truth: the evaluation section is there, and the same, from either file (the statistics in
+  // the page are those of the CSV's evaluation).
+  const std::string truth = (dir / "sim" / "truth.csv").string();
+  r = run_cli({"report", (dir / "csv_only").string(), "--truth", truth, "--max-points", "400", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto tc = r.json();
+  r = run_cli({"report", (dir / "nc_only").string(), "--truth", truth, "--max-points", "400", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto tn = r.json();
+  EXPECT_EQ(tc.at("sections"), tn.at("sections"));
+  EXPECT_NE(tc.at("sections").get<std::string>().find("evaluation"), std::string::npos) << tc.at("sections");
+  EXPECT_EQ(jc.at("sections").get<std::string>().find("evaluation"), std::string::npos) << jc.at("sections");
+  const std::string ea = page("csv_only"), eb = page("nc_only");
+  EXPECT_NE(ea.find("\"rms_mgal\":"), std::string::npos);
+  EXPECT_TRUE(ea == eb) << "the reports with the evaluation differ";
   fs::remove_all(dir);
 }

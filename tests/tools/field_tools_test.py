@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """The field's own tools on `auvgrav process` outputs (issue 14): every record and value comes back.
 
-Usage: field_tools_test.py AUVGRAV_BIN SOURCE_DIR WORK_DIR TOOL
+Usage: field_tools_test.py AUVGRAV_BIN SOURCE_DIR WORK_DIR TOOL [TRACK_DIR]
   TOOL = gmt     GMT's mgd77list / mgd77info / mgd77convert on anomaly.m77t
          gdal    ogr2ogr (no options) to Shapefile and GeoPackage from anomaly.geojson / anomaly_track.geojson
          netcdf  ncdump and xarray / netCDF4 (Debian's python3) on anomaly.nc
 Each compares against anomaly.csv of the same run, with tolerances in units (the rounding of the format).
+With TRACK_DIR, the files of that folder instead (e.g. `auvgrav replay`'s; AUVGRAV_BIN is then unused).
 A missing tool is a failure (tools/install-deps.sh installs them), never a skip.
 Runs with /usr/bin/python3 (Debian's modules; a pyenv python3 on PATH would not have them).
 """
@@ -17,6 +18,7 @@ import subprocess
 import sys
 
 BIN, SRC, WORK, TOOL = sys.argv[1:5]
+TRACK = sys.argv[5] if len(sys.argv) > 5 else None
 failures = []
 
 
@@ -77,7 +79,7 @@ def unix_s(iso):
     return int(dt.timestamp()) + int(frac) * 1e-9
 
 
-out = mission()
+out = TRACK if TRACK else mission()
 rows = read_csv(os.path.join(out, "anomaly.csv"))
 check(len(rows) > 50, f"anomaly.csv has {len(rows)} rows")
 
@@ -194,7 +196,8 @@ elif TOOL == "netcdf":
                  'time:units = "seconds since 1970-01-01T00:00:00Z"', 'depth:positive = "down"',
                  'lat:standard_name = "latitude"', 'lon:units = "degrees_east"', "flags:flag_masks = 1, 2, 4, 8, 16",
                  ':time_coverage_start = ', ':geospatial_lat_min = ', ':calibration_b0_value = ',
-                 ':processing_filter_length_s = 300', 'anomaly_mgal:ancillary_variables = "sigma_mgal flags"'):
+                 ':processing_filter_length_s = ' + ('' if TRACK else '300'),
+                 'anomaly_mgal:ancillary_variables = "sigma_mgal flags"'):
         check(want in head, f"ncdump -h lacks {want}")
     import numpy as np
     import xarray as xr

@@ -5,9 +5,14 @@ Usage: rosbag2_check.py BAG_FOLDER
 Checks the rosbag2 storage schema 4 (schema, metadata, topics with type_description_hash,
 message_definitions, messages), that every topic's type has its ros2msg definition in the bag, and decodes
 every message's CDR payload from that stored definition alone (no auvgrav code, no .msg files from
-elsewhere): each must be consumed exactly. Prints "ok: N messages decoded" or the failures; exit 1 on one.
+elsewhere): each must be consumed exactly. The RIHS01 type hash stored with each topic, each definition and
+in metadata.yaml must equal the one computed here from the stored definition, the way ROS 2's
+rosidl_generator_type_description computes it (json.dumps with ", " / ": " separators, SHA-256; REP 2011).
+Prints "ok: N messages decoded" or the failures; exit 1 on one.
 """
 import glob
+import hashlib
+import json
 import os
 import sqlite3
 import struct
@@ -104,6 +109,55 @@ def decode(fields, data):
     return check_hdr, pos == len(body), out
 
 
+FIELD_TYPE_IDS = {"int8": 2, "uint8": 3, "char": 3, "int16": 4, "uint16": 5, "int32": 6, "uint32": 7,
+                  "int64": 8, "uint64": 9, "float32": 10, "float64": 11, "bool": 15, "byte": 16,
+                  "string": 17, "wstring": 18}
+
+
+def rihs01(type_name, text):
+    """REP 2011 hash of a definition with primitive fields only (ours): no nested types."""
+    fields = []
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        typ, rest = line.split(None, 1)
+        name = rest.split("=", 1)[0].split()[0]
+        if rest[len(name):].lstrip().startswith("="):
+            continue  # a constant: not part of the type description
+        capacity, string_capacity, suffix = 0, 0, 0
+        if "[" in typ:
+            typ, rest = typ.split("[", 1)
+            rest = rest.rstrip("]")
+            if rest == "":
+                suffix = 144
+            elif rest.startswith("<="):
+                suffix = 96
+            else:
+                suffix, capacity = 48, int(rest)
+        if "<=" in typ:
+            typ, bound = typ.split("<=")
+            string_capacity = int(bound)
+            base = {"string": 21, "wstring": 22}[typ]
+        else:
+            base = FIELD_TYPE_IDS[typ]
+        fields.append({"name": name, "type": {"type_id": base + suffix, "capacity": capacity,
+                                              "string_capacity": string_capacity, "nested_type_name": ""}})
+    desc = {"type_description": {"type_name": type_name, "fields": fields}, "referenced_type_descriptions": []}
+    text = json.dumps(desc, skipkeys=False, ensure_ascii=True, check_circular=True, allow_nan=False,
+                      indent=None, separators=(", ", ": "), sort_keys=False)
+    return "RIHS01_" + hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+hashes = {t: rihs01(t, text) for t, (enc, text) in defs.items()}
+for t, h in con.execute("SELECT topic_type, type_description_hash FROM message_definitions"):
+    check(h == hashes[t], f"message_definitions: {t} hash {h!r}, computed {hashes[t]}")
+for name, t, h in con.execute("SELECT name, type, type_description_hash FROM topics"):
+    check(h == hashes.get(t), f"topics: {name} hash {h!r}, computed {hashes.get(t)}")
+    if meta:
+        check(f"        type: {t}\n" in meta[0][1] and f"type_description_hash: {hashes.get(t)}\n" in meta[0][1],
+              f"metadata.yaml: {name} without its hash {hashes.get(t)}")
+
 n = 0
 for tid, name, typ, fmt in con.execute("SELECT id, name, type, serialization_format FROM topics"):
     check(fmt == "cdr", f"{name}: serialization {fmt}")
@@ -127,3 +181,4 @@ check(n > 0, "no message decoded")
 if fails:
     sys.exit(1)
 print(f"ok: {n} messages decoded from the stored definitions")
+print("type hashes:", ", ".join(f"{t} {h}" for t, h in sorted(hashes.items())))

@@ -214,6 +214,11 @@ void NetcdfTrackWriter::write_block() {
   written_ += n;
 }
 
+void NetcdfTrackWriter::set_attributes_at_close(
+    std::vector<std::pair<std::string, std::variant<double, std::string>>> attributes) {
+  close_attributes_ = std::move(attributes);
+}
+
 void NetcdfTrackWriter::close() {
   if (ncid_ < 0) return;
   const int id = ncid_;
@@ -240,6 +245,18 @@ void NetcdfTrackWriter::close() {
       double_att(id, NC_GLOBAL, "geospatial_vertical_max", depth_max_, path_);
       text_att(id, NC_GLOBAL, "geospatial_vertical_units", "m", path_);
       text_att(id, NC_GLOBAL, "geospatial_vertical_positive", "down", path_);
+    }
+    for (const auto& [name, value] : close_attributes_) {
+      // An attribute of another type under the same name is deleted first (netcdf-c keeps the type).
+      nc_type type = NC_NAT;
+      if (nc_inq_atttype(id, NC_GLOBAL, name.c_str(), &type) == NC_NOERR &&
+          type != (std::holds_alternative<double>(value) ? NC_DOUBLE : NC_CHAR))
+        check(nc_del_att(id, NC_GLOBAL, name.c_str()), path_, name.c_str());
+      if (const auto* d = std::get_if<double>(&value)) {
+        double_att(id, NC_GLOBAL, name.c_str(), *d, path_);
+      } else {
+        text_att(id, NC_GLOBAL, name.c_str(), std::get<std::string>(value), path_);
+      }
     }
     check(nc_enddef(id), path_, "enddef");
   } catch (...) {

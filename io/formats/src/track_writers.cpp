@@ -945,6 +945,11 @@ void TrackWriterSet::write(const engine::TrackPoint& p) {
   ++points_;
 }
 
+void TrackWriterSet::set_netcdf_attributes_at_close(
+    std::vector<std::pair<std::string, std::variant<double, std::string>>> a) {
+  if (netcdf_) netcdf_->set_attributes_at_close(std::move(a));
+}
+
 void TrackWriterSet::close() {
   std::exception_ptr first;
   const auto attempt = [&first](auto&& f) {

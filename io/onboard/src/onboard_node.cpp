@@ -4,6 +4,7 @@
 
 #include "auvgrav/io/formats/csv_reader.hpp"
 #include "auvgrav/io/mission/mission_processing.hpp"
+#include "auvgrav/io/mission/track_metadata.hpp"
 #include "auvgrav/io/recording/recording.hpp"
 #include "auvgrav/io/formats/track_writers.hpp"
 #include "auvgrav/models/conventions.hpp"
@@ -777,7 +778,14 @@ ReplaySummary replay_recording(const OnboardConfig& config, const std::string& r
   const drift::CalibrationModel& cal = config.calibration;
   const std::shared_ptr<LiveTieCalibration> tie = make_ties(config, cfg);
   std::filesystem::create_directories(config.out_dir);
-  TrackWriterSet writers(config.out_dir);
+  // The track files of live, bit for bit, and anomaly.nc (one pass: nothing to continue), all staged:
+  // a replay that fails leaves no track under the final names. The NetCDF's calibration attributes are
+  // rewritten at the end with the calibration the ties left (with --ties it changes during the run).
+  TrackWriterOptions track_options;
+  track_options.staged = true;
+  track_options.netcdf = netcdf_track_options(cfg, cal, calibration_source(cal, tie.get()), "auvgrav replay");
+  track_options.netcdf->summary += " Replayed through the onboard (causal) path from a recording of auvgrav live.";
+  TrackWriterSet writers(config.out_dir, track_options);
   std::uint64_t outputs = 0;
   engine::Pipeline* pipeline_ptr = nullptr;
   engine::Pipeline pipeline(
@@ -806,7 +814,14 @@ ReplaySummary replay_recording(const OnboardConfig& config, const std::string& r
   }
   pipeline.finish();
   if (tie) finish_ties(*tie, "replay", config.log);
-  writers.close();
+  if (tie) {
+    auto end = netcdf_track_options(cfg, tie->current(), calibration_source(cal, tie.get()), "auvgrav replay");
+    end.attributes.emplace_back("calibration_note",
+                                std::string("the calibration after the mission's ties; outputs before the first tie "
+                                            "used the provisional one (flag calibration_provisional)"));
+    writers.set_netcdf_attributes_at_close(std::move(end.attributes));
+  }
+  writers.commit();
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_live_summary(cfg, tie ? tie->current() : cal, pipeline, outputs, elapsed, config.out_dir,
                      calibration_source(cal, tie.get()));

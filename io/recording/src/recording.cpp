@@ -1,5 +1,6 @@
 // rosbag2-layout recording (SQLite3 + metadata.yaml); the layout is documented in recording.hpp.
 #include "auvgrav/io/recording/recording.hpp"
+#include "auvgrav/io/recording/ros2_type_hash.hpp"
 
 #include <sqlite3.h>
 #include <yaml-cpp/yaml.h>
@@ -72,6 +73,22 @@ std::string_view message_definition(std::string_view type) {
   for (const auto& d : kMessageDefinitions)
     if (d.type == type) return d.msg;
   return {};
+}
+
+// The RIHS01 type hash of each of our types (ros2_type_hash.hpp), computed once from its .msg text, as
+// rosbag2 stores it with the topic and the definition (and rmw announces it).
+const std::string& type_hash(std::string_view type) {
+  static const std::map<std::string, std::string, std::less<>> hashes = [] {
+    std::map<std::string, std::string, std::less<>> h;
+    for (const auto& d : kMessageDefinitions) {
+      const std::string name(d.type);
+      h[name] = rihs01_type_hash(parse_ros2_msg(d.msg, name));
+    }
+    return h;
+  }();
+  static const std::string none;
+  const auto it = hashes.find(type);
+  return it == hashes.end() ? none : it->second;
 }
 
 bool kind_of_type(std::string_view type, Kind& out) {
@@ -314,6 +331,19 @@ struct Recorder::Impl {
       st.step();
       schema4 = sqlite3_column_int(st.get(), 0) == 3;
     }
+    if (schema4) {  // a schema-4 recording made before the type hashes were computed: its empty hashes filled in
+      for (const char* table : {"topics", "message_definitions"}) {
+        for (const TopicDef& d : kTopics) {
+          const std::string& hash = type_hash(d.type);
+          Stmt up(*db, (std::string("UPDATE ") + table + " SET type_description_hash = ? WHERE " +
+                        (std::string(table) == "topics" ? "type" : "topic_type") + " = ? AND type_description_hash = '';")
+                           .c_str());
+          sqlite3_bind_text(up.get(), 1, hash.data(), static_cast<int>(hash.size()), SQLITE_TRANSIENT);
+          sqlite3_bind_text(up.get(), 2, d.type.data(), static_cast<int>(d.type.size()), SQLITE_TRANSIENT);
+          up.step();
+        }
+      }
+    }
     std::map<std::int64_t, int> kind_of_id;
     {
       Stmt st(*db, "SELECT id, name, type FROM topics ORDER BY id;");
@@ -403,21 +433,27 @@ struct Recorder::Impl {
       have.step();
       if (sqlite3_column_int(have.get(), 0) == 0) {
         const std::string_view msg = message_definition(d.type);
+        const std::string& hash = type_hash(d.type);
         Stmt md(*db,
                 "INSERT INTO message_definitions (topic_type, encoding, encoded_message_definition, "
-                "type_description_hash) VALUES (?, 'ros2msg', ?, '');");
+                "type_description_hash) VALUES (?, 'ros2msg', ?, ?);");
         sqlite3_bind_text(md.get(), 1, d.type.data(), static_cast<int>(d.type.size()), SQLITE_TRANSIENT);
         sqlite3_bind_text(md.get(), 2, msg.data(), static_cast<int>(msg.size()), SQLITE_TRANSIENT);
+        sqlite3_bind_text(md.get(), 3, hash.data(), static_cast<int>(hash.size()), SQLITE_TRANSIENT);
         md.step();
       }
     }
     Stmt st(*db, schema4 ? "INSERT INTO topics (name, type, serialization_format, offered_qos_profiles, "
-                           "type_description_hash) VALUES (?, ?, 'cdr', ?, '');"
+                           "type_description_hash) VALUES (?, ?, 'cdr', ?, ?);"
                          : "INSERT INTO topics (name, type, serialization_format, offered_qos_profiles) "
                            "VALUES (?, ?, 'cdr', ?);");
     sqlite3_bind_text(st.get(), 1, d.name.data(), static_cast<int>(d.name.size()), SQLITE_TRANSIENT);
     sqlite3_bind_text(st.get(), 2, d.type.data(), static_cast<int>(d.type.size()), SQLITE_TRANSIENT);
     sqlite3_bind_text(st.get(), 3, d.qos_yaml, -1, SQLITE_STATIC);
+    if (schema4) {
+      const std::string& hash = type_hash(d.type);
+      sqlite3_bind_text(st.get(), 4, hash.data(), static_cast<int>(hash.size()), SQLITE_TRANSIENT);
+    }
     st.step();
     id = sqlite3_last_insert_rowid(db->get());
     return id;
@@ -518,7 +554,7 @@ struct Recorder::Impl {
              << "        type: " << st.text(1) << "\n"
              << "        serialization_format: " << st.text(2) << "\n"
              << "        offered_qos_profiles: " << yaml_quote(st.text(3)) << "\n";
-      if (schema4) topics << "        type_description_hash: \"\"\n";
+      if (schema4) topics << "        type_description_hash: " << type_hash(st.text(1)) << "\n";
       topics << "      message_count: " << count << "\n";
     }
     if (total == 0) t_min = t_max = 0;

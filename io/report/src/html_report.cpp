@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -72,6 +73,25 @@ json read_json_file(const fs::path& p) {
 const char* const kFlagNames[] = {"nav gap", "clipped", "filter edge", "turn", "static",
                                   "rejected input", "no calibration", "tilt leak", "calibration provisional"};
 constexpr int kFlagBits = 9;
+
+// anomaly.nc's columns that the evaluation reads, written as an anomaly.csv-like table (exact: %.17g, time
+// to the ns it was read back as), so that evaluate_track reads a NetCDF-only folder as it reads the CSV.
+void write_evaluation_table(const fs::path& nc, const std::string& out_path) {
+  const auto c = read_netcdf_track_columns(nc.string(), {"anomaly_mgal", "heading_deg", "speed_mps", "flags", "sigma_mgal"});
+  std::ofstream out(out_path, std::ios::trunc);
+  out << "time,anomaly_mgal,heading_deg,speed_mps,flags,sigma_mgal\n";
+  char buf[40];
+  for (std::size_t i = 0; i < c.t_ns.size(); ++i) {
+    out << models::format_iso8601_utc_ns(c.t_ns[i]);
+    for (std::size_t j = 0; j < c.values.size(); ++j) {
+      std::snprintf(buf, sizeof buf, "%.17g", c.values[j][i]);
+      out << ',' << buf;
+    }
+    out << '\n';
+  }
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write the evaluation table '" + out_path + "'");
+}
 
 // The track, column by column (mGal as in anomaly.csv).
 struct Track {
@@ -634,14 +654,21 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
   }
   if (truth.empty()) {
     miss("evaluation", "no truth file (give --truth truth.csv; scenario run folders have sim/truth.csv)");
-  } else if (L.track_file.extension() == ".nc") {
-    miss("evaluation", "the folder has anomaly.nc only: the evaluation against the truth reads anomaly.csv");
   } else {
+    // A folder with anomaly.nc only: its columns through a scratch table.
+    const bool from_nc = L.track_file.extension() == ".nc";
     const TrackFilterSpec spec = read_filter_spec((L.track / "summary.json").string());
     fs::path scratch_dir = fs::path(res.out).parent_path();
     if (scratch_dir.empty()) scratch_dir = ".";
     ScratchFile errs(scratch_dir.string(), ".report-errors");
-    const EvaluationResult ev = evaluate_track(truth, (L.track / "anomaly.csv").string(), spec, 0.0, errs.path());
+    std::optional<ScratchFile> nc_table;
+    std::string track_table = (L.track / "anomaly.csv").string();
+    if (from_nc) {
+      nc_table.emplace(scratch_dir.string(), ".report-track");
+      write_evaluation_table(L.track_file, nc_table->path());
+      track_table = nc_table->path();
+    }
+    const EvaluationResult ev = evaluate_track(truth, track_table, spec, 0.0, errs.path());
     std::map<std::int64_t, double> sig;
     for (std::size_t i = 0; i < k.size(); ++i) sig[k.t_ns[i]] = k.sigma[i];
     detail::Table et(errs.path(), {"time", "error_mgal", "flags"});
@@ -702,7 +729,7 @@ HtmlReportResult write_html_report(const HtmlReportOptions& opt) {
       try {
         std::vector<std::pair<std::string, std::string>> w;
         for (const auto& [n, p] : L.without) w.emplace_back(n, p.string());
-        const ErrorBudget b = error_budget(truth, (L.track / "anomaly.csv").string(), w, spec);
+        const ErrorBudget b = error_budget(truth, track_table, w, spec);
         json lines = json::array();
         for (const auto& l : b.lines)
           lines.push_back({{"source", l.source}, {"compared", l.compared}, {"diff_rms_mgal", l.diff_rms_mgal},

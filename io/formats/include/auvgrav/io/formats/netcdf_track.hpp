@@ -24,7 +24,8 @@
 ///
 /// Memory is bounded (a block of kBlock points is buffered, then appended). The file is complete only after
 /// close(); TrackWriterSet writes it as "anomaly.nc.partial" and renames it at commit() (staged_file.hpp),
-/// so no torn file ever has the final name. There is no append/resume: `live` does not write it.
+/// so no torn file ever has the final name. There is no append/resume: `replay` writes it (one pass),
+/// `live` does not (its files are continued across restarts; README "Known limitations").
 
 #include "auvgrav/engine/track.hpp"
 
@@ -59,6 +60,9 @@ class NetcdfTrackWriter {
   NetcdfTrackWriter& operator=(const NetcdfTrackWriter&) = delete;
 
   void write(const engine::TrackPoint& p);
+  /// Global attributes (as NetcdfTrackOptions::attributes) to write at close(), over those of the same name
+  /// written at creation: for values known only at the end (replay's calibration after the live ties).
+  void set_attributes_at_close(std::vector<std::pair<std::string, std::variant<double, std::string>>> attributes);
   /// Writes the buffered points and the coverage attributes, closes. @throws std::runtime_error. Idempotent.
   void close();
   const std::string& path() const { return path_; }
@@ -78,6 +82,7 @@ class NetcdfTrackWriter {
   double lat_min_ = 0, lat_max_ = 0, lon_min_ = 0, lon_max_ = 0, depth_min_ = 0, depth_max_ = 0;
   bool any_position_ = false, any_depth_ = false;
   std::int64_t t_first_ = 0, t_last_ = 0;
+  std::vector<std::pair<std::string, std::variant<double, std::string>>> close_attributes_;
 };
 
 }  // namespace auvgrav::io

@@ -269,6 +269,8 @@ class TrackWriterSet {
   /// options.staged: close(), then rename the three files to their final names (CSV, GeoJSON, MGD77T).
   /// Without staging: close(). @throws std::runtime_error on a write or rename error.
   void commit();
+  /// With options.netcdf: global attributes of anomaly.nc to (re)write at close (NetcdfTrackWriter).
+  void set_netcdf_attributes_at_close(std::vector<std::pair<std::string, std::variant<double, std::string>>> a);
   /// Points handed to write() (including the ones skipped).
   std::uint64_t points() const { return points_; }
   /// The repair of each file when appending.

@@ -25,8 +25,10 @@
 ///     topics.type the ROS 2 type ("auvgrav_msgs/msg/TriaxSample"), serialization_format "cdr",
 ///     offered_qos_profiles the writer QoS in rosbag2's YAML form (dds.hpp documents the QoS).
 ///     message_definitions: one row per type, encoding "ros2msg", the text of io/dds/msg/<Type>.msg (built
-///     in). type_description_hash is "" in both tables: the RIHS01 hash is not computed (readers that
-///     need it, e.g. to match a live graph, fall back to the type name).
+///     in). type_description_hash, in both tables and in metadata.yaml, is the type's RIHS01 hash (REP
+///     2011), computed from that .msg text as ROS 2's rosidl_generator_type_description computes it
+///     (ros2_type_hash.hpp; what rmw announces for the type, so a reader can match a live graph). A
+///     schema-4 recording made before the hashes were computed gets them filled in when it is resumed.
 ///     metadata: one row, version 8, the metadata.yaml text below, written by close().
 ///     messages.timestamp — the bag time — is the **receive time** of the sample (UTC ns of the engine's
 ///     clock, as rosbag2 records), so `ros2 bag play` replays the arrival order and pacing the engine saw;
