@@ -25,6 +25,8 @@ PACKAGES=(
   libjs-chart.js libjs-leaflet chromium python3
   # Test-only: `ip netns` for the network-partition test (tests/dds_cli/live_loss_test.cpp).
   iproute2
+  # Test-only: script(1) (util-linux, in bsdutils) gives the progress test a terminal (tests/cli/progress_test.cpp).
+  bsdutils
   # Test-only: GMT 6 (x2sys_cross, mgd77convert) for the crossover comparison tests/gmt.
   gmt gmt-dcw gmt-gshhg-low
 )
