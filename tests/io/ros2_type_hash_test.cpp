@@ -5,7 +5,10 @@
 //    carries (e.g. mocap4r2_control_msgs' control__description.c, gpd_ros' grasp_config_list__description.c);
 //  - mocap4r2_control_msgs/msg/Control (int8 constants, a nested Time, strings, string[]): RIHS01_21a44c9c...;
 //  - my_robot_interfaces/msg/LedPanelState (int64[3]): RIHS01_ef97d1e8...;
-//  - clearpath_platform_msgs/msg/DisplayStatus (two string<=49): RIHS01_4a205464....
+//  - clearpath_platform_msgs/msg/DisplayStatus (two string<=49): RIHS01_4a205464...;
+//  - shape_msgs/msg/SolidPrimitive (float64[<=3], constants, a nested Polygon that nests Point32[]):
+//    RIHS01_2802a151..., with geometry_msgs/msg/Polygon RIHS01_3782f9f0... and Point32 RIHS01_2fc4db7c...
+//    (its solid_primitive__description.c).
 // The .msg texts are those generated files' toplevel_type_raw_source (Time's from builtin_interfaces).
 #include "auvgrav/io/recording/ros2_type_hash.hpp"
 
@@ -68,6 +71,29 @@ TEST(Rihs01, BoundedStringsMatchThePublishedHash) {
   EXPECT_EQ(d.fields.at(0).type.type_id, 21);
   EXPECT_EQ(d.fields.at(0).type.string_capacity, 49u);
   EXPECT_EQ(rihs01_type_hash(d), "RIHS01_4a205464855a8ae6d54577c142706cca3f5e71313dea5541eee5f3b83339d1c5");
+}
+
+TEST(Rihs01, BoundedSequenceAndTransitiveNestedTypesMatchThePublishedHashes) {
+  const auto point32 = parse_ros2_msg("float32 x\nfloat32 y\nfloat32 z", "geometry_msgs/msg/Point32");
+  const auto polygon = parse_ros2_msg("# A specification of a polygon\nPoint32[] points", "geometry_msgs/msg/Polygon");
+  EXPECT_EQ(polygon.fields.at(0).type.type_id, 145);
+  EXPECT_EQ(polygon.fields.at(0).type.nested_type_name, "geometry_msgs/msg/Point32");
+  const auto solid = parse_ros2_msg(
+      "uint8 BOX=1\nuint8 SPHERE=2\n\n# The type of the shape\nuint8 type\n\n"
+      "float64[<=3] dimensions  # At no point will dimensions have a length > 3.\n\nuint8 BOX_X=0\n"
+      "uint8 PRISM_HEIGHT=0\ngeometry_msgs/Polygon polygon",
+      "shape_msgs/msg/SolidPrimitive");
+  ASSERT_EQ(solid.fields.size(), 3u);
+  EXPECT_EQ(solid.fields[1].type.type_id, 107);
+  EXPECT_EQ(solid.fields[1].type.capacity, 3u);
+  EXPECT_EQ(rihs01_type_hash(point32), "RIHS01_2fc4db7cae16a4582c79a56b66173a8d48d52c7dc520ddc55a0d4bcf2a4bfdbc");
+  EXPECT_EQ(rihs01_type_hash(polygon, {point32}),
+            "RIHS01_3782f9f0bf044964d692d6c017d705e37611afb1f0bf6a9dee248a7dda0f784a");
+  // Polygon is given, Point32 reached through it; the order given does not matter (sorted by name).
+  EXPECT_EQ(rihs01_type_hash(solid, {polygon, point32}),
+            "RIHS01_2802a15190aadc3f496584df4b0b4c5824d8a0b31aaef839faa75bc34dda38ac");
+  EXPECT_EQ(rihs01_type_hash(solid, {point32, polygon}), rihs01_type_hash(solid, {polygon, point32}));
+  EXPECT_THROW(rihs01_type_hash(solid, {polygon}), std::invalid_argument);  // Point32 missing
 }
 
 TEST(Rihs01, DefaultValuesAndCommentsDoNotChangeTheHash) {

@@ -132,7 +132,7 @@ def rihs01(type_name, text):
             if rest == "":
                 suffix = 144
             elif rest.startswith("<="):
-                suffix = 96
+                suffix, capacity = 96, int(rest[2:])
             else:
                 suffix, capacity = 48, int(rest)
         if "<=" in typ:

@@ -119,7 +119,7 @@ Ros2TypeDescription parse_ros2_msg(std::string_view text, const std::string& typ
         suffix = kUnboundedSequence;
       } else if (inner.rfind("<=", 0) == 0) {
         suffix = kBoundedSequence;
-        (void)parse_count(std::string_view(inner).substr(2), where);  // the bound is not in the description
+        ft.capacity = parse_count(std::string_view(inner).substr(2), where);
       } else {
         suffix = kArray;
         ft.capacity = parse_count(inner, where);

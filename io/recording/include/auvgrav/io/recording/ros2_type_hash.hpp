@@ -4,7 +4,7 @@
 // message_definitions.type_description_hash, metadata.yaml) and as rmw announces them.
 //
 // A type description is the type's name ("pkg/msg/Name") and its fields in order, each with a type id
-// (type_description_interfaces/msg/FieldType), an array capacity (fixed arrays only), a string capacity
+// (type_description_interfaces/msg/FieldType), a capacity (fixed array size, bounded sequence bound), a string capacity
 // (bounded strings only) and, for a nested type, its name. Constants and default values are not part of
 // the hash. The hash is "RIHS01_" + the SHA-256, in lower-case hex, of the JSON text
 //   {"type_description": T, "referenced_type_descriptions": [R...]}
@@ -27,7 +27,7 @@ namespace auvgrav::io {
 
 struct Ros2FieldType {
   int type_id = 0;             ///< FieldType constant, e.g. 8 int64, 17 string, 56 int64 array
-  std::uint64_t capacity = 0;  ///< fixed array size (0 otherwise)
+  std::uint64_t capacity = 0;  ///< fixed array size or bounded sequence bound (0 otherwise)
   std::uint64_t string_capacity = 0;  ///< bound of a bounded string (0 otherwise)
   std::string nested_type_name;       ///< "pkg/msg/Name" for a nested type ("" otherwise)
 };
