@@ -164,23 +164,24 @@ TEST_F(LiveRun, EveryPublishedSampleIsReceivedAndRecordedAndReplayIsIdentical) {
   EXPECT_EQ(r.json()["inputs"].get<std::uint64_t>(), n_triax + n_nav);
   EXPECT_EQ(slurp((*dir_) / "replay/anomaly.csv"), slurp((*dir_) / "live/anomaly.csv"))
       << "replay differs from live";
-  // replay also writes anomaly.nc (one pass, nothing to continue): ncdump -h, xarray and netCDF4 (Debian's
-  // python3) read every variable equal to replay's anomaly.csv (tests/tools/field_tools_test.py).
-  ASSERT_TRUE(fs::exists((*dir_) / "replay/anomaly.nc"));
-  EXPECT_FALSE(fs::exists((*dir_) / "replay/anomaly.nc.partial"));
-  std::string out;
-  {
+  // Both write anomaly.nc: replay in its one pass, live at its stop from the whole anomaly.csv. ncdump -h,
+  // xarray and netCDF4 (Debian's python3) read every variable equal to the folder's anomaly.csv
+  // (tests/tools/field_tools_test.py), so the two NetCDF files hold the same values.
+  for (const char* d : {"live", "replay"}) {
+    ASSERT_TRUE(fs::exists(fs::path((*dir_) / d) / "anomaly.nc")) << d;
+    EXPECT_FALSE(fs::exists(fs::path((*dir_) / d) / "anomaly.nc.partial")) << d;
+    std::string out;
     const std::string src = AUVGRAV_SOURCE_DIR;
     const std::string cmd = "/usr/bin/python3 '" + src + "/tests/tools/field_tools_test.py' - '" + src + "' '" +
-                            std::string((*dir_) / "nc_check") + "' netcdf '" + std::string((*dir_) / "replay") + "' 2>&1";
+                            std::string((*dir_) / "nc_check") + "' netcdf '" + std::string((*dir_) / d) + "' 2>&1";
     std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
     ASSERT_TRUE(p);
     char buf[4096];
     while (std::fgets(buf, sizeof buf, p.get()) != nullptr) out += buf;
     const int status = pclose(p.release());
-    EXPECT_EQ(status, 0) << out;
+    EXPECT_EQ(status, 0) << d << ": " << out;
+    EXPECT_NE(out.find("netcdf: all checks passed"), std::string::npos) << d << ": " << out;
   }
-  EXPECT_NE(out.find("netcdf: all checks passed"), std::string::npos) << out;
 }
 
 TEST_F(LiveRun, ProcessRecordMatchesProcessOnTheSimulatorFiles) {

@@ -14,6 +14,7 @@
 // Real processes over shared memory on this host; every wait is bounded and the temp folder removed.
 #include "auvgrav/io/recording/recording.hpp"
 #include "run_cli.hpp"
+#include "auvgrav/io/formats/track_readers.hpp"
 #include "checkpoint_inputs.hpp"
 #include "spawned.hpp"
 #include "../support/dds_domain.hpp"
@@ -27,6 +28,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -193,6 +195,25 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
     EXPECT_EQ(slurp(fs::path(out) / f), slurp(fs::path(dir / "replay") / f)) << f << ": live (two runs) != replay";
   }
   EXPECT_EQ(lj["outputs"].get<std::uint64_t>(), rp.json()["outputs"].get<std::uint64_t>());
+  // anomaly.nc: live makes it at its (last) stop from the whole, continued CSV; it equals replay's, made in
+  // one pass from the track points, variable for variable.
+  {
+    const std::vector<std::string> vars = {"lat", "lon", "depth", "anomaly_mgal", "sigma_mgal", "g_obs_mgal", "flags", "line_id"};
+    const auto a = auvgrav::io::read_netcdf_track_columns((fs::path(out) / "anomaly.nc").string(), vars);
+    const auto b = auvgrav::io::read_netcdf_track_columns((dir / "replay" / "anomaly.nc").string(), vars);
+    EXPECT_EQ(a.t_ns, b.t_ns);
+    EXPECT_GT(a.t_ns.size(), 50u);
+    for (std::size_t k = 0; k < vars.size(); ++k) {
+      ASSERT_EQ(a.values[k].size(), b.values[k].size()) << vars[k];
+      for (std::size_t i = 0; i < a.values[k].size(); ++i) {
+        const double x = a.values[k][i], y = b.values[k][i];
+        if (!(x == y || (std::isnan(x) && std::isnan(y)))) {
+          ADD_FAILURE() << vars[k] << " obs " << i << ": live " << x << ", replay " << y;
+          break;
+        }
+      }
+    }
+  }
   const auto rows = track_rows(out + "/anomaly.csv");
   ASSERT_GT(rows.size(), 50u);
   std::map<std::int64_t, int> steps;

@@ -163,37 +163,51 @@ NetcdfTrackWriter::~NetcdfTrackWriter() {
 
 void NetcdfTrackWriter::write(const engine::TrackPoint& p) {
   if (ncid_ < 0) throw std::logic_error("NetcdfTrackWriter '" + path_ + "': write after close");
-  const auto fin = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); };
   const std::array<double, kDoubles.size()> row = {
-      seconds_from_epoch(p.t_ns), fin(p.lat_deg), fin(p.lon_deg), fin(p.depth_m), fin(p.heading_deg),
-      fin(p.speed_mps), fin(mgal_from_mps2(p.g_obs_mps2)), fin(mgal_from_mps2(p.kinematic_mps2)),
-      fin(mgal_from_mps2(p.eotvos_mps2)), fin(mgal_from_mps2(p.gamma_surface_mps2)),
-      fin(mgal_from_mps2(p.free_water_mps2)), fin(mgal_from_mps2(p.tide_mps2)), fin(mgal_from_mps2(p.drift_mps2)),
-      fin(mgal_from_mps2(p.thermal_mps2)), fin(mgal_from_mps2(p.anomaly_mps2)), fin(mgal_from_mps2(p.sigma_mps2)),
-      fin(p.half_wavelength_m)};
-  for (std::size_t i = 0; i < row.size(); ++i) columns_[i].push_back(row[i]);
-  line_ids_.push_back(p.line_id >= 0 ? p.line_id : -1);
-  flags_.push_back(static_cast<int>(p.flags));
-  if (points_ == 0) t_first_ = p.t_ns;
-  t_last_ = p.t_ns;
-  if (std::isfinite(p.lat_deg) && std::isfinite(p.lon_deg)) {
+      seconds_from_epoch(p.t_ns), p.lat_deg, p.lon_deg, p.depth_m, p.heading_deg,
+      p.speed_mps, mgal_from_mps2(p.g_obs_mps2), mgal_from_mps2(p.kinematic_mps2),
+      mgal_from_mps2(p.eotvos_mps2), mgal_from_mps2(p.gamma_surface_mps2),
+      mgal_from_mps2(p.free_water_mps2), mgal_from_mps2(p.tide_mps2), mgal_from_mps2(p.drift_mps2),
+      mgal_from_mps2(p.thermal_mps2), mgal_from_mps2(p.anomaly_mps2), mgal_from_mps2(p.sigma_mps2),
+      p.half_wavelength_m};
+  append(p.t_ns, row.data(), p.line_id, p.flags);
+}
+
+void NetcdfTrackWriter::write_row(std::int64_t t_ns, const double* values, int line_id, std::uint32_t flags) {
+  if (ncid_ < 0) throw std::logic_error("NetcdfTrackWriter '" + path_ + "': write after close");
+  static_assert(kRowValues + 1 == kDoubles.size());
+  std::array<double, kDoubles.size()> row{};
+  row[0] = seconds_from_epoch(t_ns);
+  std::copy(values, values + kRowValues, row.begin() + 1);
+  append(t_ns, row.data(), line_id, flags);
+}
+
+void NetcdfTrackWriter::append(std::int64_t t_ns, const double* row, int line_id, std::uint32_t flags) {
+  for (std::size_t i = 0; i < kDoubles.size(); ++i)
+    columns_[i].push_back(std::isfinite(row[i]) ? row[i] : std::numeric_limits<double>::quiet_NaN());
+  line_ids_.push_back(line_id >= 0 ? line_id : -1);
+  flags_.push_back(static_cast<int>(flags));
+  if (points_ == 0) t_first_ = t_ns;
+  t_last_ = t_ns;
+  const double lat = row[1], lon = row[2], depth = row[3];
+  if (std::isfinite(lat) && std::isfinite(lon)) {
     if (!any_position_) {
-      lat_min_ = lat_max_ = p.lat_deg;
-      lon_min_ = lon_max_ = p.lon_deg;
+      lat_min_ = lat_max_ = lat;
+      lon_min_ = lon_max_ = lon;
       any_position_ = true;
     }
-    lat_min_ = std::min(lat_min_, p.lat_deg);
-    lat_max_ = std::max(lat_max_, p.lat_deg);
-    lon_min_ = std::min(lon_min_, p.lon_deg);
-    lon_max_ = std::max(lon_max_, p.lon_deg);
+    lat_min_ = std::min(lat_min_, lat);
+    lat_max_ = std::max(lat_max_, lat);
+    lon_min_ = std::min(lon_min_, lon);
+    lon_max_ = std::max(lon_max_, lon);
   }
-  if (std::isfinite(p.depth_m)) {
+  if (std::isfinite(depth)) {
     if (!any_depth_) {
-      depth_min_ = depth_max_ = p.depth_m;
+      depth_min_ = depth_max_ = depth;
       any_depth_ = true;
     }
-    depth_min_ = std::min(depth_min_, p.depth_m);
-    depth_max_ = std::max(depth_max_, p.depth_m);
+    depth_min_ = std::min(depth_min_, depth);
+    depth_max_ = std::max(depth_max_, depth);
   }
   ++points_;
   if (line_ids_.size() >= kBlock) write_block();

@@ -1,14 +1,19 @@
 #include "auvgrav/io/mission/track_metadata.hpp"
 
 #include "auvgrav/io/formats/calibration_file.hpp"
+#include "auvgrav/io/formats/staged_file.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/time.hpp"
 
 #include <yaml-cpp/yaml.h>
 
+#include "csv_table.hpp"
+
 #include <cctype>
+#include <cmath>
 #include <charconv>
 #include <sstream>
+#include <vector>
 
 namespace auvgrav::io {
 
@@ -69,6 +74,32 @@ NetcdfTrackOptions netcdf_track_options(const ProcessConfig& config, const drift
     o.attributes.emplace_back(name + "_estimated", e.estimated ? 1.0 : 0.0);
   }
   return o;
+}
+
+std::uint64_t write_netcdf_track_from_csv(const std::string& anomaly_csv, const std::string& nc_path,
+                                          const NetcdfTrackOptions& options) {
+  // The columns after time, in NetcdfTrackWriter::write_row's order, then line_id and flags.
+  detail::Table t(anomaly_csv, {"time", "lat_deg", "lon_deg", "depth_m", "heading_deg", "speed_mps", "g_obs_mgal",
+                                "kinematic_mgal", "eotvos_mgal", "gamma_surface_mgal", "free_water_mgal", "tide_mgal",
+                                "drift_mgal", "thermal_mgal", "anomaly_mgal", "sigma_mgal", "half_wavelength_m",
+                                "line_id", "flags"});
+  StagedFile staged(nc_path);
+  std::uint64_t n = 0;
+  {
+    NetcdfTrackWriter w(staged.path(), options);
+    std::vector<double> v;
+    std::int64_t t_ns = 0;
+    while (t.next(v, t_ns)) {
+      static_assert(NetcdfTrackWriter::kRowValues == 16);
+      const double line = v[17], flags = v[18];
+      w.write_row(t_ns, v.data() + 1, std::isfinite(line) ? static_cast<int>(line) : -1,
+                  std::isfinite(flags) && flags >= 0 ? static_cast<std::uint32_t>(flags) : 0u);
+      ++n;
+    }
+    w.close();
+  }
+  staged.commit();
+  return n;
 }
 
 }  // namespace auvgrav::io

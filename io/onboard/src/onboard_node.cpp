@@ -348,6 +348,9 @@ OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
                                ": not the interrupted run's recording");
     }
   }
+  // anomaly.nc is made from the whole anomaly.csv at a clean stop (below); a resumed run's old one, made
+  // at the previous stop, no longer matches the CSV that is about to be continued.
+  for (const char* stale : {"anomaly.nc", "anomaly.nc.partial"}) std::filesystem::remove(std::filesystem::path(o.out_dir) / stale);
   TrackWriterOptions topt;
   topt.append = o.resume;
   if (ck) topt.cut_to = ck->tracks;
@@ -631,6 +634,16 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   write_live_summary(o.process, tie ? tie->current() : o.calibration, pl, outputs, elapsed, o.out_dir,
                      calibration_source(o.calibration, tie.get()));
   if (tie) onboard::add_summary_field(o.out_dir, "tie_calibration", tie_summary(o, *tie));
+  {  // anomaly.nc from the finished anomaly.csv (live's files are continued across restarts; a NetCDF is not)
+    auto nc = netcdf_track_options(o.process, tie ? tie->current() : o.calibration,
+                                   calibration_source(o.calibration, tie.get()), "auvgrav live");
+    nc.summary += " Computed onboard by auvgrav live (causal path); made from the whole anomaly.csv at the stop.";
+    if (tie)
+      nc.attributes.emplace_back("calibration_note",
+                                 std::string("the calibration after the mission's ties; outputs before the first tie "
+                                             "used the provisional one (flag calibration_provisional)"));
+    write_netcdf_track_from_csv(writers->csv_path(), (std::filesystem::path(o.out_dir) / "anomaly.nc").string(), nc);
+  }
 
   OnboardSummary s;
   s.out_dir = o.out_dir;

@@ -60,6 +60,11 @@ class NetcdfTrackWriter {
   NetcdfTrackWriter& operator=(const NetcdfTrackWriter&) = delete;
 
   void write(const engine::TrackPoint& p);
+  /// One point in the file's own units, as anomaly.csv holds it (for a track rebuilt from that file):
+  /// values = lat, lon, depth, heading_deg, speed_mps, the ten mGal terms g_obs … sigma, half_wavelength_m
+  /// (the order of the columns after time; non-finite = fill); line_id < 0 = none.
+  static constexpr std::size_t kRowValues = 16;
+  void write_row(std::int64_t t_ns, const double* values, int line_id, std::uint32_t flags);
   /// Global attributes (as NetcdfTrackOptions::attributes) to write at close(), over those of the same name
   /// written at creation: for values known only at the end (replay's calibration after the live ties).
   void set_attributes_at_close(std::vector<std::pair<std::string, std::variant<double, std::string>>> attributes);
@@ -72,6 +77,7 @@ class NetcdfTrackWriter {
 
  private:
   void write_block();
+  void append(std::int64_t t_ns, const double* row, int line_id, std::uint32_t flags);  // row: kDoubles.size()
   std::string path_;
   int ncid_ = -1;
   std::vector<int> varids_;       // in the order of the buffered columns

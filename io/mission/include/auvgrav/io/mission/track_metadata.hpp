@@ -14,11 +14,20 @@
 #include "auvgrav/io/config/process_config.hpp"
 #include "auvgrav/io/formats/netcdf_track.hpp"
 
+#include <cstdint>
 #include <string>
 
 namespace auvgrav::io {
 
 NetcdfTrackOptions netcdf_track_options(const ProcessConfig& config, const drift::CalibrationModel& calibration,
                                         const std::string& calibration_source, const std::string& history);
+
+/// Writes anomaly.nc from a finished anomaly.csv (`live` at a clean stop: its CSV is continued across
+/// restarts, a NetCDF file is not, so the NetCDF is made once from the whole CSV). Every value is the
+/// CSV's, exactly (the CSV holds shortest round-trip decimals of the same doubles). Written as
+/// "<nc_path>.partial" and renamed. Returns the points written.
+/// @throws std::runtime_error "file:line: reason" on a CSV it cannot read, or naming the NetCDF file.
+std::uint64_t write_netcdf_track_from_csv(const std::string& anomaly_csv, const std::string& nc_path,
+                                          const NetcdfTrackOptions& options);
 
 }  // namespace auvgrav::io
