@@ -200,7 +200,7 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   {
     const std::vector<std::string> vars = {"lat", "lon", "depth", "anomaly_mgal", "sigma_mgal", "g_obs_mgal", "flags", "line_id"};
     const auto a = auvgrav::io::read_netcdf_track_columns((fs::path(out) / "anomaly.nc").string(), vars);
-    const auto b = auvgrav::io::read_netcdf_track_columns((dir / "replay" / "anomaly.nc").string(), vars);
+    const auto b = auvgrav::io::read_netcdf_track_columns((fs::path(dir / "replay") / "anomaly.nc").string(), vars);
     EXPECT_EQ(a.t_ns, b.t_ns);
     EXPECT_GT(a.t_ns.size(), 50u);
     for (std::size_t k = 0; k < vars.size(); ++k) {
