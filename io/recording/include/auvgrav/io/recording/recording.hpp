@@ -1,7 +1,8 @@
 #pragma once
 /// @file recording.hpp
 /// Recording of everything the live engine received (and what it published), in the rosbag2 SQLite3
-/// layout of the current rosbag2 storage plugin (storage schema 4, metadata version 8), so that ROS 2
+/// layout of the current rosbag2 storage plugin (storage schema 4, metadata version 8: rosbag2 now writes 9,
+/// which differs only in the QoS form, and reads 8; the rosbags library reads up to 8), so that ROS 2
 /// tools read it without help: the message definitions are in the bag, so `ros2 bag info`, the `rosbags`
 /// library or any reader that decodes from the stored definitions needs no auvgrav package; `ros2 bag play`
 /// republishes the messages, and a ROS 2 node that subscribes to them needs the auvgrav_msgs package
