@@ -434,6 +434,12 @@ TEST(Recording, AppendContinuesAKilledRecordingWithItsTopicsAndIds) {
     EXPECT_EQ(s.total, 300u);
     EXPECT_EQ(s.last_id, 300);
   }
+  // As a schema-4 recording made before the type hashes were computed: its hashes empty.
+  const std::string db = (bag / "resumed_0.db3").string();
+  EXPECT_EQ(run("sqlite3 -batch '" + db + "' \"UPDATE topics SET type_description_hash = ''; UPDATE "
+                "message_definitions SET type_description_hash = ''; SELECT COUNT(*) FROM topics WHERE "
+                "type_description_hash = '';\""),
+            "2\n");
   {
     RecorderOptions opt;
     opt.append = true;
@@ -467,6 +473,12 @@ TEST(Recording, AppendContinuesAKilledRecordingWithItsTopicsAndIds) {
   EXPECT_EQ(r.count_after(kRosTopicGravity, 300), 1u);
   EXPECT_EQ(r.count_after(kRosTopicTriax, 300), 270 - triax0);
   EXPECT_EQ(run("sqlite3 -batch '" + (bag / "resumed_0.db3").string() + "' 'PRAGMA integrity_check;'"), "ok\n");
+  // The resume filled the hashes in: every topic's and definition's equals Python's recomputation.
+  const std::string py = run("/usr/bin/python3 '" + std::string(AUVGRAV_SOURCE_DIR) + "/tests/tools/rosbag2_check.py' '" +
+                             bag.string() + "' 2>&1");
+  EXPECT_EQ(py.rfind("ok: ", 0), 0u) << py;
+  EXPECT_EQ(run("sqlite3 -batch '" + db + "' \"SELECT COUNT(*) FROM topics WHERE type_description_hash LIKE 'RIHS01_%';\""),
+            "3\n");
 }
 
 TEST(Recording, AppendRefusesAMissingOrCorruptRecording) {
