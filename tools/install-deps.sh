@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev libgeographiclib-dev libceres-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libnetcdf-dev libfmt-dev
+  libssl-dev  # SHA-256 (libcrypto) of the RIHS01 type hashes in recordings
   libgtest-dev libgmock-dev libbenchmark-dev
   # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.
@@ -24,6 +25,8 @@ PACKAGES=(
   libjs-chart.js libjs-leaflet chromium python3
   # Test-only: `ip netns` for the network-partition test (tests/dds_cli/live_loss_test.cpp).
   iproute2
+  # Test-only: script(1) (util-linux, in bsdutils) gives the progress test a terminal (tests/cli/progress_test.cpp).
+  bsdutils
   # Test-only: GMT 6 (x2sys_cross, mgd77convert) for the crossover comparison tests/gmt.
   gmt gmt-dcw gmt-gshhg-low
 )
