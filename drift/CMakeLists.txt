@@ -3,5 +3,6 @@
 auvgrav_add_module(drift
   SOURCES
     src/calibration.cpp
+    src/horizontal_bias.cpp
   PUBLIC_DEPS auvgrav::models auvgrav::thermal
   PRIVATE_DEPS Ceres::ceres)

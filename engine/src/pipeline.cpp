@@ -805,7 +805,19 @@ struct Pipeline::Impl {
   double leak(double ux, double uy) const {
     const double rx = cfg.tilt_reference_set ? cfg.tilt_reference_up[0] : 0.0;
     const double ry = cfg.tilt_reference_set ? cfg.tilt_reference_up[1] : 0.0;
-    return cfg.horizontal_bias_mps2 * std::hypot(ux - rx, uy - ry);
+    const double dx = ux - rx, dy = uy - ry;
+    if (cfg.horizontal_bias_set) {
+      const double* c = cfg.horizontal_bias_cov_mps2sq;
+      return std::sqrt(std::max(0.0, c[0] * dx * dx + (c[1] + c[2]) * dx * dy + c[3] * dy * dy));
+    }
+    return cfg.horizontal_bias_mps2 * std::hypot(dx, dy);
+  }
+  // The estimated horizontal biases' leak b·(ū − u_ref) (0 without an estimate).
+  double leak_correction(double ux, double uy) const {
+    if (!cfg.horizontal_bias_set) return 0.0;
+    const double rx = cfg.tilt_reference_set ? cfg.tilt_reference_up[0] : 0.0;
+    const double ry = cfg.tilt_reference_set ? cfg.tilt_reference_up[1] : 0.0;
+    return cfg.horizontal_bias_estimate_mps2[0] * (ux - rx) + cfg.horizontal_bias_estimate_mps2[1] * (uy - ry);
   }
 
   void to_lowpass(const EpochTerms& e, double cal_sigma) {
@@ -828,7 +840,7 @@ struct Pipeline::Impl {
     TrackPoint p;
     const double* v = o.values;
     p.t_ns = o.t_ns;
-    p.g_obs_mps2 = v[kGObs];
+    p.g_obs_mps2 = v[kGObs] - leak_correction(v[kUpX], v[kUpY]);
     p.kinematic_mps2 = v[kKin];
     p.eotvos_mps2 = v[kEot];
     p.gamma_surface_mps2 = v[kGamma];
@@ -868,6 +880,8 @@ struct Pipeline::Impl {
                              mount_sigma * mount_sigma);
     p.half_wavelength_m = p.speed_mps * cfg.filter_length_s / 2.0;
     p.flags = o.flags;
+    p.up_x = v[kUpX];
+    p.up_y = v[kUpY];
     if (p.speed_mps < 0.05) p.flags |= kFlagStatic;
     if (std::hypot(leak_sigma, mount_sigma) > cfg.tilt_leak_flag_mps2) p.flags |= kFlagTiltLeak;
     if (cal_sigma > cfg.calibration_flag_mps2) p.flags |= kFlagCalibrationUncertain;

@@ -190,6 +190,8 @@ const std::vector<PField>& fields() {
         flag("calibration.thermal", AG_REF(calibration.thermal), "estimate c"),
         flag("calibration.thermal_rate", AG_REF(calibration.thermal_rate), "estimate d"),
         flag("calibration.settling", AG_REF(calibration.settling), "estimate a, τ"),
+        flag("calibration.horizontal_bias", AG_REF(calibration.horizontal_bias),
+             "estimate the X/Y biases from the mission's attitude changes and remove their tilt leak"),
         num("calibration.average_s", "s", above(0, kMaxDuration), AG_REF(calibration.average_s),
             "tie observations: averages over this long"),
         num("calibration.tie_margin_s", "s", closed(0, kMaxDuration), AG_REF(calibration.tie_margin_s),

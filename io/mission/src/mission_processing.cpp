@@ -828,6 +828,67 @@ FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInpu
   throw std::invalid_argument("calibration.fit = none: nothing to fit");
 }
 
+namespace {
+
+// The in-mission estimate of the horizontal biases (drift/horizontal_bias.hpp): one more pass of the
+// engine with the fitted calibration, keeping per output only time, anomaly, ū − u_ref and whether it is
+// usable (40 B per output: 10 MB for 30 days at 10 s), then the fit; on success the pass-2 config
+// removes b·(ū − u_ref) and carries the estimate's covariance in sigma.
+void estimate_horizontal_bias_pass(const MissionInputs& inputs, const NavCache& cache, engine::EngineConfig& ec,
+                                   ProcessSummary& sum) {
+  const double rx = ec.tilt_reference_set ? ec.tilt_reference_up[0] : 0.0;
+  const double ry = ec.tilt_reference_set ? ec.tilt_reference_up[1] : 0.0;
+  std::vector<drift::TiltSample> samples;
+  std::int64_t t0 = INT64_MIN;
+  constexpr std::uint32_t kNotUsable = engine::kFlagNavGap | engine::kFlagClipped | engine::kFlagFilterEdge |
+                                       engine::kFlagRejectedInput | engine::kFlagNoCalibration;
+  engine::EngineConfig ec0 = ec;
+  ec0.horizontal_bias_set = false;
+  engine::Pipeline pipeline(ec0, sum.calibration, [&](const engine::TrackPoint& p) {
+    if (t0 == INT64_MIN) t0 = p.t_ns;
+    drift::TiltSample x;
+    x.t_s = seconds_from_ns(p.t_ns - t0);
+    x.value_mps2 = p.anomaly_mps2;
+    x.dx = p.up_x - rx;
+    x.dy = p.up_y - ry;
+    x.usable = (p.flags & kNotUsable) == 0 && std::isfinite(p.anomaly_mps2);
+    samples.push_back(x);
+  });
+  auto triax = open_mission_triax(inputs);
+  std::unique_ptr<NavSource> nav;
+  if (cache.written) {
+    nav = std::make_unique<BinaryNavReader>(std::vector<std::string>{cache.path});
+  } else {
+    nav = open_mission_nav(inputs);
+  }
+  feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, {});
+  drift::HorizontalBiasOptions o;
+  o.prior_sigma_mps2 = ec.horizontal_bias_mps2;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ec.sensor_correction ? "tumble prior 0 +- %.3g mGal" : "default prior 0 +- %.3g mGal (no tumble)",
+                mgal_from_mps2(ec.horizontal_bias_mps2));
+  o.prior_source = buf;
+  // The field at the vehicle is smooth on the scale the output filter passes: knots 3 filter lengths
+  // apart (900 s, 1.35 km at 1.5 m/s for the 300-s filter), 6 filter lengths of level flight either side
+  // of each attitude event, one independent residual per filter length.
+  o.knot_spacing_s = 3.0 * ec.filter_length_s;
+  o.pad_s = 6.0 * ec.filter_length_s;
+  o.correlation_s = ec.filter_length_s;
+  o.max_gap_s = std::max(60.0, 3.0 * ec.output_interval_s);
+  auto est = drift::estimate_horizontal_bias(samples, o);
+  for (const auto& w : est.warnings) sum.warnings.push_back(w);
+  if (est.ran && !est.refused) {
+    ec.horizontal_bias_set = true;
+    ec.horizontal_bias_estimate_mps2[0] = est.b_mps2[0];
+    ec.horizontal_bias_estimate_mps2[1] = est.b_mps2[1];
+    for (int k = 0; k < 4; ++k) ec.horizontal_bias_cov_mps2sq[k] = est.cov_mps2sq[k];
+    sum.horizontal_bias_applied = true;
+  }
+  sum.horizontal_bias = std::move(est);
+}
+
+}  // namespace
+
 ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs& inputs,
                                const std::optional<drift::CalibrationModel>& prior, const std::string& out_dir,
                                const PassProgress& progress) {
@@ -948,6 +1009,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     ec.tilt_reference_up[0] = tilt_reference[0];
     ec.tilt_reference_up[1] = tilt_reference[1];
   }
+  if (config.calibration.horizontal_bias) estimate_horizontal_bias_pass(inputs, nav_cache.cache, ec, sum);
   TrackWriterOptions track_options;
   track_options.staged = true;
   track_options.netcdf = netcdf_track_options(config, sum.calibration, sum.calibration_source, "auvgrav process");
@@ -1148,6 +1210,22 @@ void write_summary_json(const ProcessSummary& s, const std::string& path) {
     for (const auto& u : s.static_periods) arr.push_back(static_period_json(u));
     j["calibration"]["static_periods"] = arr;
   }
+  if (s.horizontal_bias) {
+    const auto& h = *s.horizontal_bias;
+    j["calibration"]["horizontal_bias"] = {
+        {"bx_mgal", mgal_from_mps2(h.b_mps2[0])}, {"by_mgal", mgal_from_mps2(h.b_mps2[1])},
+        {"bx_sigma_mgal", mgal_from_mps2(h.sigma_mps2[0])}, {"by_sigma_mgal", mgal_from_mps2(h.sigma_mps2[1])},
+        {"correlation", h.sigma_mps2[0] > 0 && h.sigma_mps2[1] > 0 ? h.cov_mps2sq[1] / (h.sigma_mps2[0] * h.sigma_mps2[1]) : 0.0},
+        {"source_bx", h.source[0]}, {"source_by", h.source[1]},
+        {"applied", s.horizontal_bias_applied}, {"refused", h.refused},
+        {"events", h.events}, {"windows", h.windows}, {"points", h.points},
+        {"nuisance_parameters", h.nuisance_parameters}, {"n_effective", h.n_effective},
+        {"residual_sigma_mgal", mgal_from_mps2(h.residual_sigma_mps2)},
+        {"information_ratio", {h.information_ratio[0], h.information_ratio[1]}},
+        {"chi2_vs_prior", h.chi2_vs_prior},
+        {"field_step_sigma_mgal", mgal_from_mps2(h.field_step_sigma_mps2)},
+        {"field_step_pairs", h.field_step_pairs}};
+  }
   j["outputs"] = {{"points", s.outputs}, {"flagged", c.outputs_flagged}};
   j["performance"] = {{"elapsed_s", s.elapsed_s}, {"triax_samples_per_s", s.samples_per_s}};
   std::ofstream out(path);
@@ -1193,6 +1271,16 @@ void write_summary_text(const ProcessSummary& s, std::ostream& out) {
   for (std::size_t k = 0; k < s.parameter_sources.size() && k < drift::kAllParameters.size(); ++k)
     out << "  source of " << std::left << std::setw(6) << drift::parameter_name(drift::kAllParameters[k]) << " "
         << s.parameter_sources[k] << "\n";
+  if (s.horizontal_bias) {
+    const auto& h = *s.horizontal_bias;
+    const char* axis[2] = {"bx", "by"};
+    for (int k = 0; k < 2; ++k)
+      out << "                   " << axis[k] << " = " << mgal_from_mps2(h.b_mps2[k]) << " ± "
+          << mgal_from_mps2(h.sigma_mps2[k]) << " mGal (horizontal bias" << (s.horizontal_bias_applied ? ", removed" : ", not applied")
+          << ")\n";
+    for (int k = 0; k < 2; ++k)
+      out << "  source of " << std::left << std::setw(6) << axis[k] << " " << h.source[k] << "\n";
+  }
   for (const auto& u : s.static_periods) {
     const auto& p = u.period;
     out << "  static period    " << models::format_iso8601_utc_ns(p.start_ns).substr(0, 19) << " to "

@@ -80,6 +80,13 @@ struct EngineConfig {
   /// direction: σ_leak = σ_h·|ū − u_ref|. Without a reference (no ties), u_ref = 0.
   bool tilt_reference_set = false;
   double tilt_reference_up[2] = {0.0, 0.0};
+  /// The horizontal biases estimated in the mission (io/mission horizontal_bias_fit.hpp: the attitude
+  /// changes against a smooth field): when set, every output's g_obs loses b·(ū − u_ref) and the tilt-leak
+  /// σ becomes √(dᵀ C d), d = ū − u_ref, C the estimate's 2 × 2 covariance (row-major, (m/s²)²), instead of
+  /// σ_h·|d|. The kFlagTiltLeak threshold then applies to that residual σ.
+  bool horizontal_bias_set = false;
+  double horizontal_bias_estimate_mps2[2] = {0.0, 0.0};
+  double horizontal_bias_cov_mps2sq[4] = {0.0, 0.0, 0.0, 0.0};
   /// Sensor correction from a tumble calibration (tumble/tumble_fit.hpp; io/formats/tumble_file.hpp
   /// apply_tumble_calibration fills it): every triax sample is replaced, before anything else, by
   ///   f = A·(raw − b − c∘(T − T_ref)),  V = |f|

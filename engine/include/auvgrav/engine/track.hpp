@@ -47,6 +47,9 @@ struct TrackPoint {
   double sigma_mps2 = 0;            ///< 1σ of the anomaly (propagated noise + calibration covariance)
   double half_wavelength_m = 0;     ///< resolution: speed × filter length / 2
   std::uint32_t flags = 0;
+  /// The output window's mean up direction in the sensor frame (EpochTerms::up_x, up_y through the output
+  /// filter): a horizontal bias b reaches g_obs as b·(up − u_ref). Not written to the track files.
+  double up_x = 0, up_y = 0;
 };
 
 }  // namespace auvgrav::engine

@@ -63,6 +63,10 @@ struct CalibrationPlan {
   bool thermal = true;         ///< estimate c (constrained by the prior when there is one)
   bool thermal_rate = false;   ///< estimate d
   bool settling = false;       ///< estimate a, τ
+  /// Estimate the horizontal-axis biases b_x, b_y from the mission's attitude changes (descents, ascents,
+  /// trim changes) with the tumble's prior or the default 20 mGal (drift/horizontal_bias.hpp), and remove
+  /// their tilt leak b·(ū − u_ref) from the track (`process`, `scenario run`).
+  bool horizontal_bias = true;
   double average_s = 60.0;     ///< observations = averages over this long within each tie window
   double tie_margin_s = 60.0;  ///< skip this much at both ends of a tie window (settling, filter edges)
 

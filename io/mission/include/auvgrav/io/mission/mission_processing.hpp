@@ -5,6 +5,7 @@
 /// first pass when the plan asks for it. Streaming: memory does not grow with mission length.
 
 #include "auvgrav/drift/calibration.hpp"
+#include "auvgrav/drift/horizontal_bias.hpp"
 #include "auvgrav/engine/lowpass.hpp"
 #include "auvgrav/engine/pipeline.hpp"
 #include "auvgrav/engine/static_detector.hpp"
@@ -288,6 +289,10 @@ struct ProcessSummary {
   std::string out_dir;
   engine::NoiseEstimates noise;        ///< the navigation noise the sigma used (pass 2)
   std::vector<std::string> warnings;   ///< what the data disagree with (clock offset, noise levels)
+  /// The in-mission estimate of the X/Y biases (calibration.horizontal_bias), when it ran; `applied` when
+  /// pass 2 removed its leak (not refused).
+  std::optional<drift::HorizontalBiasEstimate> horizontal_bias;
+  bool horizontal_bias_applied = false;
 };
 
 /// Estimates the nav–triax time offset from the first `window_s` of the inputs (bounded).
