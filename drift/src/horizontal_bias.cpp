@@ -240,6 +240,9 @@ HorizontalBiasEstimate estimate_horizontal_bias(const std::vector<TiltSample>& s
   Eigen::Vector2d rb = Eigen::Vector2d::Zero();
   const Eigen::Vector2d prior(o.prior_mps2[0], o.prior_mps2[1]);
   const double ip = 1.0 / (sp * sp);
+  // The residual scale and the Huber weights come from the data with a loose prior (100 mGal at least):
+  // a tight prior that the data contradict must not inflate σ_r until the data look uninformative.
+  const double ip_loose = 1.0 / std::pow(std::max(sp, 1e-3), 2);
   for (int it = 0; it < 6; ++it) {
     assemble(false, sigma_r);
     // The data's information on b with the nuisance marginalised (Schur complement).
@@ -252,8 +255,8 @@ HorizontalBiasEstimate estimate_horizontal_bias(const std::vector<TiltSample>& s
     Ib = N.topLeftCorner(2, 2) - Nsb.transpose() * X;
     Ib = 0.5 * (Ib + Ib.transpose());
     rb = rhs.head(2) - Nsb.transpose() * z;
-    const Eigen::Matrix2d Npost = Ib + ip * Eigen::Matrix2d::Identity();
-    const Eigen::Vector2d bpost = Npost.ldlt().solve(rb + ip * prior);
+    const Eigen::Matrix2d Npost = Ib + ip_loose * Eigen::Matrix2d::Identity();
+    const Eigen::Vector2d bpost = Npost.ldlt().solve(rb + ip_loose * prior);
     x.head(2) = bpost;
     x.tail(P) = z - X * bpost;
     residuals(x, res);
