@@ -109,7 +109,9 @@ set(AUVGRAV_SCENARIO_SEEDS_seafloor_tilt 7)
 set(AUVGRAV_SCENARIO_SEEDS_strong_motion 20110311 2)
 set(AUVGRAV_SCENARIO_SEEDS_seafloor_rests 20260415 2)
 set(AUVGRAV_SCENARIO_SEEDS_demo_live 42 1)
-foreach(s bench_calibration survey_lawnmower transit_eotvos seafloor_tilt strong_motion seafloor_rests demo_live)
+set(AUVGRAV_SCENARIO_SEEDS_survey_deep_3000m 3001 3002)  # issue 12: seeds no other test uses
+foreach(s bench_calibration survey_lawnmower transit_eotvos seafloor_tilt strong_motion seafloor_rests demo_live
+          survey_deep_3000m)
   foreach(seed ${AUVGRAV_SCENARIO_SEEDS_${s}})
     add_test(NAME scenario_${s}_seed${seed}
              COMMAND auvgrav scenario run ${PROJECT_SOURCE_DIR}/scenarios/${s}.yaml --seed ${seed}
