@@ -285,6 +285,16 @@ void add_process(CLI::App& app, Context& ctx) {
     if (!s.calibration.is_none()) report_calibration(r, s.calibration);
     for (std::size_t k = 0; k < s.parameter_sources.size(); ++k)
       r.add("source_" + std::string(drift::parameter_name(drift::kAllParameters[k])), s.parameter_sources[k]);
+    if (s.horizontal_bias) {  // calibration.horizontal_bias: the in-mission X/Y bias estimate
+      const auto& h = *s.horizontal_bias;
+      r.add("bx_mgal", 1e5 * h.b_mps2[0], "mGal");
+      r.add("bx_sigma_mgal", 1e5 * h.sigma_mps2[0], "mGal");
+      r.add("by_mgal", 1e5 * h.b_mps2[1], "mGal");
+      r.add("by_sigma_mgal", 1e5 * h.sigma_mps2[1], "mGal");
+      r.add("source_bx", h.source[0]);
+      r.add("source_by", h.source[1]);
+      r.add("horizontal_bias_applied", s.horizontal_bias_applied ? "yes" : "no (prior sigma kept)");
+    }
     for (const auto& w : s.calibration.warnings()) std::cerr << "auvgrav process: calibration: " << w << "\n";
     for (const auto& w : s.warnings) std::cerr << "auvgrav process: warning: " << w << "\n";
     r.add("warnings", static_cast<double>(s.warnings.size() + s.calibration.warnings().size()));

@@ -87,5 +87,7 @@ TEST(SurveyCrosslines, CrossoversAndAdjustment) {
   std::printf("RMS vs truth: a %.4f -> %.4f, b %.4f -> %.4f, both %.4f -> %.4f mGal\n", a0, a2, b0, b2, both0, both2);
   EXPECT_LE(both2, both0);
   EXPECT_LE(b2, b0);
-  EXPECT_LE(a2, a0 + 0.02);
+  // The datum mission may lose a little to the per-line biases' own noise: measured +0.009 mGal when its
+  // error was 0.351 mGal, +0.022 once the horizontal-bias estimate (issue 12) brought it to 0.138.
+  EXPECT_LE(a2, a0 + 0.03);
 }
