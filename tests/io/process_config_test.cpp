@@ -73,6 +73,7 @@ void expect_same(const ProcessConfig& a, const ProcessConfig& b) {
   EXPECT_EQ(p.thermal, q.thermal);
   EXPECT_EQ(p.thermal_rate, q.thermal_rate);
   EXPECT_EQ(p.settling, q.settling);
+  EXPECT_EQ(p.horizontal_bias, q.horizontal_bias);
   EXPECT_EQ(p.average_s, q.average_s);
   EXPECT_EQ(p.tie_margin_s, q.tie_margin_s);
   const auto& ps = p.static_periods;
@@ -168,6 +169,7 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"calibration.thermal", "false"},
       {"calibration.thermal_rate", "true"},
       {"calibration.settling", "true"},
+      {"calibration.horizontal_bias", "false"},
       {"calibration.average_s", "120"},
       {"calibration.tie_margin_s", "0"},
       {"calibration.prior.b1_sigma_mgal_per_day", "2"},
@@ -331,6 +333,7 @@ calibration:
   thermal: false
   thermal_rate: true
   settling: true
+  horizontal_bias: false
   average_s: 120
   tie_margin_s: 0
   prior:
@@ -397,6 +400,7 @@ calibration:
   EXPECT_FALSE(p.thermal);
   EXPECT_TRUE(p.thermal_rate);
   EXPECT_TRUE(p.settling);
+  EXPECT_FALSE(p.horizontal_bias);
   EXPECT_EQ(p.average_s, 120.0);
   EXPECT_EQ(p.tie_margin_s, 0.0);
   const auto& st = p.static_periods;
