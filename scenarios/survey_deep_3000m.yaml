@@ -140,8 +140,8 @@ ties:
 # in-mission bias estimate 0.39-0.42 mGal on seeds 3001, 3002, 3101-3103 (2.45 without it, seed 3101).
 # Sigma does NOT reach the survey's coverage bounds here (0.5-0.92 / 0.85-1.0): 0.50-0.54 within 1 sigma
 # and 0.78-0.80 within 2. The pitched transits are no longer flagged (the bias's residual leak is
-# 0.3 mGal), and they carry 1-1.6 mGal of error that is not the bias (scale factor, navigation and
-# thermal terms of the 3000-m transit; `--budget`) and that sigma does not model. The coverage bounds
+# 0.3 mGal), and they carry 1-1.6 mGal of error that no single source makes (switching any one off,
+# `--budget`, leaves most of it) and that sigma does not model. The coverage bounds
 # below guard that level (README, Known limitations, "Pitched descents"); they are not the target.
 expect:
   - {metric: rms_error_mgal, max: 0.8}
