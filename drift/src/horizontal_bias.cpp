@@ -302,11 +302,27 @@ HorizontalBiasEstimate estimate_horizontal_bias(const std::vector<TiltSample>& s
     return r;
   }
   if (r.chi2_vs_prior > o.plausible_chi2) {
+    // The data contradict the prior: nothing is applied, and the leak's σ is widened to cover what the
+    // data say on the axes they observe (|b_data| + 2σ_data), so the outputs are flagged, not wrong.
     r.refused = true;
-    r.warnings.push_back(fmt("horizontal bias: the mission's estimate (%.2f, %.2f mGal) is implausible against ",
-                             bdata(0) * kMgal, bdata(1) * kMgal) +
-                         o.prior_source + fmt(" (chi2 %.1f > %.1f, 2 dof): not applied, the prior stands",
-                                              r.chi2_vs_prior, o.plausible_chi2));
+    std::string what;
+    double widened = sp;
+    const char* axis[2] = {"b_x", "b_y"};
+    for (int k = 0; k < 2; ++k) {
+      if (!(Ib(k, k) > 0.1 * ip)) continue;
+      const double sd = std::sqrt(Cd(k, k));
+      what += std::string(what.empty() ? "" : ", ") + axis[k] + fmt(" %.2f +- %.2f mGal", bdata(k) * kMgal, sd * kMgal);
+      widened = std::max(widened, std::fabs(bdata(k) - prior(k)) + 2.0 * sd);
+    }
+    for (int k = 0; k < 2; ++k) {
+      r.sigma_mps2[k] = widened;
+      r.source[k] = o.prior_source + " (refused: the mission contradicts it)";
+    }
+    r.cov_mps2sq[0] = r.cov_mps2sq[3] = widened * widened;
+    r.warnings.push_back("horizontal bias: the mission's estimate (" + what + ") is implausible against " +
+                         o.prior_source +
+                         fmt(" (chi2 %.1f > %.1f, 2 dof): not applied; the tilt-leak sigma is widened to %.3g mGal",
+                             r.chi2_vs_prior, o.plausible_chi2, widened * kMgal));
     return r;
   }
   for (int k = 0; k < 2; ++k) {

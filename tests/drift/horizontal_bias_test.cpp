@@ -122,7 +122,11 @@ TEST(HorizontalBias, ImplausibleAgainstATightPriorIsRefused) {
   EXPECT_GT(e.chi2_vs_prior, o.plausible_chi2);
   ASSERT_FALSE(e.warnings.empty());
   EXPECT_NE(e.warnings[0].find("implausible"), std::string::npos);
-  EXPECT_DOUBLE_EQ(e.b_mps2[1], 0.0);  // the prior stands
+  EXPECT_DOUBLE_EQ(e.b_mps2[1], 0.0);  // the prior's mean stands
+  // ... but not its σ: widened to cover the 40 mGal the data show, so the leak is flagged, not hidden.
+  EXPECT_GT(e.sigma_mps2[1], 40.0 * kMgal);
+  EXPECT_LT(e.sigma_mps2[1], 60.0 * kMgal);
+  EXPECT_EQ(e.warnings[0].find("b_x"), std::string::npos) << "X is not observed: " << e.warnings[0];
 }
 
 TEST(HorizontalBias, BadOptionsThrow) {

@@ -877,6 +877,11 @@ void estimate_horizontal_bias_pass(const MissionInputs& inputs, const NavCache& 
   o.max_gap_s = std::max(60.0, 3.0 * ec.output_interval_s);
   auto est = drift::estimate_horizontal_bias(samples, o);
   for (const auto& w : est.warnings) sum.warnings.push_back(w);
+  if (est.refused) {
+    // The mission contradicts the prior: the leak keeps the plain σ_h·|d| form, σ_h widened to what the
+    // data say, so the pitched outputs are flagged rather than wrong.
+    ec.horizontal_bias_mps2 = std::max({ec.horizontal_bias_mps2, est.sigma_mps2[0], est.sigma_mps2[1]});
+  }
   if (est.ran && !est.refused) {
     ec.horizontal_bias_set = true;
     ec.horizontal_bias_estimate_mps2[0] = est.b_mps2[0];

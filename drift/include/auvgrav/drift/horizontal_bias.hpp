@@ -48,7 +48,8 @@ struct HorizontalBiasOptions {
 
 struct HorizontalBiasEstimate {
   bool ran = false;          ///< there were events and enough data
-  bool refused = false;      ///< the data contradict the prior (or are degenerate): fall back to the prior σ
+  bool refused = false;      ///< the data contradict the prior (or are degenerate): nothing applied; for a
+                             ///< contradiction sigma_mps2 is the prior's widened to |b_data − prior| + 2σ_data
   double b_mps2[2] = {0, 0};               ///< posterior mean
   double cov_mps2sq[4] = {0, 0, 0, 0};     ///< posterior covariance, row-major
   double sigma_mps2[2] = {0, 0};
