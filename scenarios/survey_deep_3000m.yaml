@@ -137,16 +137,17 @@ ties:
 # What the engine must achieve here against truth (the crossover bounds are checked by the ctest
 # scenario_survey_crosslines, tests/scenario_crosslines, which runs auvgrav crossovers on the track).
 # The issue's target: 0.8 mGal RMS over all outputs, descents and ascents included. Measured with the
-# in-mission bias estimate 0.39-0.42 mGal on seeds 3001, 3002, 3101-3103 (2.45 without it, seed 3101).
-# Sigma does NOT reach the survey's coverage bounds here (0.5-0.92 / 0.85-1.0): 0.50-0.54 within 1 sigma
-# and 0.78-0.80 within 2. The pitched transits are no longer flagged (the bias's residual leak is
-# 0.3 mGal), and they carry 1-1.6 mGal of error that no single source makes (switching any one off,
-# `--budget`, leaves most of it) and that sigma does not model. The coverage bounds
-# below guard that level (README, Known limitations, "Pitched descents"); they are not the target.
+# in-mission bias estimate 0.39-0.42 mGal on seeds 3001, 3002, 3101-3105 (2.45 without it, seed 3101).
+# The pitched transits carry a systematic error of about -8.5 mGal per unit |u_h|^2 (-0.85 mGal at 18
+# degrees): the Z bias and the scale factors leak at second order in the tilt, which neither the ties
+# (level) nor the first-order bias estimate take. Sigma carries it (EngineConfig::scale_sigma: 1.1 mGal
+# at 18 degrees for an uncalibrated triax), so those outputs are flagged tilt leak and within 2 sigma;
+# the unflagged outputs meet the survey's coverage bounds: 0.57-0.65 within 1 sigma, 0.93-0.95 within 2
+# (seeds 3001, 3002, 3101-3105; 0.50-0.54 / 0.78-0.80 before sigma carried the second-order term).
 expect:
   - {metric: rms_error_mgal, max: 0.8}
-  - {metric: within_1sigma_fraction, min: 0.4, max: 0.92}
-  - {metric: within_2sigma_fraction, min: 0.7, max: 1.0}
+  - {metric: within_1sigma_fraction, min: 0.5, max: 0.92}
+  - {metric: within_2sigma_fraction, min: 0.85, max: 1.0}
 
 process:
   mode: sisg                      # attitude-based scalar gravity with the INS attitude (physics.md §2)

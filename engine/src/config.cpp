@@ -56,6 +56,8 @@ void EngineConfig::validate() const {
   require(std::isfinite(depth_noise_m) && depth_noise_m >= 0, "depth_noise_m", "must be >= 0", depth_noise_m);
   require(std::isfinite(horizontal_bias_mps2) && horizontal_bias_mps2 >= 0, "horizontal_bias_mps2", "must be >= 0",
           horizontal_bias_mps2);
+  require(std::isfinite(scale_sigma) && scale_sigma >= 0 && scale_sigma < 1e-2, "scale_sigma", "must be in [0, 1e-2)",
+          scale_sigma);
   require(std::isfinite(tilt_leak_flag_mps2) && tilt_leak_flag_mps2 > 0, "tilt_leak_flag_mps2", "must be > 0",
           tilt_leak_flag_mps2);
   require(std::isfinite(calibration_flag_mps2) && calibration_flag_mps2 > 0, "calibration_flag_mps2", "must be > 0",

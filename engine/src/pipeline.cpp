@@ -806,11 +806,17 @@ struct Pipeline::Impl {
     const double rx = cfg.tilt_reference_set ? cfg.tilt_reference_up[0] : 0.0;
     const double ry = cfg.tilt_reference_set ? cfg.tilt_reference_up[1] : 0.0;
     const double dx = ux - rx, dy = uy - ry;
+    // Second order in the tilt (EngineConfig::scale_sigma): the Z bias and the scale factors.
+    const double q = tilt2_sigma_mps2() * std::abs(ux * ux + uy * uy - rx * rx - ry * ry);
     if (cfg.horizontal_bias_set) {
       const double* c = cfg.horizontal_bias_cov_mps2sq;
-      return std::sqrt(std::max(0.0, c[0] * dx * dx + (c[1] + c[2]) * dx * dy + c[3] * dy * dy));
+      return std::sqrt(std::max(0.0, c[0] * dx * dx + (c[1] + c[2]) * dx * dy + c[3] * dy * dy) + q * q);
     }
-    return cfg.horizontal_bias_mps2 * std::hypot(dx, dy);
+    return std::hypot(cfg.horizontal_bias_mps2 * std::hypot(dx, dy), q);
+  }
+  // σ_q of EngineConfig::scale_sigma, m/s² per unit |u_h|².
+  double tilt2_sigma_mps2() const {
+    return std::hypot(cfg.horizontal_bias_mps2 / 2.0, std::sqrt(2.0) * kStandardGravity_mps2 * cfg.scale_sigma);
   }
   // The estimated horizontal biases' leak b·(ū − u_ref) (0 without an estimate).
   double leak_correction(double ux, double uy) const {

@@ -203,6 +203,10 @@ void apply_tumble_calibration(engine::EngineConfig& config, const tumble::Tumble
       s2 = std::max(s2, s * s);
     }
   config.horizontal_bias_mps2 = std::sqrt(s2 + change_mps2 * change_mps2);
+  // The scale factors are removed too: what is left is the tumble's own σ (parameters 3..5).
+  double scale_var = 0;
+  for (int k = 3; k < 6; ++k) scale_var = std::max(scale_var, cal.covariance(k, k));
+  config.scale_sigma = std::sqrt(scale_var);
   config.validate();
 }
 

@@ -75,6 +75,14 @@ struct EngineConfig {
   /// in RISG: σ_leak = σ_h·|u_h|, ≈ σ_h·sin(tilt). Enters sigma_mps2; 20 mGal is the magnitude of a
   /// triax's horizontal biases without a multi-position (tumble) calibration.
   double horizontal_bias_mps2 = 2.0e-4;
+  /// 1σ of each axis's scale-factor error (dimensionless). With the Z bias (σ as horizontal_bias_mps2), it
+  /// leaks at second order in the tilt, which neither the ties (level) nor the horizontal-bias estimate
+  /// (first order) take: b_z(1 − u_z) ≈ b_z|u_h|²/2, s_h·g·|u_h|² and −s_z·g·|u_h|². Sigma adds
+  /// σ_q·| |ū_h|² − |u_ref|² | with σ_q = √((σ_h/2)² + 2(g·σ_s)²): 12 mGal per unit |u_h|² (1.1 mGal at
+  /// 18°) for 20 mGal and 5 ppm, the class of an uncalibrated triax (measured on survey_deep_3000m: a
+  /// systematic −8.5 mGal per unit). A tumble calibration (apply_tumble_calibration) sets it to the
+  /// tumble's own scale σ.
+  double scale_sigma = 5.0e-6;
   /// The tilt at which the level b0 was tied (the ties' mean up_x, up_y; EpochTerms): the ties' b0
   /// absorbs the biases' leak b·u_ref, so what remains is b·(ū − u_ref), ū the output window's mean up
   /// direction: σ_leak = σ_h·|ū − u_ref|. Without a reference (no ties), u_ref = 0.
