@@ -53,6 +53,8 @@ auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
 # DDS-Security against live: the intruders and the gravity monitor are this small participant program.
 add_executable(auvgrav_security_peer dds_cli/security_peer.cpp)
 target_link_libraries(auvgrav_security_peer PRIVATE auvgrav::io)
+# Its time() (--clock-offset-s, the expired-certificate intruder) must be what libcrypto and Fast DDS call.
+target_link_options(auvgrav_security_peer PRIVATE "LINKER:--export-dynamic-symbol=time")
 auvgrav_warnings(auvgrav_security_peer)
 target_compile_definitions(dds_cli_security_live_test PRIVATE
   AUVGRAV_SECURITY_PEER="$<TARGET_FILE:auvgrav_security_peer>")
@@ -99,6 +101,9 @@ add_subdirectory(fuzz)
 add_executable(io_bench bench/io_bench.cpp)
 target_link_libraries(io_bench PRIVATE auvgrav::io)
 auvgrav_warnings(io_bench)
+if(AUVGRAV_SANITIZE)  # no test runs it; not built by default in the sanitizer build (tools/test.sh --sanitize)
+  set_target_properties(io_bench PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
 
 # Scenario tests (label `scenario`): `auvgrav scenario run` on the shipped scenarios, each checking its
 # own expected bounds, with several seeds where the result is statistical.

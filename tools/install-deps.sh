@@ -13,9 +13,8 @@ PACKAGES=(
   # Test-only: Eclipse Cyclone DDS (library + idlc) for the interoperability test tests/dds_interop
   # (a second DDS implementation talking to auvgrav); auvgrav itself does not link it.
   cyclonedds-dev cyclonedds-tools
-  # tools/make-dds-pki.sh (DDS-Security PKI); test-only: faketime runs an intruder whose clock accepts its
-  # expired certificate (tests/dds_cli/security_live_test.cpp)
-  openssl faketime
+  # tools/make-dds-pki.sh (DDS-Security PKI)
+  openssl
   # Test-only: the field's own tools read our outputs in tests/tools (GMT mgd77, GDAL ogr2ogr, ncdump,
   # xarray / netCDF4 from Debian's Python).
   gmt gdal-bin netcdf-bin python3-xarray python3-netcdf4
@@ -30,7 +29,7 @@ PACKAGES=(
 # `install-deps.sh --sanitize` (tools/test.sh --sanitize, tools/fuzz.sh): also clang with its runtime
 # libraries (ASan, UBSan, LSan, libFuzzer), for the sanitizer build and the fuzz harnesses.
 if [ "${1:-}" = "--sanitize" ]; then
-  PACKAGES+=(clang libclang-rt-14-dev)
+  PACKAGES+=(clang libclang-rt-14-dev lld)
 fi
 
 missing=()

@@ -11,9 +11,12 @@
 #   --role ROLE         issue only this role (default: all of engine sensor nav monitor)
 #   --dest DIR          with --role: write the role's folder there (default OUT/ROLE)
 #   --cn NAME           with --role: certificate common name (default auvgrav-ROLE)
-#   --not-before T      with --role: certificate start, openssl "YYYYMMDDHHMMSSZ" (default now); the
-#                       permission grant starts then too (default an hour ago)
-#   --not-after T       with --role: certificate end (default now + --days); renewals, tests
+#   --not-before T      certificate start, openssl "YYYYMMDDHHMMSSZ" (default now); the permission grant
+#                       starts then too (default an hour ago). Without --role it applies to every role and
+#                       to CAs made by this run (a backdated PKI, for tests: a participant whose clock is
+#                       behind still finds every certificate valid)
+#   --not-after T       with --role: certificate end (default now + --days); renewals, tests (a certificate
+#                       that has already expired: --not-before and --not-after both in the past)
 #
 # What it makes (openssl from Debian; ECDSA P-256, SHA-256):
 #   OUT/ca/identity_ca.pem, identity_ca_key.pem        the identity CA: signs participant certificates
@@ -71,8 +74,8 @@ done
 dmin=${BASH_REMATCH[1]}; dmax=${BASH_REMATCH[2]}
 { [ "$dmin" -le "$dmax" ] && [ "$dmax" -le 232 ]; } || die "--domains: '$domains' must be within 0-232, MIN <= MAX"
 [[ $days =~ ^[1-9][0-9]*$ ]] || die "--days: '$days' is not a positive whole number"
-if [ -z "$role" ] && { [ -n "$dest" ] || [ -n "$cn" ] || [ -n "$not_before" ] || [ -n "$not_after" ]; }; then
-  die "--dest, --cn, --not-before and --not-after need --role"
+if [ -z "$role" ] && { [ -n "$dest" ] || [ -n "$cn" ] || [ -n "$not_after" ]; }; then
+  die "--dest, --cn and --not-after need --role"
 fi
 for t in "$not_before" "$not_after"; do
   [ -z "$t" ] || [[ $t =~ ^[0-9]{14}Z$ ]] || die "'$t' is not YYYYMMDDHHMMSSZ"
@@ -104,6 +107,10 @@ copy_extensions = none
 countryName = optional
 organizationName = optional
 commonName = supplied
+[ ca_ext ]
+basicConstraints = critical, CA:TRUE
+keyUsage = critical, keyCertSign, cRLSign, digitalSignature
+subjectKeyIdentifier = hash
 [ participant ]
 basicConstraints = critical, CA:FALSE
 keyUsage = critical, digitalSignature, keyAgreement
@@ -117,9 +124,18 @@ mkdir -p "$ca/issued"
 make_ca() {  # make_ca NAME CN
   [ -f "$ca/$1.pem" ] && return 0
   openssl ecparam -name prime256v1 -genkey -noout -out "$ca/${1}_key.pem"
-  openssl req -x509 -new -key "$ca/${1}_key.pem" -sha256 -days $((days * 10)) \
-    -subj "/O=$org/CN=$2" -addext "basicConstraints=critical,CA:TRUE" \
-    -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature" -out "$ca/$1.pem"
+  if [ -z "$not_before" ]; then
+    openssl req -x509 -new -key "$ca/${1}_key.pem" -sha256 -days $((days * 10)) \
+      -subj "/O=$org/CN=$2" -addext "basicConstraints=critical,CA:TRUE" \
+      -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature" -out "$ca/$1.pem"
+  else
+    # Backdated: OpenSSL 3.0's req -x509 has no start date, `openssl ca -selfsign` has (-startdate).
+    openssl req -new -key "$ca/${1}_key.pem" -subj "/O=$org/CN=$2" -out "$ca/$1.csr"
+    openssl ca -batch -notext -selfsign -config "$ca/openssl.cnf" -extensions ca_ext -keyfile "$ca/${1}_key.pem" \
+      -startdate "$not_before" -days $((days * 10)) -in "$ca/$1.csr" -out "$ca/$1.pem" 2>/dev/null ||
+      die "openssl ca could not make the backdated $1 (run it without 2>/dev/null in the script to see why)"
+    rm -f "$ca/$1.csr"
+  fi
   chmod 0644 "$ca/$1.pem"
 }
 make_ca identity_ca "$org identity CA"

@@ -2,7 +2,7 @@
 // --security engine`, the authorised publishers `auvgrav simulate --publish --security sensor --nav-security
 // nav`, and participants of tests/dds_cli/security_peer.cpp (the library's own participant code with another
 // security folder) as the authorised gravity monitor and as intruders. The PKI is made at test time by
-// tools/make-dds-pki.sh, so no certificate in the tree can expire; the expired one has notAfter in 2021.
+// tools/make-dds-pki.sh, so no certificate in the tree can expire; the expired one ended 5 days ago.
 //
 // One live run serves every case (SecureLive::SetUpTestSuite, ~30 s): live, the authorised monitor and the
 // authorised sensor and nav authenticate first; once the sensor and nav stream the dds_short mission (x100,
@@ -14,9 +14,11 @@
 //     received no gravity.
 // The intruders: no security at all; certificates from another CA (same names, a sensor and a monitor with
 // that CA's permissions); an expired certificate of
-// the right CA, notAfter 5 days ago (a sensor and a monitor, run under faketime 7 days in the past, so that its own Fast DDS accepts
-// it and live has to refuse it; at the real time Fast DDS refuses to create the participant, checked too; the
-// PKI is made under faketime 10 days in the past so that its CA was valid then); a valid nav certificate whose signed
+// the right CA, valid from 9 to 5 days ago (a sensor and a monitor whose own clock is set 7 days back with
+// auvgrav_security_peer --clock-offset-s, so that its own Fast DDS accepts the certificate and live has to
+// refuse it; at the real time Fast DDS refuses to create the participant, checked too; the PKI is backdated
+// 10 days, make-dds-pki.sh --not-before, so that the CAs and live's certificate were valid then, so the
+// refusal is live's); a valid nav certificate whose signed
 // permissions lack the triax and gravity topics (the local access control refuses the endpoints); the same
 // nav certificate with permissions granting everything, signed by another permissions CA (its local checks
 // pass; live refuses the forged permissions).
@@ -134,13 +136,6 @@ bool sh(const std::string& cmd, std::string* why) {
   return rc == 0;
 }
 
-// libfaketime (Debian package faketime): the PKI tool runs under the faketime command; the expired intruder is
-// started with the library preloaded (the faketime command would not pass SIGTERM on to it).
-const char* const kLibFaketime = "/usr/lib/x86_64-linux-gnu/faketime/libfaketimeMT.so.1";
-bool have_faketime() {
-  return std::system("command -v faketime > /dev/null 2>&1") == 0 && fs::exists(kLibFaketime);
-}
-
 std::vector<std::string> peer(int dom, const std::string& security, std::vector<std::string> extra) {
   std::vector<std::string> a = {AUVGRAV_SECURITY_PEER, "--domain", std::to_string(dom), "--transport", "udp-loopback"};
   if (!security.empty()) {
@@ -186,7 +181,6 @@ bool wait_for_file(const fs::path& f, std::chrono::seconds timeout) {
 struct World {
   std::unique_ptr<auvgrav::test::TempDir> dir;
   std::string setup_error;
-  bool faketime = false;
   int live_rc = -1;
   json live;
   std::string live_err;
@@ -206,22 +200,16 @@ class SecureLive : public ::testing::Test {
     const fs::path d = w.dir->path;
     const std::string pki = (d / "pki").string(), rogue = (d / "rogue").string(), forged = (d / "forged").string();
     std::string& why = w.setup_error;
-    w.faketime = have_faketime();
-    if (!w.faketime) {
-      why = "faketime (Debian package faketime, tools/install-deps.sh) is needed: the PKI is made as if 10 days "
-            "ago, so that the CA was already valid when the expired certificate was";
-      return;
-    }
-    // The PKI as if made 10 days ago (CA valid from then), every certificate valid to 2 days from now; the
-    // expired one from 9 to 5 days ago. Its intruder runs 7 days in the past.
-    const std::string tool = "faketime -f -10d bash '" + kPkiTool + "' --domains 200-224 --days 12 ";
+    // The PKI backdated 10 days (CAs and certificates valid from then), every certificate valid to 12 days
+    // from now; the expired one from 9 to 5 days ago. Its intruder's clock is 7 days behind.
+    const std::string tool = "bash '" + kPkiTool + "' --domains 200-224 --days 12 ";
     const auto stamp = [](int days_ago) {
       const std::time_t t = std::time(nullptr) - static_cast<std::time_t>(days_ago) * 86400;
       char b[32];
       std::strftime(b, sizeof b, "%Y%m%d%H%M%SZ", std::gmtime(&t));
       return std::string(b);
     };
-    bool ok = sh(tool + "'" + pki + "' > /dev/null", &why) &&
+    bool ok = sh(tool + "--not-before " + stamp(10) + " '" + pki + "' > /dev/null", &why) &&
               sh(tool + "--role sensor --dest '" + pki + "/expired' --not-before " + stamp(9) + " --not-after " +
                      stamp(5) + " '" + pki + "' > /dev/null",
                  &why) &&
@@ -306,16 +294,12 @@ class SecureLive : public ::testing::Test {
         peer_proc("wrong_ca_monitor", peer(dom, rogue + "/monitor", {"--read-gravity", "--duration-s", "150"}));
     {
       // Its own clock says 7 days ago, inside the certificate's validity: its Fast DDS accepts the certificate.
-      // Under ASan (tools/test.sh --sanitize) a preloaded library before the ASan runtime is refused unless told.
-      const char* asan = std::getenv("ASAN_OPTIONS");
-      const std::map<std::string, std::string> env = {
-          {"LD_PRELOAD", kLibFaketime},
-          {"FAKETIME", "-7d"},
-          {"FAKETIME_DONT_FAKE_MONOTONIC", "1"},
-          {"ASAN_OPTIONS", std::string(asan ? asan : "") + (asan && *asan ? ":" : "") + "verify_asan_link_order=0"}};
-      peers["expired"] = peer_proc("expired", peer(dom, pki + "/expired", {"--publish-triax", "--duration-s", "150"}), env);
-      peers["expired_monitor"] =
-          peer_proc("expired_monitor", peer(dom, pki + "/expired_monitor", {"--read-gravity", "--duration-s", "150"}), env);
+      const std::string back = std::to_string(-7 * 86400);
+      peers["expired"] = peer_proc(
+          "expired", peer(dom, pki + "/expired", {"--publish-triax", "--duration-s", "150", "--clock-offset-s", back}));
+      peers["expired_monitor"] = peer_proc(
+          "expired_monitor",
+          peer(dom, pki + "/expired_monitor", {"--read-gravity", "--duration-s", "150", "--clock-offset-s", back}));
     }
     peers["expired_local"] = peer_proc("expired_local", peer(dom, pki + "/expired", {"--publish-triax", "--duration-s", "1"}));
     peers["lacks_topic"] = peer_proc("lacks_topic", peer(dom, pki + "/nav", intrude));

@@ -5,6 +5,7 @@
 //
 //   auvgrav_security_peer --domain D --transport udp-loopback|shm [--security DIR] [--publish-triax]
 //                         [--publish-nav] [--read-gravity] [--ready-file F] [--duration-s S]
+//                         [--clock-offset-s S]
 //
 // Publishes one sample per 20 ms on each --publish-* topic (triax seq from 900000, so an injected one is
 // recognisable), reads gravity, until --duration-s or SIGTERM/SIGINT. --ready-file is created once every
@@ -14,6 +15,17 @@
 //   <topic>_published, <topic>_max_matched   samples written, most readers matched at once
 //   gravity_received, gravity_max_publishers
 // Exit 0 whatever was refused (the test judges); 2 on bad usage.
+//
+// --clock-offset-s S shifts the calendar clock this process's certificate and permission checks read by S
+// seconds (negative: in the past), so that a participant holding a certificate that has already expired
+// still accepts it itself and the test can check that *live* refuses it. OpenSSL 3.0 (X509_verify_cert,
+// PKCS7_verify) and Fast DDS 2.9's access control take the time of day from time(); this program defines
+// time() (exported: tests/CMakeLists.txt), which the dynamic linker binds those libraries' calls to. The
+// RTPS timestamps and std::chrono (clock_gettime) are not shifted. (libfaketime did this before; it cannot
+// start inside an ASan process, which intercepts the same clock functions at start-up.)
+#include <time.h>
+
+#include <atomic>
 #include <csignal>
 #include <chrono>
 #include <cstdio>
@@ -26,6 +38,18 @@
 #include <thread>
 
 #include "auvgrav/io/dds/dds.hpp"
+
+namespace {
+std::atomic<long long> g_clock_offset_s{0};
+}  // namespace
+
+extern "C" time_t time(time_t* t) {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  const time_t now = ts.tv_sec + static_cast<time_t>(g_clock_offset_s.load());
+  if (t) *t = now;
+  return now;
+}
 
 namespace {
 
@@ -74,6 +98,7 @@ int main(int argc, char** argv) {
     else if (a == "--read-gravity") read_gravity = true;
     else if (a == "--ready-file") ready_file = value();
     else if (a == "--duration-s") duration_s = std::stod(value());
+    else if (a == "--clock-offset-s") g_clock_offset_s = std::stoll(value());
     else {
       std::cerr << "security_peer: unknown argument " << a << "\n";
       return 2;
