@@ -70,6 +70,8 @@ foreach(tool gmt gdal netcdf)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tools-out/${tool} ${tool})
   set_tests_properties(tools_field_${tool}_test PROPERTIES LABELS tools TIMEOUT 300)
 endforeach()
+# Under the sanitizers its pace follows AUVGRAV_TEST_TIME_SCALE (x50 / 4: three missions of ~140 s each).
+set_tests_properties(dds_cli_live_resume_test PROPERTIES TIMEOUT 900)
 # The CMake package: install to a temporary prefix, build and run a consumer with find_package(auvgrav).
 add_test(NAME package_consumer_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}

@@ -11,6 +11,12 @@
 //   * resuming is refused (exit != 0, message naming the problem) with another configuration, without
 //     --resume on a folder holding a checkpoint, without a checkpoint, with a checkpoint missing a key,
 //     and without the recording.
+// Pace under the sanitizers: the mission is published at x50 / AUVGRAV_TEST_TIME_SCALE and every wait and
+// the outage are that many times longer (../support/time_scale.hpp), so the outage holds the same number
+// of samples in every build. At x50 under ASan + UBSan on a loaded machine, the instrumented live's restart
+// (start-up, DDS discovery, the replay of ~5000 recorded inputs through the engine) took longer than the
+// ~7 s of publishing that 5000 kept samples cover at 550 samples/s, so the covered cases lost nav samples
+// (counted; reproduced in Release by holding the restarted live with SIGSTOP for 10 s: 60 nav counted lost).
 // Real processes over shared memory on this host; every wait is bounded and the temp folder removed.
 #include "auvgrav/io/recording/recording.hpp"
 #include "run_cli.hpp"
@@ -18,6 +24,7 @@
 #include "spawned.hpp"
 #include "../support/dds_domain.hpp"
 #include "../support/files.hpp"
+#include "../support/time_scale.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -27,6 +34,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -60,10 +68,17 @@ struct TempDir : auvgrav::test::TempDir {
 
 using auvgrav::test::Spawned;  // spawned.hpp
 
+using auvgrav::test::scaled_seconds_arg;
+using auvgrav::test::time_scale;
+// A wall-clock wait of `s` seconds in this build (time_scale()).
+std::chrono::seconds scaled(std::chrono::seconds s) {
+  return std::chrono::seconds(static_cast<std::int64_t>(std::ceil(static_cast<double>(s.count()) * time_scale())));
+}
+
 std::vector<std::string> live_args(const std::string& out, int dom, std::vector<std::string> extra = {}) {
   std::vector<std::string> a = {"live",  "--out",          out,   "--domain-id",      std::to_string(dom),
-                                "--transport", "shm",      "--idle-exit-s", "3", "--max-duration-s",
-                                "150", "--checkpoint-s", "0.5", "--json"};
+                                "--transport", "shm",      "--idle-exit-s", scaled_seconds_arg(3), "--max-duration-s",
+                                scaled_seconds_arg(150), "--checkpoint-s", "0.5", "--json"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -99,24 +114,24 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   const std::string out = dir / "live";
   Spawned live1(live_args(out, dom), dir / "live1.out", dir / "live1.err");
   Spawned sim({"simulate", kScenario, "--publish", "--domain-id", std::to_string(dom), "--transport", "shm", "--rate",
-               "x50", "--backlog-samples", std::to_string(backlog), "--wait-for-subscriber-s", "30", "--json", "--out",
-               dir / "sim"},
+               "x" + std::to_string(50.0 / time_scale()), "--backlog-samples", std::to_string(backlog),
+               "--wait-for-subscriber-s", scaled_seconds_arg(30), "--json", "--out", dir / "sim"},
               dir / "sim.out", dir / "sim.err");
   // Stop live part way: once about a quarter of the mission's 19 011 samples is recorded.
-  const auto until = std::chrono::steady_clock::now() + 60s;
+  const auto until = std::chrono::steady_clock::now() + scaled(60s);
   while (checkpoint_inputs(out) < 5000 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(50ms);
   ASSERT_GE(checkpoint_inputs(out), 5000u) << "live did not record in time: " << slurp(dir / "live1.err");
   live1.signal(sig);
-  const CliResult r1 = live1.wait(30s);
+  const CliResult r1 = live1.wait(scaled(30s));
   EXPECT_EQ(r1.exit_code, sig == SIGKILL ? 128 + SIGKILL : 0) << r1.err;
-  std::this_thread::sleep_for(2s);  // the outage: the publisher goes on meanwhile
+  std::this_thread::sleep_for(scaled(2s));  // the outage: the publisher goes on meanwhile
   // Uncovered, the hole is ~700–1100 nav samples (4–6 % of the stream, depending on how long the restart
   // took): a 2 % --max-lost-fraction makes the exit code independent of that timing.
   Spawned live2(live_args(out, dom, covered ? std::vector<std::string>{"--resume"}
                                             : std::vector<std::string>{"--resume", "--max-lost-fraction", "0.02"}),
                 dir / "live2.out", dir / "live2.err");
-  const CliResult s = sim.wait(200s);
-  const CliResult r2 = live2.wait(200s);
+  const CliResult s = sim.wait(scaled(200s));
+  const CliResult r2 = live2.wait(scaled(200s));
   ASSERT_EQ(s.exit_code, 0) << s.err;
   // Not covered: ~700–1100 of 17 282 nav samples never arrive, more than --max-lost-fraction 0.02: the
   // run says so and exits 1 (its files are complete, the gap flagged).
