@@ -81,7 +81,9 @@ set_tests_properties(package_consumer_test PROPERTIES LABELS package TIMEOUT 600
 # where `ip netns` is unavailable (not root, or a container without the permission).
 set_tests_properties(dds_cli_live_loss_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-*NetworkNamespaces*")
 add_test(NAME dds_cli_live_loss_netns_test COMMAND dds_cli_live_loss_test --gtest_filter=*NetworkNamespaces*)
-set_tests_properties(dds_cli_live_loss_netns_test PROPERTIES LABELS dds TIMEOUT 120
+# (Under the sanitizers its pace follows AUVGRAV_TEST_TIME_SCALE: 40 s of stream per case at x25.)
+set_tests_properties(dds_cli_live_loss_test PROPERTIES TIMEOUT 900)
+set_tests_properties(dds_cli_live_loss_netns_test PROPERTIES LABELS dds TIMEOUT 300
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # `auvgrav crossovers` against GMT's x2sys_cross (gmt from Debian, tools/install-deps.sh).
 auvgrav_add_test_dir(gmt LIBS auvgrav_test_cli auvgrav::io LABELS "unit;gmt")

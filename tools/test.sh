@@ -16,13 +16,13 @@ if [ "${1:-}" = "--sanitize" ]; then
   deps_args=(--sanitize)
   # clang: libFuzzer (-fsanitize=fuzzer) is clang's; Debian 12's clang 14 and libclang-rt-14-dev
   # (tools/install-deps.sh) bring ASan, UBSan, LSan and libFuzzer.
-  # What keeps the cold build affordable on 2 cores (tools/sanitizers/README.md, "Cost"): -O1 with line
-  # tables only (stack traces keep file:line; no variable info), a unity build (each library's sources
-  # compiled together), lld to link the ~130 instrumented executables, and no benchmark programs.
-  fl="-O1 -gline-tables-only -DNDEBUG"
+  # What keeps the cold build affordable on 2 cores (tools/sanitizers/README.md, "Cost"): -O2 with line
+  # tables only (stack traces keep file:line; no variable info), lld to link the ~130 instrumented
+  # executables, and no benchmark program (io_bench: EXCLUDE_FROM_ALL in this build).
+  fl="-O2 -gline-tables-only -DNDEBUG"
   cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
               "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$fl" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$fl"
-              -DCMAKE_UNITY_BUILD=ON -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld
+              -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld
               -DCMAKE_SHARED_LINKER_FLAGS=-fuse-ld=lld -DCMAKE_MODULE_LINKER_FLAGS=-fuse-ld=lld
               -DAUVGRAV_SANITIZE=ON -DAUVGRAV_FUZZ=ON)
 fi

@@ -9,7 +9,12 @@
 // In every case the loss live counts equals the real loss exactly: the set of samples published (seq
 // 0..n-1 for triax; the first n nav time stamps of the simulator's nav.csv) minus the set in the
 // recording, and the recording holds each sample once. The publisher reports what it wrote while no
-// reader was matched. Each case runs ~10 s (5 s of stream at x100).
+// reader was matched. Each case runs ~10 s (10 s of stream at x100).
+// Under the sanitizers the pace is x100 / AUVGRAV_TEST_TIME_SCALE and the waits and the partitions longer
+// than the lease are that many times longer (../support/time_scale.hpp), so each partition holds the same
+// samples in every build; the one shorter than the lease (1 s against 4 s) is not scaled. (Under ASan at
+// x100 on a loaded machine, the covered case once received nothing after the rediscovery before the
+// publisher ended: 8 792 nav never arrived and, being the tail, were not counted; passed alone.)
 #include "auvgrav/io/recording/recording.hpp"
 #include "auvgrav/models/time.hpp"
 #include "run_cli.hpp"
@@ -17,11 +22,13 @@
 #include "spawned.hpp"
 #include "../support/dds_domain.hpp"
 #include "../support/files.hpp"
+#include "../support/time_scale.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -105,22 +112,27 @@ Outcome run_case(const std::string& tag, int dom, int backlog, const Env& env, c
                  const std::string& transport = "udp-loopback", std::vector<std::string> live_extra = {}) {
   TempDir dir(tag);
   const std::string out = dir / "live";
+  using auvgrav::test::scaled_seconds_arg;
+  const double scale = auvgrav::test::time_scale();
+  const auto scaled = [scale](std::chrono::seconds t) {
+    return std::chrono::seconds(static_cast<std::int64_t>(std::ceil(static_cast<double>(t.count()) * scale)));
+  };
   std::vector<std::string> live_args = {"live",          "--out", out, "--domain-id", std::to_string(dom),
-                                        "--transport",   transport, "--idle-exit-s", "6", "--max-duration-s",
-                                        "90",            "--checkpoint-s", "0.2", "--json"};
+                                        "--transport",   transport, "--idle-exit-s", scaled_seconds_arg(6),
+                                        "--max-duration-s", scaled_seconds_arg(90), "--checkpoint-s", "0.2", "--json"};
   live_args.insert(live_args.end(), live_extra.begin(), live_extra.end());
   Spawned live(live_args, dir / "live.out", dir / "live.err", env, live_prefix);
   Spawned sim({"simulate", kScenario, "--publish", "--domain-id", std::to_string(dom), "--transport", transport,
-               "--rate", "x100", "--publish-until-s", kPublishUntilS, "--backlog-samples", std::to_string(backlog),
-               "--wait-for-subscriber-s", "30", "--json", "--out", dir / "sim"},
+               "--rate", "x" + std::to_string(100.0 / scale), "--publish-until-s", kPublishUntilS, "--backlog-samples",
+               std::to_string(backlog), "--wait-for-subscriber-s", scaled_seconds_arg(30), "--json", "--out", dir / "sim"},
               dir / "sim.out", dir / "sim.err", env, sim_prefix);
-  const auto until = std::chrono::steady_clock::now() + 40s;
+  const auto until = std::chrono::steady_clock::now() + scaled(40s);
   while (checkpoint_inputs(out) < 1000 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
   Outcome r;
   EXPECT_GE(checkpoint_inputs(out), 1000u) << "live did not record in time: " << slurp(dir / "live.err");
   during();
-  r.sim = sim.wait(120s);
-  r.live = live.wait(120s);
+  r.sim = sim.wait(scaled(120s));
+  r.live = live.wait(scaled(120s));
   if (r.sim.exit_code != 0 || r.live.exit_code > 1) {
     ADD_FAILURE() << "sim rc " << r.sim.exit_code << ": " << r.sim.err << "\nlive rc " << r.live.exit_code << ": "
                   << r.live.err;
@@ -146,6 +158,11 @@ void expect_exact(const Outcome& r) {
   EXPECT_EQ(r.lj["triax_lost"].get<std::uint64_t>(), r.real_triax_lost) << r.live.err;
   EXPECT_EQ(r.lj["nav_lost"].get<std::uint64_t>(), r.real_nav_lost) << r.live.err;
   EXPECT_EQ(r.sj["publish_failed"].get<double>(), 0.0) << r.sim.err;
+}
+
+// A partition longer than the lease, in this build (time_scale(), as the pace).
+std::chrono::milliseconds scaled_ms(std::chrono::milliseconds d) {
+  return std::chrono::milliseconds(static_cast<std::int64_t>(static_cast<double>(d.count()) * auvgrav::test::time_scale()));
 }
 
 // A two-way partition through the shim: both processes drop everything they send while the file exists.
@@ -191,7 +208,7 @@ TEST(LiveLoss, PartitionLongerThanTheLeaseCoveredByTheHistoryIsRecoveredWithoutD
   PartitionFile pf("covered");
   const Outcome r = run_case("covered", domain(14), 5000,
                              {{"AUVGRAV_TEST_DDS_FAULTS", "lease_s=1,partition_file=" + pf.path}},
-                             [&] { pf.hold(2500ms); });
+                             [&] { pf.hold(scaled_ms(2500ms)); });
   ASSERT_FALSE(r.lj.is_null());
   expect_exact(r);
   EXPECT_EQ(r.live.exit_code, 0) << r.live.err;
@@ -208,7 +225,7 @@ TEST(LiveLoss, PartitionLongerThanTheLeaseAndTheHistoryIsCountedExactlyAndFailsT
   PartitionFile pf("uncovered");
   const Outcome r = run_case("uncovered", domain(15), 100,
                              {{"AUVGRAV_TEST_DDS_FAULTS", "lease_s=1,partition_file=" + pf.path}},
-                             [&] { pf.hold(2500ms); });
+                             [&] { pf.hold(scaled_ms(2500ms)); });
   ASSERT_FALSE(r.lj.is_null());
   expect_exact(r);
   EXPECT_GT(r.real_triax_lost, 50u) << "100 kept samples do not cover ~250 triax";
@@ -249,7 +266,7 @@ TEST(LiveLoss, NetworkNamespacesLinkDownLongerThanTheLeaseIsCountedExactly) {
       "netns", domain(16), 100, {{"AUVGRAV_TEST_DDS_FAULTS", "lease_s=1"}},
       [&] {
         ASSERT_TRUE(sh("ip -n " + ns_a + " link set " + va + " down"));
-        std::this_thread::sleep_for(2500ms);
+        std::this_thread::sleep_for(scaled_ms(2500ms));
         ASSERT_TRUE(sh("ip -n " + ns_a + " link set " + va + " up"));
         routes();  // the multicast route went with the link
       },
