@@ -54,6 +54,8 @@ auvgrav_add_test_dir(dds_cli LIBS auvgrav_test_cli auvgrav::io LABELS dds)
 # DDS-Security against live: the intruders and the gravity monitor are this small participant program.
 add_executable(auvgrav_security_peer dds_cli/security_peer.cpp)
 target_link_libraries(auvgrav_security_peer PRIVATE auvgrav::io)
+# Its time() (--clock-offset-s, the expired-certificate intruder) must be what libcrypto and Fast DDS call.
+target_link_options(auvgrav_security_peer PRIVATE "LINKER:--export-dynamic-symbol=time")
 auvgrav_warnings(auvgrav_security_peer)
 target_compile_definitions(dds_cli_security_live_test PRIVATE
   AUVGRAV_SECURITY_PEER="$<TARGET_FILE:auvgrav_security_peer>")
@@ -69,6 +71,8 @@ foreach(tool gmt gdal netcdf)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tools-out/${tool} ${tool})
   set_tests_properties(tools_field_${tool}_test PROPERTIES LABELS tools TIMEOUT 300)
 endforeach()
+# Under the sanitizers its pace follows AUVGRAV_TEST_TIME_SCALE (x50 / 4: three missions of ~140 s each).
+set_tests_properties(dds_cli_live_resume_test PROPERTIES TIMEOUT 900)
 # The CMake package: install to a temporary prefix, build and run a consumer with find_package(auvgrav).
 add_test(NAME package_consumer_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
@@ -78,7 +82,9 @@ set_tests_properties(package_consumer_test PROPERTIES LABELS package TIMEOUT 600
 # where `ip netns` is unavailable (not root, or a container without the permission).
 set_tests_properties(dds_cli_live_loss_test PROPERTIES ENVIRONMENT "GTEST_FILTER=-*NetworkNamespaces*")
 add_test(NAME dds_cli_live_loss_netns_test COMMAND dds_cli_live_loss_test --gtest_filter=*NetworkNamespaces*)
-set_tests_properties(dds_cli_live_loss_netns_test PROPERTIES LABELS dds TIMEOUT 120
+# (Under the sanitizers its pace follows AUVGRAV_TEST_TIME_SCALE: 40 s of stream per case at x25.)
+set_tests_properties(dds_cli_live_loss_test PROPERTIES TIMEOUT 900)
+set_tests_properties(dds_cli_live_loss_netns_test PROPERTIES LABELS dds TIMEOUT 300
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # `auvgrav crossovers` against GMT's x2sys_cross (gmt from Debian, tools/install-deps.sh).
 auvgrav_add_test_dir(gmt LIBS auvgrav_test_cli auvgrav::io LABELS "unit;gmt")
@@ -100,6 +106,9 @@ add_subdirectory(fuzz)
 add_executable(io_bench bench/io_bench.cpp)
 target_link_libraries(io_bench PRIVATE auvgrav::io)
 auvgrav_warnings(io_bench)
+if(AUVGRAV_SANITIZE)  # no test runs it; not built by default in the sanitizer build (tools/test.sh --sanitize)
+  set_target_properties(io_bench PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
 
 # Scenario tests (label `scenario`): `auvgrav scenario run` on the shipped scenarios, each checking its
 # own expected bounds, with several seeds where the result is statistical.
