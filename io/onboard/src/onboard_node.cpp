@@ -50,6 +50,11 @@ const char* const kOnboardLossNote =
 
 namespace {
 
+// anomaly.nc's calibration_note when ties re-estimated the calibration during the run (live and replay).
+constexpr const char* kTiesCalibrationNote =
+    "the calibration after the mission's ties; outputs before the first tie used the provisional one (flag "
+    "calibration_provisional)";
+
 using onboard::Checkpoint;
 using onboard::LatencyHistogram;
 using Log = std::function<void(const std::string&)>;
@@ -701,8 +706,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
     nc.summary += " Computed onboard by auvgrav live (causal path); made from the whole anomaly.csv at the stop.";
     if (tie)
       nc.attributes.emplace_back("calibration_note",
-                                 std::string("the calibration after the mission's ties; outputs before the first tie "
-                                             "used the provisional one (flag calibration_provisional)"));
+                                 std::string(kTiesCalibrationNote));
     write_netcdf_track_from_csv(writers->csv_path(), (std::filesystem::path(o.out_dir) / "anomaly.nc").string(), nc);
   }
 
@@ -916,8 +920,7 @@ ReplaySummary replay_recording(const OnboardConfig& config, const std::string& r
   if (tie) {
     auto end = netcdf_track_options(cfg, tie->current(), calibration_source(cal, tie.get()), "auvgrav replay");
     end.attributes.emplace_back("calibration_note",
-                                std::string("the calibration after the mission's ties; outputs before the first tie "
-                                            "used the provisional one (flag calibration_provisional)"));
+                                std::string(kTiesCalibrationNote));
     writers.set_netcdf_attributes_at_close(std::move(end.attributes));
   }
   writers.commit();
