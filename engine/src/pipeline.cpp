@@ -1,6 +1,7 @@
 #include "auvgrav/engine/pipeline.hpp"
 
 #include "auvgrav/engine/lowpass.hpp"
+#include "auvgrav/engine/output_stage.hpp"
 #include "auvgrav/models/conventions.hpp"
 #include "auvgrav/models/eotvos.hpp"
 #include "auvgrav/models/frames.hpp"
@@ -48,10 +49,8 @@ constexpr int kNavChannels = 20;
 enum NavCh : int { kU = 0, kMk = 3, kMc = 6, kAk = 9, kAc = 12, kFwCh = 15, kGammaCh, kLatCh, kLonCh, kDepthCh };
 using NavVec = std::array<double, kNavChannels>;
 
-// Output-filter channels.
-enum Out : int {
-  kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma, kUpX, kUpY, kModelSigma, kDepthNoiseVar, kVelNoise, kMountX, kMountY, kOutN
-};
+// Output-filter channels (output_stage.hpp).
+constexpr int kOutN = FilteredWindow::kChannels;
 static_assert(kOutN == 22, "lowpass.cpp weighted_rows() has a fixed-width path for this channel count: keep them equal");
 
 struct NavNode {
@@ -210,6 +209,8 @@ struct Pipeline::Impl {
   std::int64_t first_triax_t = INT64_MIN;
   std::vector<EpochTerms> early;    // the first epoch, held until the interval is known
   double sum_h2 = 0, fs_triax = 0;
+  std::optional<OutputStage> stage;  // built with the low-pass (its constants need the triax interval)
+  Pipeline::WindowTap window_tap;
   std::int64_t delay_round_ns = 0;  // IIR delay rounded to whole triax intervals (see pipeline.hpp)
 
   Impl(const EngineConfig& c, const drift::CalibrationModel& cal, TrackSink s, EpochTap t)
@@ -244,6 +245,7 @@ struct Pipeline::Impl {
     delay_round_ns = static_cast<std::int64_t>(std::llround(std::round(iir.delay_s() / dt_s) * dt_s * 1e9));
     compute_depth_noise_gain(design, dt_s);
     lp.emplace(design, lc);
+    stage.emplace(cfg, OutputConstants{sum_h2, fs_triax, depth_gain});
   }
 
   // Reduction of gravity at the sensor depth to the sea surface, m/s² (added): free-water below the
@@ -760,7 +762,7 @@ struct Pipeline::Impl {
       e.kinematic_mps2 = (s.v_mps2 - root) + ch[11];
       e.eotvos_mps2 = -ch[14];
     }
-    e.tilt_leak_sigma_mps2 = leak(e.up_x, e.up_y);
+    e.tilt_leak_sigma_mps2 = tilt_leak_sigma_mps2(cfg, e.up_x, e.up_y);
     e.depth_noise_m = a.depth_noise_m;
     e.depth_noise_var_m2 = a.depth_noise_var_m2;
     e.velocity_noise_mps = a.velocity_noise_mps;
@@ -801,34 +803,10 @@ struct Pipeline::Impl {
 
   double early_sigma = 0;
 
-  // The horizontal biases' leak σ_h·|up − u_ref| (EngineConfig::tilt_reference_up).
-  double leak(double ux, double uy) const {
-    const double rx = cfg.tilt_reference_set ? cfg.tilt_reference_up[0] : 0.0;
-    const double ry = cfg.tilt_reference_set ? cfg.tilt_reference_up[1] : 0.0;
-    const double dx = ux - rx, dy = uy - ry;
-    // Second order in the tilt (EngineConfig::scale_sigma): the Z bias and the scale factors.
-    const double q = tilt2_sigma_mps2() * std::abs(ux * ux + uy * uy - rx * rx - ry * ry);
-    if (cfg.horizontal_bias_set) {
-      const double* c = cfg.horizontal_bias_cov_mps2sq;
-      return std::sqrt(std::max(0.0, c[0] * dx * dx + (c[1] + c[2]) * dx * dy + c[3] * dy * dy) + q * q);
-    }
-    return std::hypot(cfg.horizontal_bias_mps2 * std::hypot(dx, dy), q);
-  }
-  // σ_q of EngineConfig::scale_sigma, m/s² per unit |u_h|².
-  double tilt2_sigma_mps2() const {
-    return std::hypot(cfg.horizontal_bias_mps2 / 2.0, std::sqrt(2.0) * kStandardGravity_mps2 * cfg.scale_sigma);
-  }
-  // The estimated horizontal biases' leak b·(ū − u_ref) (0 without an estimate).
-  double leak_correction(double ux, double uy) const {
-    if (!cfg.horizontal_bias_set) return 0.0;
-    const double rx = cfg.tilt_reference_set ? cfg.tilt_reference_up[0] : 0.0;
-    const double ry = cfg.tilt_reference_set ? cfg.tilt_reference_up[1] : 0.0;
-    return cfg.horizontal_bias_estimate_mps2[0] * (ux - rx) + cfg.horizontal_bias_estimate_mps2[1] * (uy - ry);
-  }
-
   void to_lowpass(const EpochTerms& e, double cal_sigma) {
     const double hr = rad_from_deg(e.heading_deg);
     const std::int64_t t_lp = e.t_sensor_ns - delay_round_ns;
+    // In FilteredWindow::Channel order.
     const double v[kOutN] = {e.g_obs_mps2, e.kinematic_mps2, e.eotvos_mps2, e.gamma_surface_mps2, e.free_water_mps2,
                              e.tide_mps2, e.drift_mps2, e.thermal_mps2, e.lat_deg, e.lon_deg, e.depth_m,
                              std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.up_x, e.up_y,
@@ -843,56 +821,15 @@ struct Pipeline::Impl {
   }
 
   void emit(const LowPassOutput& o) {
-    TrackPoint p;
-    const double* v = o.values;
-    p.t_ns = o.t_ns;
-    p.g_obs_mps2 = v[kGObs] - leak_correction(v[kUpX], v[kUpY]);
-    p.kinematic_mps2 = v[kKin];
-    p.eotvos_mps2 = v[kEot];
-    p.gamma_surface_mps2 = v[kGamma];
-    p.free_water_mps2 = v[kFw];
-    p.tide_mps2 = v[kTide];
-    p.drift_mps2 = v[kDrift];
-    p.thermal_mps2 = v[kThermal];
-    p.lat_deg = v[kLat];
-    p.lon_deg = v[kLon];
-    p.depth_m = v[kDepth];
-    p.heading_deg = deg_from_rad(std::atan2(v[kSinH], v[kCosH]));
-    if (p.heading_deg < 0) p.heading_deg += 360.0;
-    p.speed_mps = v[kSpeed];
-    p.anomaly_mps2 = p.g_obs_mps2 + p.eotvos_mps2 + p.free_water_mps2 - p.gamma_surface_mps2 + p.tide_mps2 -
-                     p.drift_mps2 - p.thermal_mps2;
-    // Uncertainty: sensor white noise and DVL velocity noise through the output filter (Σh² of its taps),
-    // Eötvös sensitivity ∂E/∂v_E = 2ω cos φ (+ 2v/R, negligible), and the calibration's covariance.
-    // (Σh² over a truncated edge window is larger: taps renormalised by the weight.)
-    const double h2 = sum_h2 / (o.weight * o.weight);
-    const double noise_in = cfg.sensor_white_mps2_per_rthz * std::sqrt(0.5 * fs_triax);
-    const double sensor_sigma = noise_in * std::sqrt(h2);
-    const double eot_sigma =
-        2.0 * kOmegaEarth_radps * std::cos(rad_from_deg(p.lat_deg)) * v[kVelNoise] * std::sqrt(h2);
-    // The pressure depth's white noise through its second difference (compute_depth_noise_gain).
-    // Its variance is averaged over the window: interpolated nodes raise it (GridSample::noise_q).
-    const double depth_sigma = std::sqrt(std::max(0.0, v[kDepthNoiseVar])) * depth_gain / o.weight;
-    // The calibration error is slow: its σ averaged over the window stands for the window's σ.
-    const double cal_sigma = v[kCalSigma];
-    // The horizontal biases are constant: their leak through the window is b·(window's mean up − the
-    // tie's), so the oscillating attitude averages out (it did not when |u_h| itself was averaged).
-    const double leak_sigma = leak(v[kUpX], v[kUpY]);
-    const double model_sigma = v[kModelSigma];  // RISG's attitude-filter shortfall (0 in SISG)
-    // The mount angles' error is constant: through the window it is δ·(window's mean of u × a).
-    const double mount_sigma = rad_from_deg(cfg.mount_sigma_deg) * std::hypot(v[kMountX], v[kMountY]);
-    p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + depth_sigma * depth_sigma +
-                             cal_sigma * cal_sigma + leak_sigma * leak_sigma + model_sigma * model_sigma +
-                             mount_sigma * mount_sigma);
-    p.half_wavelength_m = p.speed_mps * cfg.filter_length_s / 2.0;
-    p.flags = o.flags;
-    p.up_x = v[kUpX];
-    p.up_y = v[kUpY];
-    if (p.speed_mps < 0.05) p.flags |= kFlagStatic;
-    if (std::hypot(leak_sigma, mount_sigma) > cfg.tilt_leak_flag_mps2) p.flags |= kFlagTiltLeak;
-    if (cal_sigma > cfg.calibration_flag_mps2) p.flags |= kFlagCalibrationUncertain;
-    ++counters.outputs;
-    if (p.flags != 0 && p.flags != kFlagStatic) ++counters.outputs_flagged;
+    FilteredWindow w;
+    w.t_ns = o.t_ns;
+    w.flags = o.flags;
+    w.weight = o.weight;
+    std::copy(o.values, o.values + kOutN, w.values);
+    if (window_tap) window_tap(w);
+    const TrackPoint p = stage->emit(w);
+    counters.outputs = stage->outputs();
+    counters.outputs_flagged = stage->outputs_flagged();
     sink(p);
   }
 
@@ -948,9 +885,17 @@ double Pipeline::filter_delay_s() const { return impl_->lp ? impl_->lp->delay_s(
 double Pipeline::filter_length_s() const { return impl_->lp ? impl_->lp->design().length_s() : impl_->cfg.filter_length_s; }
 int Pipeline::filter_taps() const { return impl_->lp ? static_cast<int>(impl_->lp->design().num_taps()) : 0; }
 void Pipeline::set_tilt_reference(double up_x, double up_y) {
-  impl_->cfg.tilt_reference_set = true;
-  impl_->cfg.tilt_reference_up[0] = up_x;
-  impl_->cfg.tilt_reference_up[1] = up_y;
+  for (EngineConfig* c : {&impl_->cfg, impl_->stage ? &impl_->stage->config() : nullptr}) {
+    if (!c) continue;
+    c->tilt_reference_set = true;
+    c->tilt_reference_up[0] = up_x;
+    c->tilt_reference_up[1] = up_y;
+  }
+}
+void Pipeline::set_window_tap(WindowTap tap) { impl_->window_tap = std::move(tap); }
+OutputStage Pipeline::output_stage(const EngineConfig& config) const {
+  if (!impl_->stage) throw std::logic_error("Pipeline::output_stage: no output filter yet (fewer than two triax samples)");
+  return OutputStage(config, impl_->stage->constants());
 }
 void Pipeline::set_calibration(const drift::CalibrationModel& calibration, std::uint32_t epoch_flags) {
   impl_->calib = calibration;

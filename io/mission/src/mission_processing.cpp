@@ -830,21 +830,21 @@ FitReport fit_mission_calibration(const ProcessConfig& config, const MissionInpu
 
 namespace {
 
-// The in-mission estimate of the horizontal biases (drift/horizontal_bias.hpp): one more pass of the
-// engine with the fitted calibration, keeping per output only time, anomaly, ū − u_ref and whether it is
-// usable (40 B per output: 10 MB for 30 days at 10 s), then the fit; on success the pass-2 config
-// removes b·(ū − u_ref) and carries the estimate's covariance in sigma.
-void estimate_horizontal_bias_pass(const MissionInputs& inputs, const NavCache& cache, engine::EngineConfig& ec,
-                                   ProcessSummary& sum) {
-  const double rx = ec.tilt_reference_set ? ec.tilt_reference_up[0] : 0.0;
-  const double ry = ec.tilt_reference_set ? ec.tilt_reference_up[1] : 0.0;
-  std::vector<drift::TiltSample> samples;
+// The in-mission estimate of the horizontal biases (drift/horizontal_bias.hpp), from the track's own
+// pass: per output only time, anomaly, ū − u_ref and whether it is usable (40 B per output: 10 MB for 30
+// days at 10 s) are kept, and the pass's output windows go to a scratch file (WindowFile). After the fit
+// the output stage runs again over those windows with the estimate (it removes b·(ū − u_ref) and carries
+// the estimate's covariance in sigma): bit for bit the outputs of a second engine pass, at the cost of
+// the output stage alone (engine/output_stage.hpp).
+struct TiltCollector {
+  double rx = 0, ry = 0;
   std::int64_t t0 = INT64_MIN;
-  constexpr std::uint32_t kNotUsable = engine::kFlagNavGap | engine::kFlagClipped | engine::kFlagFilterEdge |
-                                       engine::kFlagRejectedInput | engine::kFlagNoCalibration;
-  engine::EngineConfig ec0 = ec;
-  ec0.horizontal_bias_set = false;
-  engine::Pipeline pipeline(ec0, sum.calibration, [&](const engine::TrackPoint& p) {
+  std::vector<drift::TiltSample> samples;
+  explicit TiltCollector(const engine::EngineConfig& ec)
+      : rx(ec.tilt_reference_set ? ec.tilt_reference_up[0] : 0.0), ry(ec.tilt_reference_set ? ec.tilt_reference_up[1] : 0.0) {}
+  void add(const engine::TrackPoint& p) {
+    constexpr std::uint32_t kNotUsable = engine::kFlagNavGap | engine::kFlagClipped | engine::kFlagFilterEdge |
+                                         engine::kFlagRejectedInput | engine::kFlagNoCalibration;
     if (t0 == INT64_MIN) t0 = p.t_ns;
     drift::TiltSample x;
     x.t_s = seconds_from_ns(p.t_ns - t0);
@@ -853,15 +853,41 @@ void estimate_horizontal_bias_pass(const MissionInputs& inputs, const NavCache& 
     x.dy = p.up_y - ry;
     x.usable = (p.flags & kNotUsable) == 0 && std::isfinite(p.anomaly_mps2);
     samples.push_back(x);
-  });
-  auto triax = open_mission_triax(inputs);
-  std::unique_ptr<NavSource> nav;
-  if (cache.written) {
-    nav = std::make_unique<BinaryNavReader>(std::vector<std::string>{cache.path});
-  } else {
-    nav = open_mission_nav(inputs);
   }
-  feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, {});
+};
+
+// The output windows of a pass, in an unlinked scratch file in OUT (plain records, read back by the same
+// process): 200 B per output, 52 MB for 30 days at 10 s, so memory stays flat.
+class WindowFile {
+ public:
+  explicit WindowFile(const std::string& dir) : file_(dir, ".windows") {
+    f_ = std::fopen(file_.path().c_str(), "w+b");
+    if (!f_) throw std::runtime_error("cannot create a scratch file in '" + dir + "'");
+    std::setvbuf(f_, nullptr, _IOFBF, 1 << 20);
+  }
+  ~WindowFile() {
+    if (f_) std::fclose(f_);
+  }
+  WindowFile(const WindowFile&) = delete;
+  WindowFile& operator=(const WindowFile&) = delete;
+  void write(const engine::FilteredWindow& w) {
+    if (std::fwrite(&w, sizeof w, 1, f_) != 1) throw std::runtime_error("cannot write the scratch file of output windows (disk full?)");
+    ++count_;
+  }
+  void rewind() {
+    if (std::fflush(f_) != 0) throw std::runtime_error("cannot write the scratch file of output windows (disk full?)");
+    std::rewind(f_);
+  }
+  bool read(engine::FilteredWindow& w) { return std::fread(&w, sizeof w, 1, f_) == 1; }
+  std::int64_t count() const { return count_; }
+
+ private:
+  ScratchFile file_;
+  std::FILE* f_ = nullptr;
+  std::int64_t count_ = 0;
+};
+
+void estimate_horizontal_bias(std::vector<drift::TiltSample> samples, engine::EngineConfig& ec, ProcessSummary& sum) {
   drift::HorizontalBiasOptions o;
   o.prior_sigma_mps2 = ec.horizontal_bias_mps2;
   char buf[160];
@@ -876,6 +902,7 @@ void estimate_horizontal_bias_pass(const MissionInputs& inputs, const NavCache& 
   o.correlation_s = ec.filter_length_s;
   o.max_gap_s = std::max(60.0, 3.0 * ec.output_interval_s);
   auto est = drift::estimate_horizontal_bias(samples, o);
+  samples = {};
   for (const auto& w : est.warnings) sum.warnings.push_back(w);
   if (est.refused) {
     // The mission contradicts the prior: the leak keeps the plain σ_h·|d| form, σ_h widened to what the
@@ -1014,16 +1041,34 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     ec.tilt_reference_up[0] = tilt_reference[0];
     ec.tilt_reference_up[1] = tilt_reference[1];
   }
-  if (config.calibration.horizontal_bias) estimate_horizontal_bias_pass(inputs, nav_cache.cache, ec, sum);
   TrackWriterOptions track_options;
   track_options.staged = true;
   track_options.netcdf = netcdf_track_options(config, sum.calibration, sum.calibration_source, "auvgrav process");
   TrackWriterSet writers(out_dir, track_options);
   std::vector<double> speeds;
-  engine::Pipeline pipeline(ec, sum.calibration, [&](const engine::TrackPoint& p) {
+  const auto write_point = [&](const engine::TrackPoint& p) {
     writers.write(p);
     if (p.speed_mps > 0.05 && speeds.size() < 100000) speeds.push_back(p.speed_mps);
+  };
+  // With the horizontal-bias estimate, this pass runs without it and keeps its windows; the output
+  // stage then runs again with it (TiltCollector, WindowFile).
+  const bool estimate_bias = config.calibration.horizontal_bias;
+  engine::EngineConfig run_ec = ec;
+  run_ec.horizontal_bias_set = false;
+  std::optional<TiltCollector> tilts;
+  std::optional<WindowFile> windows;
+  if (estimate_bias) {
+    tilts.emplace(ec);
+    windows.emplace(out_dir);
+  }
+  engine::Pipeline pipeline(estimate_bias ? run_ec : ec, sum.calibration, [&](const engine::TrackPoint& p) {
+    if (tilts) {
+      tilts->add(p);
+    } else {
+      write_point(p);
+    }
   });
+  if (windows) pipeline.set_window_tap([&](const engine::FilteredWindow& w) { windows->write(w); });
   auto triax = open_mission_triax(inputs);
   const bool cached = nav_cache.cache.written;
   std::unique_ptr<NavSource> nav;
@@ -1035,8 +1080,29 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   SpanTriaxSource triax_span(*triax);
   SpanNavSource nav_span(*nav);
   feed_pipeline(pipeline, triax_span, nav_span, ec.nav_time_offset_s, progress);
+  engine::RunCounters counters = pipeline.counters();
+  if (estimate_bias) {
+    estimate_horizontal_bias(std::move(tilts->samples), ec, sum);
+    tilts.reset();
+    if (windows->count() > 0) {
+      engine::OutputStage stage = pipeline.output_stage(ec);
+      windows->rewind();
+      engine::FilteredWindow w;
+      std::int64_t n = 0;
+      while (windows->read(w)) {
+        write_point(stage.emit(w));
+        ++n;
+      }
+      if (n != windows->count())
+        throw std::runtime_error("the scratch file of output windows read back " + std::to_string(n) + " of " +
+                                 std::to_string(windows->count()) + " windows");
+      counters.outputs = stage.outputs();
+      counters.outputs_flagged = stage.outputs_flagged();
+    }
+    windows.reset();
+  }
   writers.close();
-  sum.counters = pipeline.counters();
+  sum.counters = counters;
   sum.noise = pipeline.noise_estimates();
   {
     // The navigation noise the sigma uses is the data's; say when it disagrees with the configuration.

@@ -28,6 +28,7 @@
 
 #include "auvgrav/drift/calibration.hpp"
 #include "auvgrav/engine/config.hpp"
+#include "auvgrav/engine/output_stage.hpp"
 #include "auvgrav/engine/track.hpp"
 #include "auvgrav/models/samples.hpp"
 
@@ -116,6 +117,7 @@ class Pipeline {
  public:
   using TrackSink = std::function<void(const TrackPoint&)>;
   using EpochTap = std::function<void(const EpochTerms&)>;
+  using WindowTap = std::function<void(const FilteredWindow&)>;
 
   /// @throws std::invalid_argument (from EngineConfig::validate) naming a bad field.
   Pipeline(const EngineConfig& config, const drift::CalibrationModel& calibration, TrackSink sink,
@@ -146,6 +148,13 @@ class Pipeline {
   /// Sets the tilt at which b0 was tied (EngineConfig::tilt_reference_up), e.g. when an onboard tie
   /// closes: the horizontal-bias leak σ of the outputs emitted from now on is relative to it.
   void set_tilt_reference(double up_x, double up_y);
+  /// Every output window, just before the output stage makes its TrackPoint (output_stage.hpp): keep
+  /// them to emit the run's outputs again under other output-stage settings (output_stage()).
+  void set_window_tap(WindowTap tap);
+  /// An output stage with this run's constants and `config` (the run's, with other output-stage
+  /// settings): OutputStage::emit of the tapped windows gives, bit for bit, the TrackPoints a run with
+  /// `config` would emit. @throws std::logic_error before the output filter is built (two triax samples).
+  OutputStage output_stage(const EngineConfig& config) const;
   /// Output filter: taps, delay (s; 0 in zero-phase mode), and half-wavelength at 1 m/s.
   double filter_delay_s() const;
   double filter_length_s() const;
