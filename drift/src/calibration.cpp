@@ -918,6 +918,24 @@ double CalibrationModel::sigma_mps2(std::int64_t t_ns, double temp_degC, double 
   return std::sqrt(std::max(0.0, g.dot(c_.covariance * g)));
 }
 
+CalibrationModel::Evaluation CalibrationModel::evaluate(std::int64_t t_ns, double temp_degC, double dtemp_dt_Kps) const {
+  // The expressions of drift_error_mps2 (DriftModel::error_mps2), thermal_error_mps2
+  // (ThermalModel::error_mps2), gradient and sigma_mps2, in their order: the same bits.
+  const double dt = elapsed_day(t_ns);
+  const double b0 = parameter(Parameter::kB0).value, b1 = parameter(Parameter::kB1).value;
+  const double a = parameter(Parameter::kA).value, tau = parameter(Parameter::kTau).value;
+  const double c = parameter(Parameter::kC).value, d = parameter(Parameter::kD).value;
+  const double e = std::exp(-dt / tau);
+  Evaluation r;
+  r.drift_mps2 = b0 + b1 * dt + (dt < 0 ? 0.0 : a) * (1.0 - e);
+  r.thermal_mps2 = c * (temp_degC - c_.t_ref_degC) + d * dtemp_dt_Kps;
+  Eigen::Matrix<double, kNumParameters, 1> g;
+  const double eg = dt >= 0 ? e : 1.0;
+  g << 1.0, dt, temp_degC - c_.t_ref_degC, dtemp_dt_Kps, dt >= 0 ? 1.0 - eg : 0.0, dt >= 0 ? -a * dt * eg / (tau * tau) : 0.0;
+  r.sigma_mps2 = std::sqrt(std::max(0.0, g.dot(c_.covariance * g)));
+  return r;
+}
+
 CalibrationModel fit_calibration(const std::vector<CalibrationObservation>& observations, const FitOptions& options) {
   Fitter fitter(observations, options);
   return fitter.run();

@@ -280,9 +280,20 @@ struct Pipeline::Impl {
       return;
     }
     ++counters.nav_used;
-    const bool gap = last_nav_t != INT64_MIN && seconds_from_ns(s.t_ns - last_nav_t) > cfg.max_nav_gap_s;
-    if (gap) ++counters.nav_gaps;
+    const bool real_gap = last_nav_t != INT64_MIN && seconds_from_ns(s.t_ns - last_nav_t) > cfg.max_nav_gap_s;
+    if (real_gap) ++counters.nav_gaps;
     last_nav_t = s.t_ns;
+    // Light pass: fixes outside the navigation's windows are counted, not processed; the first fix of
+    // a window starts a new segment as after a gap (restrict_to_windows).
+    bool gap = real_gap;
+    if (!nav_windows.empty()) {
+      if (!nav_cursor.inside(nav_windows, s.t_ns)) {
+        nav_skipping = true;
+        return;
+      }
+      if (nav_skipping) gap = grid_have || grid_step_ns > 0 || !startup.empty();
+      nav_skipping = false;
+    }
     observe_noise(s, gap);
     // The grid step is the median of the first kStepFixes intervals: the fixes are held until then.
     if (grid_step_ns == 0) {
@@ -637,19 +648,25 @@ struct Pipeline::Impl {
   }
 
   // Light pass (restrict_to_windows): sorted, non-overlapping windows; the cursor follows the stream.
-  std::vector<std::pair<std::int64_t, std::int64_t>> windows;
-  std::size_t window_cursor = 0;
-  bool in_windows(std::int64_t t) {
-    // (The cursor may sit one past the last window; step back before reading a window. ASan found the
-    // read past the end.)
-    if (window_cursor == windows.size()) {
-      if (t > windows.back().second) return false;
-      window_cursor = windows.size() - 1;
+  using Windows = std::vector<std::pair<std::int64_t, std::int64_t>>;
+  struct WindowCursor {
+    std::size_t i = 0;
+    bool inside(const Windows& w, std::int64_t t) {
+      // (The cursor may sit one past the last window; step back before reading a window. ASan found the
+      // read past the end.)
+      if (i == w.size()) {
+        if (t > w.back().second) return false;
+        i = w.size() - 1;
+      }
+      while (i > 0 && t < w[i].first) --i;
+      while (i < w.size() && t > w[i].second) ++i;
+      return i < w.size() && t >= w[i].first;
     }
-    while (window_cursor > 0 && t < windows[window_cursor].first) --window_cursor;
-    while (window_cursor < windows.size() && t > windows[window_cursor].second) ++window_cursor;
-    return window_cursor < windows.size() && t >= windows[window_cursor].first;
-  }
+  };
+  Windows windows, nav_windows;
+  WindowCursor window_cursor, nav_cursor;
+  bool nav_skipping = false;
+  bool in_windows(std::int64_t t) { return window_cursor.inside(windows, t); }
 
   void reject_triax(Reject r) {
     ++counters.rejected[static_cast<int>(r)];
@@ -762,7 +779,7 @@ struct Pipeline::Impl {
       e.kinematic_mps2 = (s.v_mps2 - root) + ch[11];
       e.eotvos_mps2 = -ch[14];
     }
-    e.tilt_leak_sigma_mps2 = tilt_leak_sigma_mps2(cfg, e.up_x, e.up_y);
+    if (tap) e.tilt_leak_sigma_mps2 = tilt_leak_sigma_mps2(cfg, e.up_x, e.up_y);  // only a tap reads it
     e.depth_noise_m = a.depth_noise_m;
     e.depth_noise_var_m2 = a.depth_noise_var_m2;
     e.velocity_noise_mps = a.velocity_noise_mps;
@@ -776,9 +793,10 @@ struct Pipeline::Impl {
                          : 0.0;
     double cal_sigma = 0.0;
     if (have_calibration) {
-      e.drift_mps2 = calib.drift_error_mps2(t_epoch);
-      e.thermal_mps2 = calib.thermal_error_mps2(e.temp_degC, e.dtemp_dt_Kps);
-      cal_sigma = calib.sigma_mps2(t_epoch, e.temp_degC, e.dtemp_dt_Kps);
+      const auto c = calib.evaluate(t_epoch, e.temp_degC, e.dtemp_dt_Kps);
+      e.drift_mps2 = c.drift_mps2;
+      e.thermal_mps2 = c.thermal_mps2;
+      cal_sigma = c.sigma_mps2;
     } else {
       pending_flags |= kFlagNoCalibration;
     }
@@ -863,8 +881,31 @@ void Pipeline::restrict_to_windows(std::vector<std::pair<std::int64_t, std::int6
       merged.push_back(x);
     }
   }
+  // The navigation each window needs: from a lead before it that the sensor-IIR model's memory and the
+  // velocity smoothing forget (the 5-stage chain's memory of the skipped fixes is e^(-t/τ)·(t/τ)⁴/4!:
+  // below 1e-40 after the lead of max(600 s, 120 τ)), to a tail that forms the nodes its last epochs need.
+  const EngineConfig& c = impl_->cfg;
+  const double tau_s = c.iir_corner_hz > 0 ? 1.0 / (2.0 * kPi * c.iir_corner_hz) : 0.0;
+  const double lead_s = std::max(600.0, 120.0 * tau_s) + c.velocity_smoothing_s;
+  const double tail_s = 120.0 + c.velocity_smoothing_s;
+  std::vector<std::pair<std::int64_t, std::int64_t>> nav;
+  if (lead_s < 1e6 && tail_s < 1e6) {  // (otherwise all of it: no light pass for the navigation)
+    const auto lead_ns = static_cast<std::int64_t>(std::llround(lead_s * 1e9));
+    const auto tail_ns = static_cast<std::int64_t>(std::llround(tail_s * 1e9));
+    for (const auto& x : merged) {
+      const std::int64_t a = x.first > INT64_MIN + lead_ns ? x.first - lead_ns : INT64_MIN;
+      const std::int64_t b = x.second < INT64_MAX - tail_ns ? x.second + tail_ns : INT64_MAX;
+      if (!nav.empty() && a <= nav.back().second) {
+        nav.back().second = std::max(nav.back().second, b);
+      } else {
+        nav.emplace_back(a, b);
+      }
+    }
+  }
   impl_->windows = std::move(merged);
-  impl_->window_cursor = 0;
+  impl_->window_cursor = {};
+  impl_->nav_windows = std::move(nav);
+  impl_->nav_cursor = {};
 }
 void Pipeline::push_nav(const NavSample& s) { impl_->push_nav(s); }
 void Pipeline::push_triax(const TriaxSample& s) { impl_->push_triax(s); }

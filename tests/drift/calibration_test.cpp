@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
@@ -786,4 +787,45 @@ TEST(CalibrationStatic, OneTieFixesB0) {
   EXPECT_LT(sigma_mgal(m, Parameter::kB0), 0.1);
   EXPECT_NEAR(mgal(m, Parameter::kB1), 0.9, 4 * sigma_mgal(m, Parameter::kB1));
   EXPECT_NEAR(mgal(m, Parameter::kC), 0.7, 4 * sigma_mgal(m, Parameter::kC));
+}
+
+// CalibrationModel::evaluate is the engine's per-epoch call: it must give the bits of the three separate
+// calls (drift_error_mps2, thermal_error_mps2, sigma_mps2) everywhere, before t0 (no settling) included.
+TEST(CalibrationModel, EvaluateEqualsTheSeparateCallsBitForBit) {
+  CalibrationModel::Contents c;
+  c.t0_ns = 1'430'000'000'000'000'000;
+  c.t_ref_degC = 4.2;
+  const double values[kNumParameters] = {3.1e-5, -2.0e-6, 1.5e-5, 0.8, 7.0e-6, 2.0e-4};
+  for (auto p : kAllParameters) {
+    const auto k = static_cast<std::size_t>(p);
+    c.parameters[k].value = values[k];
+    c.parameters[k].estimated = true;
+  }
+  Eigen::Matrix<double, kNumParameters, kNumParameters> a;
+  std::mt19937_64 rng(16);
+  std::normal_distribution<double> n01;
+  for (int i = 0; i < kNumParameters; ++i)
+    for (int j = 0; j < kNumParameters; ++j) a(i, j) = 1e-6 * n01(rng);
+  c.covariance = a * a.transpose();
+  const CalibrationModel m(c);
+  std::uniform_real_distribution<double> day(-3.0, 40.0), temp(-2.0, 30.0), rate(-0.01, 0.01);
+  int before_t0 = 0;
+  const auto bits = [](double x) {
+    std::uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+  };
+  for (int i = 0; i < 20000; ++i) {
+    const auto t = c.t0_ns + static_cast<std::int64_t>(day(rng) * 86400e9);
+    const double T = temp(rng), dT = rate(rng);
+    before_t0 += t < c.t0_ns;
+    const auto e = m.evaluate(t, T, dT);
+    ASSERT_EQ(bits(e.drift_mps2), bits(m.drift_error_mps2(t))) << i;
+    ASSERT_EQ(bits(e.thermal_mps2), bits(m.thermal_error_mps2(T, dT))) << i;
+    ASSERT_EQ(bits(e.sigma_mps2), bits(m.sigma_mps2(t, T, dT))) << i;
+  }
+  EXPECT_GT(before_t0, 500);
+  const auto none = CalibrationModel::none().evaluate(c.t0_ns, 10.0, 0.0);
+  EXPECT_EQ(none.drift_mps2, 0.0);
+  EXPECT_EQ(none.sigma_mps2, 0.0);
 }

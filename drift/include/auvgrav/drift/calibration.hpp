@@ -152,6 +152,12 @@ class CalibrationModel {
   double error_mps2(std::int64_t t_ns, double temp_degC, double dtemp_dt_Kps) const;
   /// 1σ of error_mps2 from the parameter covariance, √(gᵀ Σ g) with g = ∂error/∂parameters.
   double sigma_mps2(std::int64_t t_ns, double temp_degC, double dtemp_dt_Kps) const;
+  /// drift_error_mps2, thermal_error_mps2 and sigma_mps2 in one call, bit for bit the same values (the
+  /// engine's per-epoch call: one exponential and one parameter lookup instead of three of each).
+  struct Evaluation {
+    double drift_mps2 = 0, thermal_mps2 = 0, sigma_mps2 = 0;
+  };
+  Evaluation evaluate(std::int64_t t_ns, double temp_degC, double dtemp_dt_Kps) const;
   /// The gradient g used by sigma_mps2, SI, indexed by Parameter.
   Eigen::Matrix<double, kNumParameters, 1> gradient(std::int64_t t_ns, double temp_degC,
                                                     double dtemp_dt_Kps) const;

@@ -128,9 +128,14 @@ class Pipeline {
 
   /// Light pass: only the triax epochs whose sensor stamp falls inside one of these closed windows
   /// [first, second] (ns, triax clock) are processed (tapped, filtered). Every triax sample is still
-  /// validated and counted and its temperature kept (dT/dt), and the navigation is processed in full,
-  /// so the epochs inside the windows are bit for bit those of a full run, provided each window starts
-  /// at least 60 s (the dT/dt history) before the first epoch wanted. Call before the first sample.
+  /// validated and counted and its temperature kept (dT/dt); every fix is validated and counted, but
+  /// only the fixes from max(600 s, 120 τ) + velocity_smoothing_s before a window (τ the sensor IIR's
+  /// stage constant) to 120 s + velocity_smoothing_s after it are processed, each such stretch as a
+  /// segment of its own. The sensor-IIR model's memory of the fixes skipped is below 1e-40 of them, so
+  /// the epochs inside the windows are those of a full run to rounding (the running sums of the velocity
+  /// smoothing start afresh: tests/roundtrip/light_pass_test.cpp bounds the difference), provided each
+  /// window starts at least 60 s (the dT/dt history) before the first epoch wanted. Call before the
+  /// first sample.
   /// Empty (the default): every epoch.
   void restrict_to_windows(std::vector<std::pair<std::int64_t, std::int64_t>> sensor_windows);
 
