@@ -165,3 +165,7 @@ auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan option
 # Input profiles end to end (issue 14): the test writes a real logger's layouts from the simulated CSV.
 target_link_libraries(cli_input_profile_cli_test PRIVATE auvgrav::io)
 target_link_libraries(cli_crossovers_netcdf_test PRIVATE auvgrav::io)  # read_track on both files
+
+# The output filter's 22-channel sweep without AVX2 (lowpass.cpp): the same bits as the plain sums.
+add_test(NAME engine_lowpass_test_no_avx2 COMMAND engine_lowpass_test --gtest_filter=*SweepOfCompleteWindows*)
+set_tests_properties(engine_lowpass_test_no_avx2 PROPERTIES ENVIRONMENT "AUVGRAV_NO_AVX2=1" LABELS unit)

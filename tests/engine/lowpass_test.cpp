@@ -10,7 +10,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <new>
@@ -611,4 +613,40 @@ TEST(LowPassFilter, RejectsBadConfiguration) {
   EXPECT_THROW(LowPassFilter(d, with([](LowPassConfig& c) { c.min_weight = 0.0; })), std::invalid_argument);
   EXPECT_THROW(LowPassFilter(d, with([](LowPassConfig& c) { c.min_weight = 1.5; })), std::invalid_argument);
   EXPECT_NO_THROW(LowPassFilter(d, with([](LowPassConfig& c) { c.max_gap_s = 1.0; })));
+}
+
+// The sweep of complete windows (22 channels: the pipeline's output filter, with AVX2 where the CPU has
+// it; 20, 15, 8, 4, 1 and 7 channels on the other paths) gives, bit for bit, each channel's plain
+// in-order sum Σ h_k·x_k over the window. ctest runs this once more with AUVGRAV_NO_AVX2=1
+// (engine_lowpass_test_no_avx2), so both paths of the 22 channels are checked.
+TEST(LowPassFilter, SweepOfCompleteWindowsEqualsEachChannelsOwnSum) {
+  std::printf("22-channel sweep with AVX2: %s\n", lowpass_uses_avx2() ? "yes" : "no");
+  for (std::size_t channels : {22u, 20u, 15u, 8u, 4u, 1u, 7u}) {
+    const LowPassDesign d(LowPassKind::kBlackman, 30.0, 0.05);  // 600 taps at 20 Hz
+    LowPassConfig cfg;
+    cfg.channels = channels;
+    cfg.output_interval_s = 2.0;
+    LowPassFilter f(d, cfg);
+    std::mt19937_64 rng(channels);
+    std::normal_distribution<double> n01;
+    const int n = 4000;
+    std::vector<std::vector<double>> x(n, std::vector<double>(channels));
+    for (auto& row : x)
+      for (auto& v : row) v = 9.8 + 1e-3 * n01(rng);
+    const auto outs = run(f, kT0, 50'000'000, n, [&](int i, std::size_t c) { return x[static_cast<std::size_t>(i)][c]; });
+    const auto& h = d.taps();
+    int complete = 0;
+    for (const auto& o : outs) {
+      if (o.flags & kFlagFilterEdge) continue;
+      ++complete;
+      const auto first = static_cast<std::size_t>((o.t_first_ns - kT0) / 50'000'000);
+      ASSERT_EQ(o.support, h.size());
+      for (std::size_t c = 0; c < channels; ++c) {
+        double sum = 0.0;
+        for (std::size_t k = 0; k < h.size(); ++k) sum += h[k] * x[first + k][c];
+        ASSERT_EQ(std::memcmp(&sum, &o.v[c], sizeof sum), 0) << channels << " channels, channel " << c << ": " << sum << " vs " << o.v[c];
+      }
+    }
+    EXPECT_GT(complete, 50) << channels;
+  }
 }

@@ -260,4 +260,8 @@ class LowPassFilter {
   LowPassStats stats_;
 };
 
+/// Whether the 22-channel sweep of complete windows (the pipeline's output filter) runs with AVX2: on
+/// x86-64 CPUs that have it, unless AUVGRAV_NO_AVX2 is set when the program starts. The same bits either way.
+bool lowpass_uses_avx2();
+
 }  // namespace auvgrav::engine
