@@ -110,11 +110,12 @@ char* format_shortest(double v, char* out) {
       for (int i = 0; i < e; ++i) out[n + i] = '0';
       return out + n + e;
     }
-    if (n + e > 0) {  // ddd.ddd
-      const int ip = n + e, fd = -e;
-      write_width(d / kPow10[fd], ip, out);
+    if (n + e > 0) {  // ddd.ddd: all n digits one place right, then the integer part back over the gap
+      // (a division by the run-time 10^fd costs a 64-bit divide, ~40 cycles: a third of a number's cost)
+      const int ip = n + e;
+      write_width(d, n, out + 1);
+      std::memmove(out, out + 1, static_cast<std::size_t>(ip));
       out[ip] = '.';
-      write_width(d % kPow10[fd], fd, out + ip + 1);
       return out + n + 1;
     }
     const int zeros = -(n + e);  // 0.000ddd
@@ -125,9 +126,9 @@ char* format_shortest(double v, char* out) {
     return out + 2 + zeros + n;
   }
   if (n > 1) {  // d.ddde±xx
-    write_width(d / kPow10[n - 1], 1, out);
+    write_width(d, n, out + 1);
+    out[0] = out[1];
     out[1] = '.';
-    write_width(d % kPow10[n - 1], n - 1, out + 2);
     out += n + 1;
   } else {
     *out++ = static_cast<char>('0' + d);
