@@ -75,7 +75,7 @@ target_compile_definitions(auvgrav_io PRIVATE AUVGRAV_VERSION="${PROJECT_VERSION
 # The ROS 2 message definitions (the .msg files) that every recording stores in rosbag2's
 # message_definitions table (io/recording/src/recording.cpp), so that ROS 2 tools decode it unaided.
 set(msgdefs "")
-foreach(t TriaxSample NavSolution GravityOutput EngineStatus)
+foreach(t TriaxSample NavSolution GravityOutput EngineStatus SourceStatus)
   set(msg ${CMAKE_CURRENT_SOURCE_DIR}/dds/msg/${t}.msg)
   file(READ ${msg} text)
   string(APPEND msgdefs "{\"auvgrav_msgs/msg/${t}\", R\"auvgrav_msg(${text})auvgrav_msg\"},\n")

@@ -13,8 +13,12 @@
 #include "cli/onboard_args.hpp"
 #include "cli/progress.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
@@ -32,7 +36,16 @@ class PublishingSink final : public scenarios::SimulationSink {
   /// triax_node and nav_node may be the same participant (one identity) or two (--nav-security).
   PublishingSink(io::DdsNode& triax_node, io::DdsNode& nav_node, const io::WriterOptions& wo, double speedup,
                  scenarios::SimulationSink* also, double from_s = 0, double until_s = 0)
-      : triax_(triax_node, wo), nav_(nav_node, wo), speedup_(speedup), also_(also), from_s_(from_s), until_s_(until_s) {}
+      : triax_(triax_node, wo), nav_(nav_node, wo), speedup_(speedup), also_(also), from_s_(from_s), until_s_(until_s) {
+    // rt/auvgrav/source_status (README "Loss accounting"): one writer per participant, for the streams it
+    // writes. A participant whose permissions lack the topic still publishes its data, with a warning.
+    add_source(triax_node, true, &triax_node == &nav_node);
+    if (&triax_node != &nav_node) add_source(nav_node, false, true);
+    status_thread_ = std::thread([this] { status_loop(); });
+  }
+  ~PublishingSink() override { stop_status_thread(); }
+  PublishingSink(const PublishingSink&) = delete;
+  PublishingSink& operator=(const PublishingSink&) = delete;
   bool wait_for_subscriber(std::chrono::milliseconds timeout) {
     return triax_.wait_for_matched(1, timeout) && nav_.wait_for_matched(1, timeout);
   }
@@ -58,10 +71,39 @@ class PublishingSink final : public scenarios::SimulationSink {
   void on_progress(double f) override {
     if (also_) also_->on_progress(f);
   }
-  void finish() {
+  /// The end of the stream: everything acknowledged (10 s at most), then the end-of-stream mark, then up to
+  /// end_wait for a subscriber to hold all of it: one that left (a partition longer than the lease) and
+  /// rejoins in that time gets the kept history and the mark. True when every writer has a subscriber that
+  /// acknowledged everything.
+  bool finish(std::chrono::milliseconds end_wait) {
     triax_.wait_for_acknowledgments(std::chrono::milliseconds(10000));
     nav_.wait_for_acknowledgments(std::chrono::milliseconds(10000));
+    stop_status_thread();
+    send_statuses(true);
+    const auto deadline = std::chrono::steady_clock::now() + end_wait;
+    bool said = false;
+    for (;;) {
+      bool all = triax_.matched_subscribers() > 0 && nav_.matched_subscribers() > 0;
+      for (const auto& src : sources_) all = all && src.writer->matched_subscribers() > 0;
+      if (all) {
+        all = triax_.wait_for_acknowledgments(std::chrono::milliseconds(200)) &&
+              nav_.wait_for_acknowledgments(std::chrono::milliseconds(200));
+        for (const auto& src : sources_) all = all && src.writer->wait_for_acknowledgments(std::chrono::milliseconds(200));
+      }
+      if (all) return true;
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      if (!said) {
+        said = true;
+        std::fprintf(stderr,
+                     "auvgrav simulate: the end of the stream is not acknowledged by a subscriber (none matched on "
+                     "every topic): waiting up to %.1f s (--end-wait-s) for one to (re)join\n",
+                     std::chrono::duration<double>(end_wait).count());
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   }
+  std::uint64_t statuses_sent() const { return statuses_sent_.load(); }
+  bool source_status_on() const { return !sources_.empty(); }
   std::uint64_t published() const { return triax_.stats().published + nav_.stats().published; }
   /// Published while no subscriber was matched (WriterStats::unmatched), per stream.
   std::uint64_t triax_unmatched() const { return triax_.stats().unmatched; }
@@ -84,10 +126,92 @@ class PublishingSink final : public scenarios::SimulationSink {
   template <typename W, typename S>
   void publish(W& w, const S& s) {
     for (int attempt = 0; attempt < 60; ++attempt) {
-      if (w.publish(s)) return;
+      if (w.publish(s)) {
+        if constexpr (std::is_same_v<S, TriaxSample>) {
+          triax_last_seq_.store(s.seq);
+          triax_last_t_ns_.store(s.t_ns);
+        } else {
+          nav_last_t_ns_.store(s.t_ns);
+        }
+        return;
+      }
       ++retries_;
     }
     ++failed_;
+    ++(std::is_same_v<S, TriaxSample> ? triax_failed_ : nav_failed_);
+  }
+  std::atomic<std::uint64_t> triax_failed_{0}, nav_failed_{0};
+  std::atomic<std::uint32_t> triax_last_seq_{0};
+  std::atomic<std::int64_t> triax_last_t_ns_{0}, nav_last_t_ns_{0};
+
+  struct Source {
+    std::unique_ptr<io::SourceStatusWriter> writer;
+    std::uint64_t id = 0;
+    std::string name;
+    bool triax = false, nav = false;
+  };
+  std::vector<Source> sources_;
+  std::thread status_thread_;
+  std::mutex status_m_;
+  std::condition_variable status_cv_;
+  bool status_stop_ = false;
+  std::atomic<std::uint64_t> statuses_sent_{0};
+
+  void add_source(io::DdsNode& node, bool triax, bool nav) {
+    try {
+      Source src{std::make_unique<io::SourceStatusWriter>(node), node.source_id(), node.participant_name(), triax, nav};
+      sources_.push_back(std::move(src));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr,
+                   "auvgrav simulate: WARNING: %s: no source status (rt/auvgrav/source_status) for the %s stream: "
+                   "a subscriber cannot count its tail if the link drops before the end\n",
+                   e.what(), triax ? (nav ? "triax and nav" : "triax") : "nav");
+    }
+  }
+  void send_statuses(bool end_of_stream) {
+    const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch()).count();
+    const io::WriterStats ts = triax_.stats(), ns = nav_.stats();
+    for (auto& src : sources_) {
+      io::SourceStatusMsg m;
+      m.t_ns = now_ns;
+      m.source_id = src.id;
+      m.source_name = src.name;
+      m.end_of_stream = end_of_stream;
+      m.has_triax = src.triax;
+      m.has_nav = src.nav;
+      if (src.triax) {
+        m.triax_written = static_cast<std::int64_t>(ts.published);
+        m.triax_unmatched = static_cast<std::int64_t>(ts.unmatched);
+        m.triax_failed = static_cast<std::int64_t>(triax_failed_.load());
+        m.triax_last_seq = triax_last_seq_.load();
+        m.triax_last_t_ns = triax_last_t_ns_.load();
+      }
+      if (src.nav) {
+        m.nav_written = static_cast<std::int64_t>(ns.published);
+        m.nav_unmatched = static_cast<std::int64_t>(ns.unmatched);
+        m.nav_failed = static_cast<std::int64_t>(nav_failed_.load());
+        m.nav_last_t_ns = nav_last_t_ns_.load();
+      }
+      if (src.writer->publish(m)) ++statuses_sent_;
+    }
+  }
+  // 1 Hz, from the first sample on (a status before any sample says nothing).
+  void status_loop() {
+    std::unique_lock<std::mutex> lock(status_m_);
+    while (!status_cv_.wait_for(lock, std::chrono::seconds(1), [this] { return status_stop_; })) {
+      lock.unlock();
+      if (triax_.stats().published + nav_.stats().published > 0) send_statuses(false);
+      lock.lock();
+    }
+  }
+  void stop_status_thread() {
+    {
+      std::lock_guard<std::mutex> lock(status_m_);
+      status_stop_ = true;
+    }
+    status_cv_.notify_all();
+    if (status_thread_.joinable()) status_thread_.join();
   }
   std::uint64_t retries_ = 0;
 
@@ -159,6 +283,7 @@ void add_simulate(CLI::App& app, Context& ctx) {
     std::string nav_outage;
     int backlog_samples = io::kInputBacklogDepth;
     std::string ready_file;
+    double end_wait_s = 10;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("simulate", "Simulate a mission with known truth (triax, nav, ties, truth CSV files)");
@@ -188,6 +313,11 @@ void add_simulate(CLI::App& app, Context& ctx) {
                   "With --publish: samples each writer keeps for a subscriber that restarts (TRANSIENT_LOCAL "
                   "history; also how far it may run ahead of a slow subscriber)")
       ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  sub->add_option("--end-wait-s", o->end_wait_s,
+                  "With --publish: at the end, how long to wait for a subscriber to acknowledge the whole stream "
+                  "and its end-of-stream mark (rt/auvgrav/source_status), also one that rejoins after a partition")
+      ->check(CLI::Range(0.0, 86400.0))
       ->capture_default_str();
   sub->add_option("--wait-for-subscriber-s", o->wait_s, "With --publish: how long to wait for a subscriber")->check(finite());
   sub->add_option("--ready-file", o->ready_file,
@@ -221,7 +351,8 @@ void add_simulate(CLI::App& app, Context& ctx) {
     }
     scenarios::SimulationStats st;
     std::uint64_t published = 0, failed = 0, retries = 0, nav_withheld = 0, triax_unmatched = 0, nav_unmatched = 0;
-    std::uint64_t triax_published = 0, nav_published = 0;
+    std::uint64_t triax_published = 0, nav_published = 0, statuses_sent = 0;
+    bool end_acknowledged = false, source_status_on = false;
     if (o->publish) {
       io::DdsNode node(dds_config(o->dds, "auvgrav-simulate"));
       std::optional<io::DdsNode> nav_node;
@@ -251,7 +382,14 @@ void add_simulate(CLI::App& app, Context& ctx) {
         if (!ready.flush()) throw std::runtime_error("--ready-file: cannot write '" + o->ready_file + "'");
       }
       st = sim.run(pub);
-      pub.finish();
+      end_acknowledged = pub.finish(std::chrono::milliseconds(static_cast<std::int64_t>(o->end_wait_s * 1000)));
+      statuses_sent = pub.statuses_sent();
+      source_status_on = pub.source_status_on();
+      if (!end_acknowledged)
+        std::fprintf(stderr,
+                     "auvgrav simulate: WARNING: no subscriber acknowledged the end of the stream within "
+                     "--end-wait-s %.1f: what it did not receive is counted only from the last source status it got\n",
+                     o->end_wait_s);
       published = pub.published();
       failed = pub.failed();
       retries = pub.retries();
@@ -296,6 +434,9 @@ void add_simulate(CLI::App& app, Context& ctx) {
       ctx.report.add("nav_published", static_cast<double>(nav_published));
       ctx.report.add("triax_published_unmatched", static_cast<double>(triax_unmatched));
       ctx.report.add("nav_published_unmatched", static_cast<double>(nav_unmatched));
+      ctx.report.add("source_status", source_status_on ? 1.0 : 0.0);
+      ctx.report.add("source_statuses_sent", static_cast<double>(statuses_sent));
+      ctx.report.add("end_of_stream_acknowledged", end_acknowledged ? 1.0 : 0.0);
       if (failed > 0) ctx.exit_code = 1;
     }
     ctx.report.add("elapsed_s", elapsed, "s");

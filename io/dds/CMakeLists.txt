@@ -5,7 +5,7 @@
 # private header convert.hpp (plain struct <-> generated type) is in this folder.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(AUVGRAV_DDS_TYPES TriaxSample NavSolution GravityOutput EngineStatus)
+set(AUVGRAV_DDS_TYPES TriaxSample NavSolution GravityOutput EngineStatus SourceStatus)
 set(AUVGRAV_DDS_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(gen_srcs "")
 set(previous "")

@@ -14,6 +14,8 @@
 
 #include "EngineStatus.h"
 #include "EngineStatusPubSubTypes.h"
+#include "SourceStatus.h"
+#include "SourceStatusPubSubTypes.h"
 #include "GravityOutput.h"
 #include "GravityOutputPubSubTypes.h"
 #include "NavSolution.h"
@@ -154,6 +156,15 @@ inline msg::EngineStatus to_msg(const EngineStatusMsg& s) {
   m.thermal_d_mps2_per_kps(s.thermal_d_mps2_per_Kps);
   m.triax_publishers(s.triax_publishers);
   m.nav_publishers(s.nav_publishers);
+  m.triax_lost(s.triax_lost);
+  m.nav_lost(s.nav_lost);
+  m.triax_tail_lost(s.triax_tail_lost);
+  m.nav_tail_lost(s.nav_tail_lost);
+  m.triax_duplicates(s.triax_duplicates);
+  m.nav_duplicates(s.nav_duplicates);
+  m.sources(s.sources);
+  m.sources_ended(s.sources_ended);
+  m.sources_lost(s.sources_lost);
   return m;
 }
 
@@ -177,6 +188,55 @@ inline EngineStatusMsg from_msg(const msg::EngineStatus& m) {
   s.thermal_d_mps2_per_Kps = m.thermal_d_mps2_per_kps();
   s.triax_publishers = m.triax_publishers();
   s.nav_publishers = m.nav_publishers();
+  s.triax_lost = m.triax_lost();
+  s.nav_lost = m.nav_lost();
+  s.triax_tail_lost = m.triax_tail_lost();
+  s.nav_tail_lost = m.nav_tail_lost();
+  s.triax_duplicates = m.triax_duplicates();
+  s.nav_duplicates = m.nav_duplicates();
+  s.sources = m.sources();
+  s.sources_ended = m.sources_ended();
+  s.sources_lost = m.sources_lost();
+  return s;
+}
+
+inline msg::SourceStatus to_msg(const SourceStatusMsg& s) {
+  msg::SourceStatus m;
+  m.t_ns(s.t_ns);
+  m.source_id(s.source_id);
+  m.source_name(s.source_name.substr(0, kSourceNameMaxLength));
+  m.end_of_stream(s.end_of_stream);
+  m.has_triax(s.has_triax);
+  m.has_nav(s.has_nav);
+  m.triax_written(s.triax_written);
+  m.triax_unmatched(s.triax_unmatched);
+  m.triax_failed(s.triax_failed);
+  m.triax_last_seq(s.triax_last_seq);
+  m.triax_last_t_ns(s.triax_last_t_ns);
+  m.nav_written(s.nav_written);
+  m.nav_unmatched(s.nav_unmatched);
+  m.nav_failed(s.nav_failed);
+  m.nav_last_t_ns(s.nav_last_t_ns);
+  return m;
+}
+
+inline SourceStatusMsg from_msg(const msg::SourceStatus& m) {
+  SourceStatusMsg s;
+  s.t_ns = m.t_ns();
+  s.source_id = m.source_id();
+  s.source_name = m.source_name().to_string();
+  s.end_of_stream = m.end_of_stream();
+  s.has_triax = m.has_triax();
+  s.has_nav = m.has_nav();
+  s.triax_written = m.triax_written();
+  s.triax_unmatched = m.triax_unmatched();
+  s.triax_failed = m.triax_failed();
+  s.triax_last_seq = m.triax_last_seq();
+  s.triax_last_t_ns = m.triax_last_t_ns();
+  s.nav_written = m.nav_written();
+  s.nav_unmatched = m.nav_unmatched();
+  s.nav_failed = m.nav_failed();
+  s.nav_last_t_ns = m.nav_last_t_ns();
   return s;
 }
 

@@ -43,7 +43,7 @@ enable_language(C)
 # time (module dds_, struct T_; members copied verbatim), so the types cannot drift from io/dds/idl/.
 set(gen ${CMAKE_CURRENT_BINARY_DIR}/ros2_idl)
 set(gen_srcs "")
-foreach(type TriaxSample NavSolution GravityOutput EngineStatus)
+foreach(type TriaxSample NavSolution GravityOutput EngineStatus SourceStatus)
   set(src_idl ${PROJECT_SOURCE_DIR}/io/dds/idl/${type}.idl)
   add_custom_command(OUTPUT ${gen}/${type}.idl
     COMMAND ${CMAKE_COMMAND} -DIN=${src_idl} -DTYPE=${type} -DOUT=${gen}/${type}.idl

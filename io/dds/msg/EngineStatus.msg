@@ -22,3 +22,12 @@ float64 thermal_c_mps2_per_k    # thermal coefficient
 float64 thermal_d_mps2_per_kps  # thermal rate coefficient
 uint32 triax_publishers         # writers currently matched on /auvgrav/triax
 uint32 nav_publishers           # writers currently matched on /auvgrav/nav
+int64 triax_lost                # triax samples that never arrived: seq gaps + tail
+int64 nav_lost                  # nav samples that never arrived: interval gaps + tail
+int64 triax_tail_lost           # of triax_lost: written by a source after the last one received
+int64 nav_tail_lost             # of nav_lost: the same for nav
+int64 triax_duplicates          # re-sent triax already recorded (dropped)
+int64 nav_duplicates            # re-sent nav already recorded (dropped)
+uint32 sources                  # input publishers known from /auvgrav/source_status
+uint32 sources_ended            # of them: sent their end-of-stream status
+uint32 sources_lost             # of them: left without one

@@ -116,6 +116,25 @@ void status_qos(Qos& q) {
   q.data_sharing().off();
 }
 
+template <class Qos>
+void source_status_qos(Qos& q, int depth) {
+  status_qos(q);
+  q.history().depth = depth;
+  q.resource_limits().max_samples = depth;
+  q.resource_limits().max_samples_per_instance = depth;
+  q.resource_limits().allocated_samples = depth;
+}
+
+/// FNV-1a 64 of bytes [0, n) of a GUID (12: the participant's prefix, 16: the whole GUID); never 0.
+std::uint64_t guid_hash(const std::uint8_t* bytes, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= bytes[i];
+    h *= 1099511628211ull;
+  }
+  return h == 0 ? 1 : h;
+}
+
 }  // namespace
 
 // --- config ------------------------------------------------------------------------------------------
@@ -331,6 +350,11 @@ DdsNode::DdsNode(const DdsConfig& config) : impl_(std::make_shared<Impl>(config)
 DdsNode::~DdsNode() = default;
 const DdsConfig& DdsNode::config() const { return impl_->config; }
 bool DdsNode::security_enabled() const { return impl_->security_on; }
+std::uint64_t DdsNode::source_id() const {
+  const auto& prefix = impl_->participant->guid().guidPrefix;
+  return guid_hash(prefix.value, 12);
+}
+std::string DdsNode::participant_name() const { return impl_->participant->get_qos().name().to_string(); }
 
 // --- status message ------------------------------------------------------------------------------------
 
@@ -355,7 +379,18 @@ bool EngineStatusMsg::operator==(const EngineStatusMsg& o) const {
          outputs == o.outputs && outputs_flagged == o.outputs_flagged && lag_s == o.lag_s && health == o.health &&
          drift_b0_mps2 == o.drift_b0_mps2 && drift_b1_mps2_per_day == o.drift_b1_mps2_per_day &&
          thermal_c_mps2_per_K == o.thermal_c_mps2_per_K && thermal_d_mps2_per_Kps == o.thermal_d_mps2_per_Kps &&
-         triax_publishers == o.triax_publishers && nav_publishers == o.nav_publishers;
+         triax_publishers == o.triax_publishers && nav_publishers == o.nav_publishers && triax_lost == o.triax_lost &&
+         nav_lost == o.nav_lost && triax_tail_lost == o.triax_tail_lost && nav_tail_lost == o.nav_tail_lost &&
+         triax_duplicates == o.triax_duplicates && nav_duplicates == o.nav_duplicates && sources == o.sources &&
+         sources_ended == o.sources_ended && sources_lost == o.sources_lost;
+}
+
+bool SourceStatusMsg::operator==(const SourceStatusMsg& o) const {
+  return t_ns == o.t_ns && source_id == o.source_id && source_name == o.source_name &&
+         end_of_stream == o.end_of_stream && has_triax == o.has_triax && has_nav == o.has_nav &&
+         triax_written == o.triax_written && triax_unmatched == o.triax_unmatched && triax_failed == o.triax_failed &&
+         triax_last_seq == o.triax_last_seq && triax_last_t_ns == o.triax_last_t_ns && nav_written == o.nav_written &&
+         nav_unmatched == o.nav_unmatched && nav_failed == o.nav_failed && nav_last_t_ns == o.nav_last_t_ns;
 }
 
 // --- writers -------------------------------------------------------------------------------------------
@@ -461,6 +496,12 @@ fdds::DataWriterQos status_writer_qos() {
   return q;
 }
 
+fdds::DataWriterQos source_status_writer_qos() {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  status_qos(q);  // each writer keeps its own latest status
+  return q;
+}
+
 }  // namespace
 
 WriterBase::WriterBase(std::unique_ptr<detail::WriterCore> core) : core_(std::move(core)) {}
@@ -502,6 +543,15 @@ StatusWriter::StatusWriter(DdsNode& node)
     : WriterBase(std::make_unique<detail::WriterCore>(
           node.impl(), kTopicStatus, new dds_convert::Checked<auvgrav_msgs::msg::EngineStatusPubSubType>(), status_writer_qos())) {}
 bool StatusWriter::publish(const EngineStatusMsg& s) {
+  auto m = dds_convert::to_msg(s);
+  return core_->write(&m);
+}
+
+SourceStatusWriter::SourceStatusWriter(DdsNode& node)
+    : WriterBase(std::make_unique<detail::WriterCore>(node.impl(), kTopicSourceStatus,
+                                                      new dds_convert::Checked<auvgrav_msgs::msg::SourceStatusPubSubType>(),
+                                                      source_status_writer_qos())) {}
+bool SourceStatusWriter::publish(const SourceStatusMsg& s) {
   auto m = dds_convert::to_msg(s);
   return core_->write(&m);
 }
@@ -559,10 +609,13 @@ static const char* qos_policy_name(fdds::QosPolicyId_t id) {
 class ReaderCore : public fdds::DataReaderListener {
  public:
   using MatchHook = std::function<void(int current, int change)>;
+  /// The writer's participant (guid_hash of its prefix) and the change, for each match change.
+  using SourceHook = std::function<void(std::uint64_t source_id, int change)>;
 
   ReaderCore(std::shared_ptr<DdsNode::Impl> node, std::string_view topic_name, fdds::TopicDataType* type,
-             const fdds::DataReaderQos& qos, std::shared_ptr<Waker> waker, MatchHook on_match = {})
-      : node_(std::move(node)), waker_(std::move(waker)), on_match_(std::move(on_match)) {
+             const fdds::DataReaderQos& qos, std::shared_ptr<Waker> waker, MatchHook on_match = {},
+             SourceHook on_source = {})
+      : node_(std::move(node)), waker_(std::move(waker)), on_match_(std::move(on_match)), on_source_(std::move(on_source)) {
     fdds::Topic* topic = node_->topic(topic_name, type);
     reader_ = node_->subscriber->create_datareader(topic, qos, this, fdds::StatusMask::all());
     if (reader_ == nullptr) {
@@ -587,6 +640,7 @@ class ReaderCore : public fdds::DataReaderListener {
     while (st.current_count > prev && !max_publishers_.compare_exchange_weak(prev, st.current_count)) {
     }
     if (on_match_) on_match_(st.current_count, st.current_count_change);
+    if (on_source_) on_source_(guid_hash(st.last_publication_handle.value, 12), st.current_count_change);
     waker_->notify();
   }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& st) override {
@@ -628,18 +682,21 @@ class ReaderCore : public fdds::DataReaderListener {
   }
   template <class Msg>
   bool take(Msg& msg, std::int64_t& receive_ns, std::int64_t& source_ns, std::uint64_t& writer_id) {
+    std::uint64_t source = 0;
+    return take(msg, receive_ns, source_ns, writer_id, source);
+  }
+  template <class Msg>
+  bool take(Msg& msg, std::int64_t& receive_ns, std::int64_t& source_ns, std::uint64_t& writer_id,
+            std::uint64_t& source_id) {
     fdds::SampleInfo info;
     while (reader_->take_next_sample(&msg, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
       receive_ns = to_ns(info.reception_timestamp);
       source_ns = to_ns(info.source_timestamp);
-      // Input::writer_id: FNV-1a 64 of the writer's GUID (the publication handle); never 0.
-      std::uint64_t h = 1469598103934665603ull;
-      for (std::size_t i = 0; i < 16; ++i) {
-        h ^= info.publication_handle.value[i];
-        h *= 1099511628211ull;
-      }
-      writer_id = h == 0 ? 1 : h;
+      // Input::writer_id: FNV-1a 64 of the writer's GUID (the publication handle); never 0. source_id: of
+      // its participant's GUID prefix (the first 12 bytes), as DdsNode::source_id().
+      writer_id = guid_hash(info.publication_handle.value, 16);
+      source_id = guid_hash(info.publication_handle.value, 12);
       received_.fetch_add(1, std::memory_order_relaxed);
       return true;
     }
@@ -664,6 +721,7 @@ class ReaderCore : public fdds::DataReaderListener {
   std::shared_ptr<DdsNode::Impl> node_;
   std::shared_ptr<Waker> waker_;
   MatchHook on_match_;
+  SourceHook on_source_;
   fdds::DataReader* reader_ = nullptr;
   std::atomic<int> publishers_{0}, max_publishers_{0};
   std::atomic<std::uint64_t> received_{0}, lost_{0}, rejected_{0}, incompatible_{0};
@@ -737,13 +795,13 @@ struct InputSubscriber::Impl {
     for (int attempt = 0; attempt < 2; ++attempt) {
       if ((attempt == 0) == triax_first) {
         auvgrav_msgs::msg::TriaxSample m;
-        if (triax->take(m, out.receive_time_ns, out.source_time_ns, out.writer_id)) {
+        if (triax->take(m, out.receive_time_ns, out.source_time_ns, out.writer_id, out.source_id)) {
           out.sample = dds_convert::from_msg(m);
           return true;
         }
       } else {
         auvgrav_msgs::msg::NavSolution m;
-        if (nav->take(m, out.receive_time_ns, out.source_time_ns, out.writer_id)) {
+        if (nav->take(m, out.receive_time_ns, out.source_time_ns, out.writer_id, out.source_id)) {
           out.sample = dds_convert::from_msg(m);
           return true;
         }
@@ -813,5 +871,49 @@ bool StatusSubscriber::wait_for_publishers(int n, std::chrono::milliseconds time
   return wait_until([&] { return core_->publishers() >= n; }, timeout);
 }
 TopicStats StatusSubscriber::stats() const { return core_->stats(); }
+
+struct SourceStatusSubscriber::Impl {
+  std::mutex events_mutex;
+  std::vector<SourceMatchEvent> events;
+  std::unique_ptr<detail::ReaderCore> core;
+
+  explicit Impl(DdsNode& node) {
+    fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+    source_status_qos(q, kSourceStatusReaderDepth);
+    core = std::make_unique<detail::ReaderCore>(
+        node.impl(), kTopicSourceStatus, new dds_convert::Checked<auvgrav_msgs::msg::SourceStatusPubSubType>(), q,
+        std::make_shared<detail::Waker>(), detail::ReaderCore::MatchHook{}, [this](std::uint64_t source, int change) {
+          std::lock_guard<std::mutex> lock(events_mutex);
+          if (events.size() < 10000) events.push_back(SourceMatchEvent{source, change, now_utc_ns()});
+        });
+  }
+  ~Impl() { core.reset(); }  // the reader first: its listener uses events_mutex
+};
+
+SourceStatusSubscriber::SourceStatusSubscriber(DdsNode& node) : impl_(std::make_unique<Impl>(node)) {}
+SourceStatusSubscriber::~SourceStatusSubscriber() = default;
+bool SourceStatusSubscriber::poll(Received<SourceStatusMsg>& out, std::uint64_t& from_source,
+                                  std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  auvgrav_msgs::msg::SourceStatus msg;
+  std::uint64_t writer = 0;
+  for (;;) {
+    const std::uint64_t seen = impl_->core->waker().generation();
+    if (impl_->core->take(msg, out.receive_time_ns, out.source_time_ns, writer, from_source)) {
+      out.sample = dds_convert::from_msg(msg);
+      return true;
+    }
+    if (Clock::now() >= deadline) return false;
+    impl_->core->waker().wait(seen, deadline);
+  }
+}
+std::vector<SourceMatchEvent> SourceStatusSubscriber::take_match_events() {
+  std::lock_guard<std::mutex> lock(impl_->events_mutex);
+  std::vector<SourceMatchEvent> out;
+  out.swap(impl_->events);
+  return out;
+}
+int SourceStatusSubscriber::publishers() const { return impl_->core->publishers(); }
+TopicStats SourceStatusSubscriber::stats() const { return impl_->core->stats(); }
 
 }  // namespace auvgrav::io

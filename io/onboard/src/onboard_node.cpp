@@ -46,7 +46,11 @@ const char* const kOnboardLossNote =
     "whole recording (a resumed run's replayed part included). Samples re-sent from the publishers' history "
     "(after a restart or a rediscovery) that the recording already holds are dropped (duplicates). "
     "dds_sample_lost is Fast DDS's SAMPLE_LOST count, for information: after a restart it includes history "
-    "the recording already holds.";
+    "the recording already holds. tail_missing (included in missing): samples a source says it wrote "
+    "(rt/auvgrav/source_status) after the last one received from it, counted for a source that sent its "
+    "end-of-stream mark or left without one (then only up to its last status: what it wrote after that "
+    "cannot be counted, and the source is listed with lost true); a source still publishing at the stop "
+    "is not counted (its samples are on the way). triax tail by seq (exact), nav from the interval.";
 
 namespace {
 
@@ -247,6 +251,7 @@ struct OnboardNode::Impl {
   std::optional<InputSubscriber> inputs;
   std::optional<GravityWriter> gravity;
   std::optional<StatusWriter> status_writer;
+  std::optional<SourceStatusSubscriber> source_sub;  // none when the permissions refuse the topic
 
   std::uint64_t outputs = 0;       // outputs of the sequence (replayed ones included)
   std::uint64_t publish_from = 0;  // outputs before this index were published by the interrupted run
@@ -278,14 +283,93 @@ struct OnboardNode::Impl {
   bool health_loss = false;
   static constexpr std::uint64_t kLoggedGaps = 20;  // gap warnings per topic; the rest only counted
 
+  // The input publishers (README "Loss accounting"): their source status against what was received.
+  struct Source {
+    std::uint64_t id = 0;
+    std::string name;
+    bool have_status = false;
+    SourceStatusMsg last;  // its latest status
+    std::int64_t ended_at_ns = 0;  // wall ns its end-of-stream mark arrived (0: none)
+    bool matched = false;          // its source-status writer is matched now
+    std::int64_t gone_at_ns = 0;   // wall ns it unmatched without an end mark (0: not gone)
+    bool warned = false;           // the "stopped without an end-of-stream mark" warning was given
+    bool rx_triax = false, rx_nav = false;
+    std::uint32_t rx_triax_seq = 0;
+    std::int64_t rx_nav_t_ns = 0;
+    std::uint64_t rx_triax_count = 0, rx_nav_count = 0;
+  };
+  std::vector<Source> sources;
+  static constexpr std::size_t kMaxSources = 64;  // bounded: further sources are not tracked (warned once)
+  bool sources_full_warned = false;
+  Source* source(std::uint64_t id) {
+    for (auto& s : sources)
+      if (s.id == id) return &s;
+    if (sources.size() >= kMaxSources) {
+      if (!sources_full_warned) say(o.log, "live: WARNING: more than %zu input sources: the rest are not tracked", kMaxSources);
+      sources_full_warned = true;
+      return nullptr;
+    }
+    sources.push_back(Source{});
+    sources.back().id = id;
+    return &sources.back();
+  }
+  // Counted for a source that ended (its mark arrived some time ago: samples taken since) or left without
+  // a mark (for long enough not to be a mark still on its way), or, at the stop, any source not matched.
+  bool tail_counts(const Source& s, std::int64_t now_ns, bool at_stop) const {
+    if (!s.have_status) return false;
+    if (s.ended_at_ns > 0) return at_stop || now_ns - s.ended_at_ns > 2'000'000'000;
+    if (s.gone_at_ns > 0) return at_stop || now_ns - s.gone_at_ns > 1'000'000'000;
+    return at_stop && !s.matched;
+  }
+  // What the source's last status proves missing after the last sample received from it.
+  std::uint64_t triax_tail(const Source& s) const {
+    if (!s.last.has_triax || s.last.triax_written <= 0) return 0;
+    if (!s.rx_triax) return static_cast<std::uint64_t>(s.last.triax_written);
+    const std::uint32_t step = s.last.triax_last_seq - s.rx_triax_seq;  // wraps
+    return step > 0x7fffffffu ? 0 : step;
+  }
+  std::uint64_t nav_tail(const Source& s) const {
+    if (!s.last.has_nav || s.last.nav_written <= 0) return 0;
+    if (!s.rx_nav) return static_cast<std::uint64_t>(s.last.nav_written);
+    if (s.last.nav_last_t_ns <= s.rx_nav_t_ns) return 0;
+    const std::int64_t nominal = track[1].nominal_interval();
+    if (nominal <= 0) {
+      const auto rx = static_cast<std::int64_t>(s.rx_nav_count);
+      return s.last.nav_written > rx ? static_cast<std::uint64_t>(s.last.nav_written - rx) : 0;
+    }
+    return static_cast<std::uint64_t>(
+        std::llround(static_cast<double>(s.last.nav_last_t_ns - s.rx_nav_t_ns) / static_cast<double>(nominal)));
+  }
+  std::uint64_t tail_lost(int k, bool at_stop) const {
+    const std::int64_t now = wall_ns();
+    std::uint64_t n = 0;
+    for (const auto& s : sources)
+      if (tail_counts(s, now, at_stop)) n += k == 0 ? triax_tail(s) : nav_tail(s);
+    return n;
+  }
+  std::uint64_t lost(int k, bool at_stop = false) const { return track[k].missing() + tail_lost(k, at_stop); }
+  void count_sources(std::uint32_t& known, std::uint32_t& ended, std::uint32_t& lost_n, bool at_stop) const {
+    known = ended = lost_n = 0;
+    const std::int64_t now = wall_ns();
+    for (const auto& s : sources) {
+      if (!s.have_status) continue;
+      ++known;
+      if (s.ended_at_ns > 0) ++ended;
+      else if (tail_counts(s, now, at_stop)) ++lost_n;
+    }
+  }
+  void on_source_status(const SourceStatusMsg& m, std::uint64_t from, std::int64_t receive_ns, bool replayed);
+  void drain_source_statuses();
+  void check_sources(bool at_stop);
+
   std::uint64_t checkpoints = 0;
   double checkpoint_total_s = 0, checkpoint_max_s = 0;
   std::string health = "ok";
   /// health as published: the publisher warning, and the loss so far.
   std::string health_text() const {
-    if (!health_loss) return health;
-    std::string loss = "lost " + std::to_string(track[0].missing()) + " triax (by seq), ~" +
-                       std::to_string(track[1].missing()) + " nav";
+    const std::uint64_t lt = lost(0), ln = lost(1);
+    if (!health_loss && lt + ln == 0) return health;
+    std::string loss = "lost " + std::to_string(lt) + " triax (by seq), ~" + std::to_string(ln) + " nav";
     return health == "ok" ? "warning: " + loss : health + "; " + loss;
   }
   bool ran = false;
@@ -392,6 +476,12 @@ OnboardNode::Impl::Impl(OnboardConfig config) : o(std::move(config)) {
   inputs.emplace(*node, sopt);
   gravity.emplace(*node);
   status_writer.emplace(*node);
+  try {
+    source_sub.emplace(*node);
+  } catch (const std::exception& e) {  // e.g. DDS-Security permissions made before the topic existed
+    say(o.log, "live: WARNING: %s: no source status (rt/auvgrav/source_status): the tail of a stream whose "
+        "publisher leaves cannot be counted", e.what());
+  }
   const auto on_epoch = [this](const engine::EpochTerms& e) {
     if (tie) on_tie_epoch(*tie, *pipeline, e, "live", o.log);
     while (!pending.empty() && pending.front().t_ns != e.t_sensor_ns) pending.pop_front();  // rejected ones
@@ -453,8 +543,11 @@ OnboardStatus OnboardNode::Impl::current_status(OnboardStatus::Phase phase, doub
   s.triax_publishers = inputs->triax_publishers();
   s.nav_publishers = inputs->nav_publishers();
   s.health = health_text();
-  s.triax_lost = track[0].missing();
-  s.nav_lost = track[1].missing();
+  s.triax_lost = lost(0, phase == OnboardStatus::Phase::kStopped);
+  s.nav_lost = lost(1, phase == OnboardStatus::Phase::kStopped);
+  s.triax_tail_lost = tail_lost(0, phase == OnboardStatus::Phase::kStopped);
+  s.nav_tail_lost = tail_lost(1, phase == OnboardStatus::Phase::kStopped);
+  count_sources(s.sources, s.sources_ended, s.sources_lost, phase == OnboardStatus::Phase::kStopped);
   s.triax_duplicates = duplicates[0];
   s.nav_duplicates = duplicates[1];
   s.checkpoints = checkpoints;
@@ -505,6 +598,80 @@ TrackSetPosition OnboardNode::Impl::checkpoint() {
   return tracks;
 }
 
+// A source status received (or replayed from the recording on --resume: from 0). The status is keyed by
+// the participant that wrote it (`from`), which also writes the data; recorded as keyed.
+void OnboardNode::Impl::on_source_status(const SourceStatusMsg& msg, std::uint64_t from, std::int64_t receive_ns,
+                                         bool replayed) {
+  SourceStatusMsg m = msg;
+  if (from != 0) m.source_id = from;
+  if (m.source_id == 0) return;
+  Source* src = source(m.source_id);
+  if (src == nullptr) return;
+  if (!replayed) recorder->record(m, receive_ns);
+  src->name = m.source_name.empty() ? "(unnamed)" : m.source_name;
+  src->last = m;
+  src->have_status = true;
+  if (!replayed && src->gone_at_ns > 0) {
+    src->gone_at_ns = 0;
+    src->warned = false;
+    say(o.log, "live: source %s is back", src->name.c_str());
+  }
+  if (!m.end_of_stream) {
+    src->ended_at_ns = 0;
+    return;
+  }
+  if (src->ended_at_ns == 0) {
+    src->ended_at_ns = replayed ? 1 : wall_ns();  // replayed: ended long ago
+    if (!replayed)
+      say(o.log, "live: source %s ended its stream (end-of-stream mark): %lld triax written (last seq %u), %lld nav",
+          src->name.c_str(), static_cast<long long>(m.triax_written), m.triax_last_seq,
+          static_cast<long long>(m.nav_written));
+  }
+}
+
+void OnboardNode::Impl::drain_source_statuses() {
+  if (!source_sub) return;
+  Received<SourceStatusMsg> r;
+  std::uint64_t from = 0;
+  while (source_sub->poll(r, from, std::chrono::milliseconds(0))) on_source_status(r.sample, from, r.receive_time_ns, false);
+}
+
+// The sources' match changes, and the warning for one that left without an end-of-stream mark.
+void OnboardNode::Impl::check_sources(bool at_stop) {
+  if (!source_sub) return;
+  drain_source_statuses();
+  const auto events = source_sub->take_match_events();
+  if (!events.empty()) drain_source_statuses();  // a mark written just before the writer left
+  for (const auto& ev : events) {
+    Source* src = source(ev.source_id);
+    if (src == nullptr) continue;
+    if (ev.change > 0) {
+      src->matched = true;
+      if (src->gone_at_ns > 0 && src->have_status) say(o.log, "live: source %s is back", src->name.c_str());
+      src->gone_at_ns = 0;
+      src->warned = false;
+    } else if (ev.change < 0) {
+      src->matched = false;
+      if (src->ended_at_ns == 0) src->gone_at_ns = ev.t_ns;
+    }
+  }
+  const std::int64_t now = wall_ns();
+  for (auto& src : sources) {
+    if (src.warned || src.ended_at_ns > 0 || !tail_counts(src, now, at_stop)) continue;
+    src.warned = true;
+    std::string last;
+    if (src.last.has_triax) last += "triax seq " + std::to_string(src.last.triax_last_seq);
+    if (src.last.has_nav)
+      last += std::string(last.empty() ? "" : ", ") + "nav " + models::format_iso8601_utc_ns(src.last.nav_last_t_ns);
+    const std::uint64_t tt = triax_tail(src), tn = nav_tail(src);
+    if (tt + tn > 0) health_loss = true;
+    say(o.log,
+        "live: WARNING: source %s stopped without an end-of-stream mark; samples after its last status (%s) cannot "
+        "be counted; that status proves %llu triax and %llu nav missing after the last received",
+        src.name.c_str(), last.c_str(), static_cast<unsigned long long>(tt), static_cast<unsigned long long>(tn));
+  }
+}
+
 OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   if (ran) throw std::logic_error("OnboardNode::run: called twice");
   ran = true;
@@ -532,6 +699,19 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
         last_t[1] = n->t_ns;
         pl.push_nav(*n);
         ++replayed;
+      } else if (const auto* ss = std::get_if<SourceStatusMsg>(&m.sample)) {
+        on_source_status(*ss, 0, m.timestamp_ns, true);  // absent from a recording made before the topic
+      }
+    }
+    // The replayed samples carry no writer: each source's last received is the recording's last.
+    for (auto& src : sources) {
+      if (src.last.has_triax && !track[0].empty()) {
+        src.rx_triax = true;
+        src.rx_triax_seq = track[0].last_seq();
+      }
+      if (src.last.has_nav && !track[1].empty()) {
+        src.rx_nav = true;
+        src.rx_nav_t_ns = track[1].last_t_ns();
       }
     }
     replay_outputs = outputs;
@@ -572,8 +752,19 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   Input in;
   // A sample that is not a re-sent duplicate: counts the hole before it (steady state, after a rediscovery
   // or across a restart alike), warns, and is recorded before it is processed (nothing received is lost).
-  const auto on_new = [&](int k, std::int64_t t_ns, std::uint32_t seq, std::uint64_t writer) {
+  const auto on_new = [&](int k, std::int64_t t_ns, std::uint32_t seq, std::uint64_t writer, std::uint64_t source_id) {
     const std::uint64_t missing = track[k].add(t_ns, seq, writer);
+    if (Source* src = source_id != 0 ? source(source_id) : nullptr) {
+      if (k == 0) {
+        src->rx_triax = true;
+        src->rx_triax_seq = seq;
+        ++src->rx_triax_count;
+      } else if (!src->rx_nav || t_ns > src->rx_nav_t_ns) {
+        src->rx_nav = true;
+        src->rx_nav_t_ns = t_ns;
+        ++src->rx_nav_count;
+      }
+    }
     if (first_new[k]) {
       first_new[k] = false;
       boundary_missing[k] = missing;
@@ -599,7 +790,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
           ++duplicates[0];  // re-sent from the publisher's history, already recorded
           if (first_new[0]) ++boundary_duplicates[0];
         } else {
-          on_new(0, s.t_ns, s.seq, in.writer_id);
+          on_new(0, s.t_ns, s.seq, in.writer_id, in.source_id);
           cur_receive_ns = in.receive_time_ns;
           cur_taken_ns = wall_ns();
           recorder->record(s, in.receive_time_ns);
@@ -615,7 +806,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
           ++duplicates[1];
           if (first_new[1]) ++boundary_duplicates[1];
         } else {
-          on_new(1, s.t_ns, 0, in.writer_id);
+          on_new(1, s.t_ns, 0, in.writer_id, in.source_id);
           cur_receive_ns = in.receive_time_ns;
           cur_taken_ns = wall_ns();
           recorder->record(s, in.receive_time_ns);
@@ -627,6 +818,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
       had_data = true;
       last_rx = now;
     }
+    check_sources(false);
     for (const auto& ev : in_sub.take_match_events()) {
       const char* topic = ev.topic == InputTopic::kTriax ? "triax" : "nav";
       say(o.log, "live: %s publisher %s (now %d)", topic, ev.change > 0 ? "appeared" : "left", ev.current_count);
@@ -648,6 +840,13 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
       st.thermal_d_mps2_per_Kps = now_cal.parameter(drift::Parameter::kD).value;
       st.triax_publishers = static_cast<std::uint32_t>(in_sub.triax_publishers());
       st.nav_publishers = static_cast<std::uint32_t>(in_sub.nav_publishers());
+      st.triax_lost = static_cast<std::int64_t>(lost(0));
+      st.nav_lost = static_cast<std::int64_t>(lost(1));
+      st.triax_tail_lost = static_cast<std::int64_t>(tail_lost(0, false));
+      st.nav_tail_lost = static_cast<std::int64_t>(tail_lost(1, false));
+      st.triax_duplicates = static_cast<std::int64_t>(duplicates[0]);
+      st.nav_duplicates = static_cast<std::int64_t>(duplicates[1]);
+      count_sources(st.sources, st.sources_ended, st.sources_lost, false);
       status_writer->publish(st);
       recorder->record(st, st.t_ns);
       last_status = now;
@@ -681,6 +880,16 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
     if (o.max_duration_s > 0 && std::chrono::duration<double>(now - start).count() > o.max_duration_s) break;
   }
   set_phase(OnboardStatus::Phase::kFinishing, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  // The sources at the stop: one that left (or never came back after a restart) without an end mark is
+  // warned about; one still publishing is not counted (its samples are on the way; a --resume gets them).
+  check_sources(true);
+  for (const auto& src : sources) {
+    if (src.have_status && src.matched && src.ended_at_ns == 0)
+      say(o.log, "live: source %s still publishing at the stop (last status: %lld triax, seq %u; %lld nav): its "
+          "samples not received yet are not counted as lost", src.name.c_str(),
+          static_cast<long long>(src.last.triax_written), src.last.triax_last_seq,
+          static_cast<long long>(src.last.nav_written));
+  }
   // Clean stop: a checkpoint of the sequence so far, then the filter's tail (edge outputs) so that the
   // files are complete; a later --resume cuts the tail off again and continues the sequence.
   last_tracks = checkpoint();
@@ -739,7 +948,8 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   for (int k = 0; k < 2; ++k) {
     LossSummary& l = k == 0 ? s.triax_loss : s.nav_loss;
     l.recorded = k == 0 ? recorder->stats().triax : recorder->stats().nav;
-    l.missing = track[k].missing();
+    l.tail_missing = tail_lost(k, true);
+    l.missing = track[k].missing() + l.tail_missing;
     l.missing_before_resume = missing_in_recording[k];
     l.gap_events = track[k].gap_events();
     l.duplicates = duplicates[k];
@@ -753,15 +963,18 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   if (s.triax_loss.missing > 0 || s.nav_loss.missing > 0) {
     say(o.log,
         "live: WARNING: samples LOST (never received): %llu triax by seq (%.3g %% of the stream), about %llu nav "
-        "from its interval (%.3g %%); the outputs around each gap are flagged by the engine (triax/nav gap). "
+        "from its interval (%.3g %%); of them %llu triax and %llu nav after the last received from a source that "
+        "ended or left (its source status); the outputs around each gap are flagged by the engine (triax/nav gap). "
         "Counted over the whole recording%s.",
         static_cast<unsigned long long>(s.triax_loss.missing), 100 * s.triax_loss.missing_fraction,
         static_cast<unsigned long long>(s.nav_loss.missing), 100 * s.nav_loss.missing_fraction,
-        ck ? ", the resumed part included" : "");
+        static_cast<unsigned long long>(s.triax_loss.tail_missing),
+        static_cast<unsigned long long>(s.nav_loss.tail_missing), ck ? ", the resumed part included" : "");
   }
   const auto loss_json = [](const LossSummary& l) {
     return nlohmann::json{{"recorded", l.recorded},
                           {"missing", l.missing},
+                          {"tail_missing", l.tail_missing},
                           {"missing_fraction", l.missing_fraction},
                           {"missing_before_resume", l.missing_before_resume},
                           {"gap_events", l.gap_events},
@@ -773,6 +986,47 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   const auto latency_json = [](const LatencySummary& l) {
     return nlohmann::json{{"count", l.count}, {"p50_s", l.p50_s}, {"p99_s", l.p99_s}, {"max_s", l.max_s}};
   };
+  nlohmann::json sources_json = nlohmann::json::array();
+  for (const auto& src : sources) {
+    if (!src.have_status) continue;
+    SourceSummary ss;
+    ss.source_id = src.id;
+    ss.name = src.name;
+    ss.end_of_stream = src.ended_at_ns > 0;
+    ss.lost = !ss.end_of_stream && tail_counts(src, wall_ns(), true);
+    ss.has_triax = src.last.has_triax;
+    ss.has_nav = src.last.has_nav;
+    ss.triax_written = src.last.triax_written;
+    ss.nav_written = src.last.nav_written;
+    ss.triax_unmatched = src.last.triax_unmatched;
+    ss.nav_unmatched = src.last.nav_unmatched;
+    ss.triax_last_seq = src.last.triax_last_seq;
+    ss.nav_last_t_ns = src.last.nav_last_t_ns;
+    ss.triax_received_any = src.rx_triax;
+    ss.triax_received_last_seq = src.rx_triax_seq;
+    const bool counted = tail_counts(src, wall_ns(), true);
+    ss.triax_tail_missing = counted ? triax_tail(src) : 0;
+    ss.nav_tail_missing = counted ? nav_tail(src) : 0;
+    char id_hex[17];
+    std::snprintf(id_hex, sizeof id_hex, "%016llx", static_cast<unsigned long long>(ss.source_id));
+    sources_json.push_back({{"source_id", id_hex},
+                            {"name", ss.name},
+                            {"end_of_stream", ss.end_of_stream},
+                            {"lost_without_end_of_stream", ss.lost},
+                            {"triax_written", ss.has_triax ? nlohmann::json(ss.triax_written) : nlohmann::json(nullptr)},
+                            {"triax_last_seq", ss.has_triax ? nlohmann::json(ss.triax_last_seq) : nlohmann::json(nullptr)},
+                            {"triax_received_last_seq",
+                             ss.triax_received_any ? nlohmann::json(ss.triax_received_last_seq) : nlohmann::json(nullptr)},
+                            {"triax_written_unmatched", ss.triax_unmatched},
+                            {"triax_tail_missing", ss.triax_tail_missing},
+                            {"nav_written", ss.has_nav ? nlohmann::json(ss.nav_written) : nlohmann::json(nullptr)},
+                            {"nav_last_t", ss.has_nav && ss.nav_written > 0
+                                               ? nlohmann::json(models::format_iso8601_utc_ns(ss.nav_last_t_ns))
+                                               : nlohmann::json(nullptr)},
+                            {"nav_written_unmatched", ss.nav_unmatched},
+                            {"nav_tail_missing", ss.nav_tail_missing}});
+    s.sources.push_back(std::move(ss));
+  }
   nlohmann::json resume_json = nullptr;
   if (ck) {
     ResumeSummary r;
@@ -819,6 +1073,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
        {"loss_note", kOnboardLossNote},
        {"triax_loss", loss_json(s.triax_loss)},
        {"nav_loss", loss_json(s.nav_loss)},
+       {"sources", sources_json},
        {"max_triax_publishers", s.triax.max_publishers},
        {"max_nav_publishers", s.nav.max_publishers},
        {"triax_incompatible_writers", s.triax.incompatible_writers},

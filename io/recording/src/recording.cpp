@@ -28,7 +28,7 @@ namespace {
 
 namespace msg = auvgrav_msgs::msg;
 
-enum class Kind { kTriax = 0, kNav, kGravity, kStatus, kCount };
+enum class Kind { kTriax = 0, kNav, kGravity, kStatus, kSourceStatus, kCount };
 
 struct TopicDef {
   std::string_view name;
@@ -45,12 +45,13 @@ struct TopicDef {
   "    nsec: 854775807\n  avoid_ros_namespace_conventions: false"
 
 // QoS as in dds.hpp: inputs KEEP_ALL (bounded 1000) transient-local (the writers), gravity KEEP_LAST 100 volatile,
-// status KEEP_LAST 1 transient-local.
+// status and source_status KEEP_LAST 1 transient-local (the writers).
 const TopicDef kTopics[] = {
     {kRosTopicTriax, kRosTypeTriax, AUVGRAV_QOS_YAML(2, 1000, 1)},
     {kRosTopicNav, kRosTypeNav, AUVGRAV_QOS_YAML(2, 1000, 1)},
     {kRosTopicGravity, kRosTypeGravity, AUVGRAV_QOS_YAML(1, 100, 2)},
     {kRosTopicStatus, kRosTypeStatus, AUVGRAV_QOS_YAML(1, 1, 1)},
+    {kRosTopicSourceStatus, kRosTypeSourceStatus, AUVGRAV_QOS_YAML(1, 1, 1)},
 };
 #undef AUVGRAV_QOS_YAML
 static_assert(sizeof(kTopics) / sizeof(kTopics[0]) == static_cast<std::size_t>(Kind::kCount));
@@ -210,7 +211,7 @@ struct Recorder::Impl {
   std::string folder, name, db_path;
   std::unique_ptr<Db> db;
   std::unique_ptr<Stmt> insert;
-  std::int64_t topic_id[static_cast<int>(Kind::kCount)] = {0, 0, 0, 0};
+  std::int64_t topic_id[static_cast<int>(Kind::kCount)] = {0, 0, 0, 0, 0};
   RecordingStats stats, stats_at_open;
 
   std::mutex mutex;  // db, transaction state, stats (record() vs the flusher thread)
@@ -383,6 +384,9 @@ struct Recorder::Impl {
           case static_cast<int>(Kind::kStatus):
             stats.status += count;
             break;
+          case static_cast<int>(Kind::kSourceStatus):
+            stats.source_status += count;
+            break;
           default:
             stats.other += count;
         }
@@ -484,6 +488,9 @@ struct Recorder::Impl {
           break;
         case Kind::kStatus:
           ++stats.status;
+          break;
+        case Kind::kSourceStatus:
+          ++stats.source_status;
           break;
         case Kind::kCount:
           break;
@@ -603,6 +610,11 @@ void Recorder::record(const engine::TrackPoint& p, std::int64_t time_ns) {
 }
 void Recorder::record(const EngineStatusMsg& s, std::int64_t time_ns) {
   impl_->write(Kind::kStatus, dds_convert::serialize<msg::EngineStatusPubSubType>(dds_convert::to_msg(s)), time_ns);
+}
+
+void Recorder::record(const SourceStatusMsg& s, std::int64_t receive_time_ns) {
+  impl_->write(Kind::kSourceStatus, dds_convert::serialize<msg::SourceStatusPubSubType>(dds_convert::to_msg(s)),
+               receive_time_ns);
 }
 
 void Recorder::flush() {
@@ -752,6 +764,12 @@ struct RecordingReader::Impl {
           if (ok) out.sample = dds_convert::from_msg(m);
           break;
         }
+        case Kind::kSourceStatus: {
+          msg::SourceStatus m;
+          ok = decode<msg::SourceStatusPubSubType>(blob, size, m);
+          if (ok) out.sample = dds_convert::from_msg(m);
+          break;
+        }
         case Kind::kCount:
           break;
       }
@@ -787,6 +805,9 @@ struct RecordingReader::Impl {
           break;
         case static_cast<int>(Kind::kStatus):
           r.status += count;
+          break;
+        case static_cast<int>(Kind::kSourceStatus):
+          r.source_status += count;
           break;
         default:
           r.other += count;

@@ -12,6 +12,7 @@
 ///   rt/auvgrav/nav      /auvgrav/nav      auvgrav_msgs::msg::dds_::NavSolution_    NavSample
 ///   rt/auvgrav/gravity  /auvgrav/gravity  auvgrav_msgs::msg::dds_::GravityOutput_  engine::TrackPoint
 ///   rt/auvgrav/status   /auvgrav/status   auvgrav_msgs::msg::dds_::EngineStatus_   EngineStatusMsg
+///   rt/auvgrav/source_status  /auvgrav/source_status  auvgrav_msgs::msg::dds_::SourceStatus_  SourceStatusMsg
 ///
 /// Everything on the wire is SI (gravity terms in m/s², not mGal); time stamps are one int64 t_ns,
 /// UTC nanoseconds since the Unix epoch (the engine's time base), not builtin_interfaces/Time.
@@ -55,6 +56,9 @@
 ///     must never stall the engine; a reader that falls more than 100 outputs behind loses the oldest
 ///     (reported by its sample_lost counter).
 ///   * status: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a late joiner receives the latest status at once.
+///   * source_status (what an input publisher says it wrote, 1 Hz and an end-of-stream mark): RELIABLE,
+///     TRANSIENT_LOCAL; each writer keeps its latest (KEEP_LAST 1), the reader KEEP_LAST kSourceStatusReaderDepth
+///     (one topic instance shared by every source; taken at once by the engine).
 ///
 /// Threads: DDS delivers on its own threads; the subscribers hand samples to the caller on the caller's
 /// thread through poll(). Each writer or subscriber may be used from one thread at a time; different
@@ -83,18 +87,21 @@ inline constexpr std::string_view kTopicTriax = "rt/auvgrav/triax";
 inline constexpr std::string_view kTopicNav = "rt/auvgrav/nav";
 inline constexpr std::string_view kTopicGravity = "rt/auvgrav/gravity";
 inline constexpr std::string_view kTopicStatus = "rt/auvgrav/status";
+inline constexpr std::string_view kTopicSourceStatus = "rt/auvgrav/source_status";
 
 /// Registered DDS type names (fastddsgen -typeros2).
 inline constexpr std::string_view kDdsTypeTriax = "auvgrav_msgs::msg::dds_::TriaxSample_";
 inline constexpr std::string_view kDdsTypeNav = "auvgrav_msgs::msg::dds_::NavSolution_";
 inline constexpr std::string_view kDdsTypeGravity = "auvgrav_msgs::msg::dds_::GravityOutput_";
 inline constexpr std::string_view kDdsTypeStatus = "auvgrav_msgs::msg::dds_::EngineStatus_";
+inline constexpr std::string_view kDdsTypeSourceStatus = "auvgrav_msgs::msg::dds_::SourceStatus_";
 
 /// The same types in ROS 2 form (rosbag2 topics table, `ros2 interface show`).
 inline constexpr std::string_view kRosTypeTriax = "auvgrav_msgs/msg/TriaxSample";
 inline constexpr std::string_view kRosTypeNav = "auvgrav_msgs/msg/NavSolution";
 inline constexpr std::string_view kRosTypeGravity = "auvgrav_msgs/msg/GravityOutput";
 inline constexpr std::string_view kRosTypeStatus = "auvgrav_msgs/msg/EngineStatus";
+inline constexpr std::string_view kRosTypeSourceStatus = "auvgrav_msgs/msg/SourceStatus";
 
 inline constexpr int kInputHistoryDepth = 1000;       ///< triax, nav: KEEP_ALL bounded to this many samples
 inline constexpr int kInputBacklogDepth = 1000;       ///< triax, nav writers: default TRANSIENT_LOCAL history
@@ -102,6 +109,8 @@ inline constexpr int kGravityHistoryDepth = 100;      ///< gravity: KEEP_LAST de
 inline constexpr int kStatusHistoryDepth = 1;         ///< status: KEEP_LAST depth (TRANSIENT_LOCAL)
 inline constexpr int kRejectReasons = 10;             ///< EngineStatusMsg::rejected size (= engine::Reject::kCount)
 inline constexpr std::size_t kHealthMaxLength = 128;  ///< EngineStatus.health is a string<128> on the wire
+inline constexpr std::size_t kSourceNameMaxLength = 64;  ///< SourceStatus.source_name is a string<64>
+inline constexpr int kSourceStatusReaderDepth = 64;      ///< source_status reader: KEEP_LAST depth
 
 /// DDS-Security (OMG DDS-Security 1.1 builtin plugins: PKI-DH authentication, Access-Permissions
 /// access control, AES-GCM-GMAC cryptography). All six are paths to files (plain paths, not URIs);
@@ -176,6 +185,11 @@ class DdsNode {
   const DdsConfig& config() const;
   /// True when the participant runs DDS-Security (from DdsConfig::security or the XML profile).
   bool security_enabled() const;
+  /// This participant's source id: FNV-1a 64 of its GUID prefix (never 0), as Input::source_id and
+  /// SourceStatusMsg::source_id give it for the samples and statuses it writes.
+  std::uint64_t source_id() const;
+  /// The participant's name (the XML profile's, else DdsConfig::participant_name).
+  std::string participant_name() const;
 
   struct Impl;
   /// Internal (used by the writers, subscribers and tests in io/).
@@ -199,10 +213,32 @@ struct EngineStatusMsg {
   double thermal_d_mps2_per_Kps = 0;   ///< kD, (m/s²)/(K/s)
   std::uint32_t triax_publishers = 0;  ///< writers matched on rt/auvgrav/triax (InputSubscriber)
   std::uint32_t nav_publishers = 0;
+  // Loss accounting (README "Loss accounting"; the same numbers as live's summary.json).
+  std::int64_t triax_lost = 0, nav_lost = 0;            ///< never received: gaps + tail
+  std::int64_t triax_tail_lost = 0, nav_tail_lost = 0;  ///< of them, after the last received (source status)
+  std::int64_t triax_duplicates = 0, nav_duplicates = 0;
+  std::uint32_t sources = 0;        ///< input publishers known from rt/auvgrav/source_status
+  std::uint32_t sources_ended = 0;  ///< sent their end-of-stream mark
+  std::uint32_t sources_lost = 0;   ///< left without one
 
   /// Copies the engine's counters (triax/nav in/used, rejected by reason, gaps, outputs).
   void set_counters(const engine::RunCounters& counters);
   bool operator==(const EngineStatusMsg& o) const;
+};
+
+/// What an input publisher says it wrote (rt/auvgrav/source_status; io/dds/idl/SourceStatus.idl).
+struct SourceStatusMsg {
+  std::int64_t t_ns = 0;           ///< when the status was formed, UTC ns
+  std::uint64_t source_id = 0;     ///< DdsNode::source_id() of the writing participant
+  std::string source_name;         ///< at most kSourceNameMaxLength bytes are sent
+  bool end_of_stream = false;      ///< the last status: the publisher writes nothing more
+  bool has_triax = false, has_nav = false;
+  std::int64_t triax_written = 0, triax_unmatched = 0, triax_failed = 0;
+  std::uint32_t triax_last_seq = 0;  ///< of the last triax written (when triax_written > 0)
+  std::int64_t triax_last_t_ns = 0;
+  std::int64_t nav_written = 0, nav_unmatched = 0, nav_failed = 0;
+  std::int64_t nav_last_t_ns = 0;  ///< of the last nav written (when nav_written > 0)
+  bool operator==(const SourceStatusMsg& o) const;
 };
 
 struct WriterOptions {
@@ -278,6 +314,14 @@ class StatusWriter : public WriterBase {
   bool publish(const EngineStatusMsg& s);
 };
 
+/// rt/auvgrav/source_status writer (every input publisher of ours: simulate --publish). Keeps its latest
+/// status (TRANSIENT_LOCAL) for a reader that (re)joins.
+class SourceStatusWriter : public WriterBase {
+ public:
+  explicit SourceStatusWriter(DdsNode& node);
+  bool publish(const SourceStatusMsg& s);
+};
+
 /// A received sample with its times.
 template <class T>
 struct Received {
@@ -294,6 +338,8 @@ struct Input {
   /// Which writer sent it (a 64-bit hash of its GUID, never 0): tells a writer re-sending its history
   /// from another writer publishing the same samples.
   std::uint64_t writer_id = 0;
+  /// The writing participant (FNV-1a 64 of its GUID prefix, never 0): SourceStatusMsg::source_id.
+  std::uint64_t source_id = 0;
   bool is_triax() const { return sample.index() == 0; }
 };
 
@@ -395,6 +441,33 @@ class StatusSubscriber {
 
  private:
   std::unique_ptr<detail::ReaderCore> core_;
+};
+
+/// A source-status writer that matched (+1) or went away (−1: unmatched, e.g. its lease expired).
+struct SourceMatchEvent {
+  std::uint64_t source_id = 0;  ///< of the writer's participant
+  int change = 0;
+  std::int64_t t_ns = 0;        ///< UTC ns when seen
+};
+
+/// Subscribes to rt/auvgrav/source_status (TRANSIENT_LOCAL: each source's latest status on joining).
+class SourceStatusSubscriber {
+ public:
+  explicit SourceStatusSubscriber(DdsNode& node);
+  ~SourceStatusSubscriber();
+  SourceStatusSubscriber(const SourceStatusSubscriber&) = delete;
+  SourceStatusSubscriber& operator=(const SourceStatusSubscriber&) = delete;
+
+  /// The next status; `from_source` is the writing participant's id (compare with msg.source_id).
+  bool poll(Received<SourceStatusMsg>& out, std::uint64_t& from_source, std::chrono::milliseconds timeout);
+  /// Writers matched / gone since the last call, oldest first.
+  std::vector<SourceMatchEvent> take_match_events();
+  int publishers() const;
+  TopicStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace auvgrav::io

@@ -48,6 +48,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace auvgrav::io {
 
@@ -81,6 +82,8 @@ struct OnboardStatus {
   int triax_publishers = 0, nav_publishers = 0;        ///< writers matched now
   std::string health = "ok";                           ///< as published on rt/auvgrav/status
   std::uint64_t triax_lost = 0, nav_lost = 0;          ///< missing so far (LossSummary::missing)
+  std::uint64_t triax_tail_lost = 0, nav_tail_lost = 0;  ///< of them: tails of sources that ended or left
+  std::uint32_t sources = 0, sources_ended = 0, sources_lost = 0;  ///< input publishers (source status)
   std::uint64_t triax_duplicates = 0, nav_duplicates = 0;  ///< re-sent samples dropped so far
   std::uint64_t checkpoints = 0;                       ///< checkpoints written so far
   double elapsed_s = 0;                                ///< since listening started, s
@@ -145,6 +148,10 @@ struct ResumeSummary {
 struct LossSummary {
   std::uint64_t recorded = 0;               ///< samples in the recording (the resumed part included)
   std::uint64_t missing = 0;                ///< never received: triax by seq (exact), nav from its interval
+  /// Of missing: written by a source after the last sample received from it (its source status on
+  /// rt/auvgrav/source_status: the end-of-stream mark, or the last periodic status of a source that left
+  /// without one, whose later samples cannot be counted).
+  std::uint64_t tail_missing = 0;
   double missing_fraction = 0;              ///< missing / (missing + recorded)
   std::uint64_t missing_before_resume = 0;  ///< of missing: holes the replayed recording already had
   std::uint64_t gap_events = 0;             ///< holes (each of one or more samples)
@@ -157,11 +164,30 @@ struct LossSummary {
 /// What the loss figures mean (summary.json "live.loss_note").
 extern const char* const kOnboardLossNote;
 
+/// One input publisher as its source status (rt/auvgrav/source_status) and live's reception describe it
+/// (summary.json "live.sources").
+struct SourceSummary {
+  std::uint64_t source_id = 0;
+  std::string name;
+  bool end_of_stream = false;        ///< its end-of-stream mark arrived
+  bool lost = false;                 ///< left (or absent at the stop) without one: its tail after the last
+                                     ///< status cannot be counted
+  bool has_triax = false, has_nav = false;
+  std::int64_t triax_written = 0, nav_written = 0;      ///< per its last status
+  std::int64_t triax_unmatched = 0, nav_unmatched = 0;  ///< written while no reader was matched
+  std::uint32_t triax_last_seq = 0;                     ///< per its last status
+  std::int64_t nav_last_t_ns = 0;
+  bool triax_received_any = false;
+  std::uint32_t triax_received_last_seq = 0;  ///< the last new triax sample received from it
+  std::uint64_t triax_tail_missing = 0, nav_tail_missing = 0;
+};
+
 /// run()'s result; summary.json holds the same (keys "live", "tie_calibration").
 struct OnboardSummary {
   std::string out_dir, recording_dir;
   TopicStats triax, nav;  ///< the subscriber's counters
   LossSummary triax_loss, nav_loss;
+  std::vector<SourceSummary> sources;  ///< input publishers known from their source status
   engine::RunCounters counters;
   std::uint64_t outputs = 0;
   double filter_delay_s = 0;

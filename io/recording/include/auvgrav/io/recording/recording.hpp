@@ -69,6 +69,7 @@ inline constexpr std::string_view kRosTopicTriax = "/auvgrav/triax";
 inline constexpr std::string_view kRosTopicNav = "/auvgrav/nav";
 inline constexpr std::string_view kRosTopicGravity = "/auvgrav/gravity";
 inline constexpr std::string_view kRosTopicStatus = "/auvgrav/status";
+inline constexpr std::string_view kRosTopicSourceStatus = "/auvgrav/source_status";
 
 struct RecorderOptions {
   std::size_t batch_messages = 1000;               ///< commit after this many messages (≥ 1)
@@ -85,6 +86,7 @@ struct RecorderOptions {
 /// Message counts of a recording.
 struct RecordingStats {
   std::uint64_t triax = 0, nav = 0, gravity = 0, status = 0;
+  std::uint64_t source_status = 0;  ///< /auvgrav/source_status (none in a recording made before it existed)
   std::uint64_t other = 0;  ///< messages of topics this reader does not know (skipped by next())
   std::uint64_t total = 0;
   std::int64_t start_ns = 0;  ///< smallest timestamp (0 when empty)
@@ -113,6 +115,8 @@ class Recorder {
   /// Records a published output (time = when it was published).
   void record(const engine::TrackPoint& p, std::int64_t time_ns);
   void record(const EngineStatusMsg& s, std::int64_t time_ns);
+  /// Records a received input publisher's status (rt/auvgrav/source_status), stamped with the receive time.
+  void record(const SourceStatusMsg& s, std::int64_t receive_time_ns);
 
   /// Commits the open transaction now.
   void flush();
@@ -136,7 +140,7 @@ struct RecordedMessage {
   std::int64_t id = 0;            ///< messages.id (recording order)
   std::int64_t timestamp_ns = 0;  ///< messages.timestamp (receive time, UTC ns)
   std::string topic;              ///< ROS 2 topic name
-  std::variant<TriaxSample, NavSample, engine::TrackPoint, EngineStatusMsg> sample;
+  std::variant<TriaxSample, NavSample, engine::TrackPoint, EngineStatusMsg, SourceStatusMsg> sample;
 };
 
 /// One row of the topics table.
