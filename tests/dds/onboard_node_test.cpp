@@ -14,6 +14,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <mutex>
+#include <vector>
 #include <filesystem>
 #include <stdexcept>
 #include <thread>
@@ -194,6 +196,169 @@ TEST(OnboardNode, RefusesABadConfigurationByField) {
   c.resume = true;  // nothing to resume
   EXPECT_THROW(io::OnboardNode node(c), std::runtime_error);
   EXPECT_FALSE(fs::exists(dir / "out")) << "a refused resume created the output folder";
+}
+
+// The source status (rt/auvgrav/source_status) against what arrived, and the loss fields of the status
+// topic (rt/auvgrav/status) as a subscriber sees them. A publisher participant writes triax seq 0..99 (1 Hz)
+// and nav 0..999 (10 Hz), then a source status saying it wrote 150 triax (last seq 149) and 1500 nav (last
+// t = t0 + 149.9 s): the 50 triax and 500 nav after the last ones received never arrive. The publisher
+// then leaves, either after that status marked as its end of stream, or without an end mark (a publisher
+// that dies). Either way the node counts 50 triax and 500 nav lost (the tail, after the last received);
+// without an end mark it warns that what the source wrote after its last status cannot be counted.
+struct TailOutcome {
+  io::OnboardSummary summary;
+  std::vector<std::string> log;
+  io::EngineStatusMsg status;  // the first EngineStatus a monitor received that carries the tail
+  bool status_seen = false;
+};
+
+TailOutcome run_tail_case(const std::string& tag, int domain, bool end_of_stream) {
+  test::TempDir dir("onboard_node", tag);
+  TailOutcome r;
+  std::mutex log_m;
+  io::OnboardConfig cfg = node_config(dir / "live", domain);
+  cfg.log = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(log_m);
+    r.log.push_back(line);
+  };
+  io::OnboardNode node(cfg);
+  io::StopToken stop;
+  std::exception_ptr failure;
+  std::thread runner([&] {
+    try {
+      r.summary = node.run(stop);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  struct Joiner {
+    io::StopToken& stop;
+    std::thread& t;
+    ~Joiner() {
+      stop.request_stop();
+      if (t.joinable()) t.join();
+    }
+  } joiner{stop, runner};
+  const auto dds = [&](const char* name) {
+    io::DdsConfig d;
+    d.domain_id = domain;
+    d.participant_name = name;
+    d.transport = io::DdsConfig::Transport::kUdpLoopback;
+    return d;
+  };
+  io::DdsNode monitor_node(dds("onboard-node-test-monitor"));
+  io::StatusSubscriber monitor(monitor_node);
+  const std::int64_t t0 = 1'772'323'200'000'000'000;  // 2026-03-01T00:00:00Z
+  {
+    auto pub_node = std::make_unique<io::DdsNode>(dds("onboard-node-test-source"));
+    io::TriaxWriter triax(*pub_node);
+    io::NavWriter nav(*pub_node);
+    io::SourceStatusWriter source(*pub_node);
+    EXPECT_TRUE(triax.wait_for_matched(1, 20s) && nav.wait_for_matched(1, 20s) && source.wait_for_matched(1, 20s));
+    for (std::uint32_t i = 0; i < 1000; ++i) {
+      NavSample n;
+      n.t_ns = t0 + static_cast<std::int64_t>(i) * 100'000'000;
+      n.lat_deg = 54.0;
+      n.lon_deg = 10.0;
+      n.depth_m = 100;
+      while (!nav.publish(n)) {
+      }
+      if (i % 10 == 0) {
+        TriaxSample t;
+        t.t_ns = n.t_ns;
+        t.az_mps2 = t.v_mps2 = 9.81;
+        t.temp_degC = 20;
+        t.seq = i / 10;
+        while (!triax.publish(t)) {
+        }
+      }
+    }
+    EXPECT_TRUE(triax.wait_for_acknowledgments(10s) && nav.wait_for_acknowledgments(10s));
+    io::SourceStatusMsg m;
+    m.t_ns = t0;
+    m.source_id = pub_node->source_id();
+    m.source_name = "tail-source";
+    m.end_of_stream = end_of_stream;
+    m.has_triax = m.has_nav = true;
+    m.triax_written = 150;
+    m.triax_last_seq = 149;
+    m.triax_last_t_ns = t0 + 149'000'000'000;
+    m.nav_written = 1500;
+    m.nav_last_t_ns = t0 + 1499 * 100'000'000LL;
+    EXPECT_TRUE(source.publish(m));
+    EXPECT_TRUE(source.wait_for_acknowledgments(10s));
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (node.status().sources < 1 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(20ms);
+    EXPECT_EQ(node.status().sources, 1u);
+  }  // the publisher leaves (its writers, then its participant)
+  // The monitor sees the loss fields on the status topic (1 Hz) once the tail counts (a departed source
+  // after 1 s, an ended one after 2 s).
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  io::Received<io::EngineStatusMsg> st;
+  while (!r.status_seen && std::chrono::steady_clock::now() < deadline) {
+    if (monitor.poll(st, 200ms) && st.sample.triax_tail_lost > 0) {
+      r.status = st.sample;
+      r.status_seen = true;
+    }
+  }
+  stop.request_stop();
+  runner.join();
+  if (failure) std::rethrow_exception(failure);
+  // The recording holds the source status, and replays (the replay ignores it).
+  const io::RecordingStats rs = io::RecordingReader(r.summary.recording_dir).stats();
+  EXPECT_EQ(rs.source_status, 1u);
+  EXPECT_EQ(rs.other, 0u);
+  const io::ReplaySummary rep = io::replay_recording(node_config(dir / "replay", domain), r.summary.recording_dir);
+  EXPECT_EQ(rep.inputs, 1100u);
+  return r;
+}
+
+bool logged(const TailOutcome& r, const std::string& what) {
+  for (const auto& l : r.log)
+    if (l.find(what) != std::string::npos) return true;
+  return false;
+}
+
+void expect_tail_counted(const TailOutcome& r) {
+  EXPECT_EQ(r.summary.triax_loss.recorded, 100u);
+  EXPECT_EQ(r.summary.nav_loss.recorded, 1000u);
+  EXPECT_EQ(r.summary.triax_loss.tail_missing, 50u);
+  EXPECT_EQ(r.summary.nav_loss.tail_missing, 500u);
+  EXPECT_EQ(r.summary.triax_loss.missing, 50u) << "no gap before the tail";
+  EXPECT_EQ(r.summary.nav_loss.missing, 500u);
+  ASSERT_EQ(r.summary.sources.size(), 1u);
+  EXPECT_EQ(r.summary.sources[0].name, "tail-source");
+  EXPECT_EQ(r.summary.sources[0].triax_received_last_seq, 99u);
+  ASSERT_TRUE(r.status_seen) << "no EngineStatus with the tail";
+  EXPECT_EQ(r.status.triax_lost, 50);
+  EXPECT_EQ(r.status.nav_lost, 500);
+  EXPECT_EQ(r.status.triax_tail_lost, 50);
+  EXPECT_EQ(r.status.nav_tail_lost, 500);
+  EXPECT_EQ(r.status.triax_duplicates, 0);
+  EXPECT_EQ(r.status.sources, 1u);
+  EXPECT_NE(r.status.health.find("lost 50 triax"), std::string::npos) << r.status.health;
+}
+
+TEST(OnboardNode, CountsTheTailAnEndOfStreamMarkReportsAndPublishesTheLossFields) {
+  const TailOutcome r = run_tail_case("tail_end", test::test_domain(test::Suite::kSpare, 2), true);
+  expect_tail_counted(r);
+  EXPECT_TRUE(r.summary.sources.at(0).end_of_stream);
+  EXPECT_FALSE(r.summary.sources.at(0).lost);
+  EXPECT_EQ(r.status.sources_ended, 1u);
+  EXPECT_EQ(r.status.sources_lost, 0u);
+  EXPECT_TRUE(logged(r, "ended its stream"));
+  EXPECT_FALSE(logged(r, "without an end-of-stream mark"));
+}
+
+TEST(OnboardNode, ASourceLeavingWithoutAnEndMarkIsWarnedAboutAndItsLastStatusCounted) {
+  const TailOutcome r = run_tail_case("tail_gone", test::test_domain(test::Suite::kSpare, 3), false);
+  expect_tail_counted(r);
+  EXPECT_FALSE(r.summary.sources.at(0).end_of_stream);
+  EXPECT_TRUE(r.summary.sources.at(0).lost);
+  EXPECT_EQ(r.status.sources_ended, 0u);
+  EXPECT_EQ(r.status.sources_lost, 1u);
+  EXPECT_TRUE(logged(r, "source tail-source stopped without an end-of-stream mark; samples after its last status "
+                        "(triax seq 149, nav 2026-03-01T00:02:29.900000000Z) cannot be counted"));
 }
 
 }  // namespace
