@@ -10,6 +10,10 @@
 // 0..n-1 for triax; the first n nav time stamps of the simulator's nav.csv) minus the set in the
 // recording, and the recording holds each sample once. The publisher reports what it wrote while no
 // reader was matched. Each case runs ~10 s (10 s of stream at x100).
+// The tail (issue #11: the samples after the last one received, from a publisher that left): a partition
+// longer than the lease that lasts past the publisher's end of stream (the publisher holds its
+// end-of-stream mark, rt/auvgrav/source_status, until a subscriber acknowledges it, --end-wait-s), and a
+// publisher killed (SIGKILL) mid-stream, which leaves without an end mark: live warns.
 // Under the sanitizers the pace is x100 / AUVGRAV_TEST_TIME_SCALE and the waits and the partitions longer
 // than the lease are that many times longer (../support/time_scale.hpp), so each partition holds the same
 // samples in every build; the one shorter than the lease (1 s against 4 s) is not scaled. (Under ASan at
@@ -27,6 +31,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -61,9 +66,22 @@ using Env = std::vector<std::pair<std::string, std::string>>;
 
 using auvgrav::test::checkpoint_inputs;
 
+// The folder of the case run_case is running (for a fault that watches the processes' output).
+std::string current_case_dir;
+
+// Waits until `file` contains `what` (bounded); true if it did.
+bool wait_for_text(const std::string& file, const std::string& what, std::chrono::seconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    if (slurp(file).find(what) != std::string::npos) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
 struct Outcome {
   CliResult live, sim;
-  nlohmann::json lj, sj;
+  nlohmann::json lj, sj, summary;  // summary: live's summary.json
   std::uint64_t real_triax_lost = 0, real_nav_lost = 0;
   std::uint64_t recorded_triax = 0, recorded_nav = 0;
   std::uint64_t recorded_twice = 0;
@@ -109,8 +127,10 @@ void measure_real_loss(const std::string& sim_out, const std::string& rec, Outco
 // has recorded 1000 inputs (the fault), while the stream goes on.
 Outcome run_case(const std::string& tag, int dom, int backlog, const Env& env, const std::function<void()>& during,
                  const std::vector<std::string>& live_prefix = {}, const std::vector<std::string>& sim_prefix = {},
-                 const std::string& transport = "udp-loopback", std::vector<std::string> live_extra = {}) {
+                 const std::string& transport = "udp-loopback", std::vector<std::string> live_extra = {},
+                 std::vector<std::string> sim_extra = {}) {
   TempDir dir(tag);
+  current_case_dir = dir / "";
   const std::string out = dir / "live";
   using auvgrav::test::scaled_seconds_arg;
   const double scale = auvgrav::test::time_scale();
@@ -118,14 +138,18 @@ Outcome run_case(const std::string& tag, int dom, int backlog, const Env& env, c
     return std::chrono::seconds(static_cast<std::int64_t>(std::ceil(static_cast<double>(t.count()) * scale)));
   };
   std::vector<std::string> live_args = {"live",          "--out", out, "--domain-id", std::to_string(dom),
-                                        "--transport",   transport, "--idle-exit-s", scaled_seconds_arg(6),
-                                        "--max-duration-s", scaled_seconds_arg(90), "--checkpoint-s", "0.2", "--json"};
+                                        "--transport",   transport, "--max-duration-s", scaled_seconds_arg(90),
+                                        "--checkpoint-s", "0.2", "--json"};
+  if (std::find(live_extra.begin(), live_extra.end(), "--idle-exit-s") == live_extra.end())
+    live_args.insert(live_args.end(), {"--idle-exit-s", scaled_seconds_arg(6)});
   live_args.insert(live_args.end(), live_extra.begin(), live_extra.end());
   Spawned live(live_args, dir / "live.out", dir / "live.err", env, live_prefix);
-  Spawned sim({"simulate", kScenario, "--publish", "--domain-id", std::to_string(dom), "--transport", transport,
-               "--rate", "x" + std::to_string(100.0 / scale), "--publish-until-s", kPublishUntilS, "--backlog-samples",
-               std::to_string(backlog), "--wait-for-subscriber-s", scaled_seconds_arg(30), "--json", "--out", dir / "sim"},
-              dir / "sim.out", dir / "sim.err", env, sim_prefix);
+  std::vector<std::string> sim_args = {"simulate", kScenario, "--publish", "--domain-id", std::to_string(dom),
+                                       "--transport", transport, "--rate", "x" + std::to_string(100.0 / scale),
+                                       "--publish-until-s", kPublishUntilS, "--backlog-samples", std::to_string(backlog),
+                                       "--wait-for-subscriber-s", scaled_seconds_arg(30), "--json", "--out", dir / "sim"};
+  sim_args.insert(sim_args.end(), sim_extra.begin(), sim_extra.end());
+  Spawned sim(sim_args, dir / "sim.out", dir / "sim.err", env, sim_prefix);
   const auto until = std::chrono::steady_clock::now() + scaled(40s);
   while (checkpoint_inputs(out) < 1000 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
   Outcome r;
@@ -142,11 +166,16 @@ Outcome run_case(const std::string& tag, int dom, int backlog, const Env& env, c
   r.lj = r.live.json();
   measure_real_loss(dir / "sim", out + "/recording", r);
   const auto summary = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  r.summary = summary;
   EXPECT_EQ(summary["live"]["triax_lost"], r.lj["triax_lost"]);
   EXPECT_EQ(summary["live"]["nav_lost"], r.lj["nav_lost"]);
   EXPECT_EQ(summary["live"]["triax_loss"]["recorded"].get<std::uint64_t>(), r.recorded_triax);
   ::testing::Test::RecordProperty(tag + "_triax_lost", std::to_string(r.real_triax_lost));
   ::testing::Test::RecordProperty(tag + "_nav_lost", std::to_string(r.real_nav_lost));
+  ::testing::Test::RecordProperty(tag + "_triax_tail_lost", summary["live"]["triax_loss"]["tail_missing"].dump());
+  ::testing::Test::RecordProperty(tag + "_nav_tail_lost", summary["live"]["nav_loss"]["tail_missing"].dump());
+  ::testing::Test::RecordProperty(tag + "_triax_published", r.sj["triax_published"].dump());
+  ::testing::Test::RecordProperty(tag + "_nav_published", r.sj["nav_published"].dump());
   ::testing::Test::RecordProperty(tag + "_duplicates",
                                   std::to_string(r.lj["triax_duplicates"].get<double>() + r.lj["nav_duplicates"].get<double>()));
   return r;
@@ -277,3 +306,88 @@ TEST(LiveLoss, NetworkNamespacesLinkDownLongerThanTheLeaseIsCountedExactly) {
   EXPECT_GT(r.real_triax_lost + r.real_nav_lost, 0u) << "2.5 s down at x100 with 100 kept samples loses some";
   EXPECT_GT(r.sj["nav_published_unmatched"].get<double>(), 0.0) << r.sim.err;
 }
+
+// The publisher finishes during a partition longer than the lease: its stream ends while no subscriber is
+// matched. Before the source status, simulate then exited at once and the samples after the last one live
+// received were invisible: live said 0 lost and exited 0. Now the publisher holds its end-of-stream mark
+// (and its kept history) until a subscriber acknowledges them (--end-wait-s); the partition lifts while it
+// waits, live gets the mark and counts every missing sample, the tail included, and exits 1.
+TEST(LiveLoss, PartitionLongerThanTheLeaseOverThePublishersEndCountsTheTailExactlyAndFailsTheRun) {
+  PartitionFile pf("end");
+  const Outcome r = run_case(
+      "end", domain(17), 100, {{"AUVGRAV_TEST_DDS_FAULTS", "lease_s=1,partition_file=" + pf.path}},
+      [&] {
+        std::ofstream(pf.path) << "partition\n";
+        // The partition lasts until the publisher has written its last sample and waits for a subscriber.
+        EXPECT_TRUE(wait_for_text(current_case_dir + "sim.err", "is not acknowledged by a subscriber",
+                                  std::chrono::seconds(static_cast<int>(60 * auvgrav::test::time_scale()))))
+            << slurp(current_case_dir + "sim.err");
+        std::this_thread::sleep_for(scaled_ms(1500ms));  // longer than the lease after the end, too
+        fs::remove(pf.path);
+      },
+      {}, {}, "udp-loopback", {"--idle-exit-s", auvgrav::test::scaled_seconds_arg(15)},
+      {"--end-wait-s", auvgrav::test::scaled_seconds_arg(60)});
+  ASSERT_FALSE(r.lj.is_null());
+  expect_exact(r);
+  EXPECT_GT(r.real_triax_lost, 500u) << "the partition covers most of the stream";
+  EXPECT_GT(r.real_nav_lost, 5000u);
+  EXPECT_EQ(r.live.exit_code, 1) << "more than --max-lost-fraction 0.05 lost: " << r.live.err;
+  EXPECT_NE(r.live.err.find("samples LOST"), std::string::npos) << r.live.err;
+  EXPECT_NE(r.live.err.find("ended its stream (end-of-stream mark)"), std::string::npos) << r.live.err;
+  EXPECT_EQ(r.sj["end_of_stream_acknowledged"].get<double>(), 1.0) << r.sim.err;
+  EXPECT_GT(r.sj["triax_published_unmatched"].get<double>(), 0.0) << r.sim.err;
+  const auto& sources = r.summary["live"]["sources"];
+  ASSERT_EQ(sources.size(), 1u) << sources.dump();
+  EXPECT_TRUE(sources[0]["end_of_stream"].get<bool>());
+  EXPECT_EQ(sources[0]["triax_written"], r.sj["triax_published"]);
+  EXPECT_EQ(sources[0]["nav_written"], r.sj["nav_published"]);
+  EXPECT_EQ(sources[0]["triax_written_unmatched"], r.sj["triax_published_unmatched"]);
+  EXPECT_EQ(sources[0]["triax_last_seq"].get<std::uint64_t>() + 1, r.sj["triax_published"].get<std::uint64_t>());
+}
+
+// A publisher killed mid-stream (SIGKILL: no end-of-stream mark, its kept history gone) leaves live with
+// its last periodic status only: live warns that what it wrote after that status cannot be counted, lists
+// the source as lost in summary.json, and counts what that status proves missing (here nothing: every
+// sample it counted arrived).
+TEST(LiveLoss, PublisherKilledMidStreamIsWarnedAboutItsMissingEndMark) {
+  TempDir dir("killed");
+  const int dom = domain(18);
+  const std::string out = dir / "live";
+  const Env env = {{"AUVGRAV_TEST_DDS_FAULTS", "lease_s=1"}};
+  using auvgrav::test::scaled_seconds_arg;
+  const double scale = auvgrav::test::time_scale();
+  Spawned live({"live", "--out", out, "--domain-id", std::to_string(dom), "--transport", "udp-loopback",
+                "--idle-exit-s", scaled_seconds_arg(4), "--max-duration-s", scaled_seconds_arg(90), "--checkpoint-s",
+                "0.2", "--json"},
+               dir / "live.out", dir / "live.err", env);
+  Spawned sim({"simulate", kScenario, "--publish", "--domain-id", std::to_string(dom), "--transport", "udp-loopback",
+               "--rate", "x" + std::to_string(100.0 / scale), "--publish-until-s", kPublishUntilS,
+               "--wait-for-subscriber-s", scaled_seconds_arg(30), "--json"},
+              dir / "sim.out", dir / "sim.err", env);
+  // Killed after live has recorded 3000 inputs (~3 s of the 10-s stream; 2+ periodic statuses sent).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(static_cast<int>(40 * scale));
+  while (checkpoint_inputs(out) < 3000 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+  ASSERT_GE(checkpoint_inputs(out), 3000u) << slurp(dir / "live.err");
+  sim.signal(SIGKILL);
+  const CliResult s = sim.wait(std::chrono::seconds(30));
+  EXPECT_NE(s.exit_code, 0);
+  const CliResult l = live.wait(std::chrono::seconds(static_cast<int>(120 * scale)));
+  ASSERT_LE(l.exit_code, 1) << l.err;
+  EXPECT_NE(l.err.find("stopped without an end-of-stream mark; samples after its last status (triax seq "),
+            std::string::npos)
+      << l.err;
+  EXPECT_EQ(l.err.find("ended its stream"), std::string::npos) << l.err;
+  const auto summary = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  const auto& sources = summary["live"]["sources"];
+  ASSERT_EQ(sources.size(), 1u) << sources.dump();
+  EXPECT_FALSE(sources[0]["end_of_stream"].get<bool>());
+  EXPECT_TRUE(sources[0]["lost_without_end_of_stream"].get<bool>());
+  // Its last status counted no more than live received (the link never failed), and live counts what the
+  // status proves: nothing.
+  const auto written = sources[0]["triax_written"].get<std::uint64_t>();
+  EXPECT_GT(written, 0u);
+  EXPECT_LE(written, summary["live"]["triax_loss"]["recorded"].get<std::uint64_t>());
+  EXPECT_EQ(sources[0]["triax_tail_missing"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(summary["live"]["triax_loss"]["tail_missing"].get<std::uint64_t>(), 0u);
+}
+
