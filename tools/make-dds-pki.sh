@@ -37,9 +37,10 @@
 # access control with metadata and data encrypted.
 #
 # Permissions (least privilege; topic names exactly as io/dds/include/auvgrav/io/dds/dds.hpp):
-#   sensor   publishes rt/auvgrav/triax
-#   nav      publishes rt/auvgrav/nav
-#   engine   subscribes rt/auvgrav/triax, rt/auvgrav/nav; publishes rt/auvgrav/gravity, rt/auvgrav/status
+#   sensor   publishes rt/auvgrav/triax, rt/auvgrav/source_status
+#   nav      publishes rt/auvgrav/nav, rt/auvgrav/source_status
+#   engine   subscribes rt/auvgrav/triax, rt/auvgrav/nav, rt/auvgrav/source_status; publishes
+#            rt/auvgrav/gravity, rt/auvgrav/status
 #   monitor  subscribes rt/auvgrav/gravity
 # Everything else is denied (<default>DENY</default>).
 set -euo pipefail
@@ -190,9 +191,9 @@ topics_xml() {  # topics_xml TOPIC... → <topics>…</topics>
 issue() {  # issue ROLE DIR CN
   local r=$1 d=$2 name=$3 pub=() sub=()
   case $r in
-    sensor) pub=(rt/auvgrav/triax) ;;
-    nav) pub=(rt/auvgrav/nav) ;;
-    engine) sub=(rt/auvgrav/triax rt/auvgrav/nav); pub=(rt/auvgrav/gravity rt/auvgrav/status) ;;
+    sensor) pub=(rt/auvgrav/triax rt/auvgrav/source_status) ;;
+    nav) pub=(rt/auvgrav/nav rt/auvgrav/source_status) ;;
+    engine) sub=(rt/auvgrav/triax rt/auvgrav/nav rt/auvgrav/source_status); pub=(rt/auvgrav/gravity rt/auvgrav/status) ;;
     monitor) sub=(rt/auvgrav/gravity) ;;
     *) die "--role: '$r' is not one of engine, sensor, nav, monitor" ;;
   esac

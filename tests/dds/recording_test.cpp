@@ -334,6 +334,52 @@ TEST(Recording, UnknownTopicsAreSkippedAndCountedAndBadPayloadsNamed) {
   }
 }
 
+// The source status round-trips; an EngineStatus recorded before its loss fields were appended (the
+// layout up to nav_publishers: the payload of a recording made before them) still decodes, the loss fields
+// 0, and a payload cut anywhere else is still refused.
+TEST(Recording, SourceStatusRoundTripsAndAnEngineStatusWithoutTheLossFieldsStillDecodes) {
+  TempDir dir("oldstatus");
+  const fs::path bag = dir / "s";
+  EngineStatusMsg st = status(1);
+  st.nav_publishers = 3;  // nonzero: tells it from the alignment padding before the loss fields
+  SourceStatusMsg src;
+  src.t_ns = kT0;
+  src.source_id = 0x1234567890abcdefull;
+  src.source_name = "auvgrav-simulate";
+  src.end_of_stream = true;
+  src.has_triax = true;
+  src.triax_written = 1000;
+  src.triax_unmatched = 17;
+  src.triax_last_seq = 999;
+  src.triax_last_t_ns = kT0 + 5;
+  {
+    Recorder rec(bag.string());
+    rec.record(st, kT0 + 1);
+    rec.record(src, kT0 + 2);
+    rec.record(st, kT0 + 3);
+  }
+  const std::string cli = "sqlite3 -batch '" + (bag / "s_0.db3").string() + "' ";
+  // Message 1 to the old layout: the 60 bytes of the loss fields go, and the 4 bytes of padding before
+  // them if nav_publishers (3) is not just before them.
+  const bool padded = run(cli + "\"SELECT hex(substr(data, length(data) - 63, 4)) FROM messages WHERE id = 1;\"") ==
+                      "00000000\n";
+  const std::string cut = padded ? "64" : "60";
+  run(cli + "\"UPDATE messages SET data = substr(data, 1, length(data) - " + cut + ") WHERE id = 1;\"");
+  run(cli + "\"UPDATE messages SET data = substr(data, 1, length(data) - 20) WHERE id = 3;\"");  // cut elsewhere
+  RecordingReader reader(bag.string(), RecordingReader::Order::kRecorded);
+  EXPECT_EQ(reader.stats().status, 2u);
+  EXPECT_EQ(reader.stats().source_status, 1u);
+  RecordedMessage m;
+  ASSERT_TRUE(reader.next(m));
+  ASSERT_TRUE(std::holds_alternative<EngineStatusMsg>(m.sample));
+  EXPECT_TRUE(std::get<EngineStatusMsg>(m.sample) == st);
+  ASSERT_TRUE(reader.next(m));
+  EXPECT_EQ(m.topic, kRosTopicSourceStatus);
+  ASSERT_TRUE(std::holds_alternative<SourceStatusMsg>(m.sample));
+  EXPECT_TRUE(std::get<SourceStatusMsg>(m.sample) == src);
+  EXPECT_THROW(reader.next(m), std::runtime_error);
+}
+
 // Issue #11 finding 9: one of our topic names under another type was skipped without a word (its
 // messages counted as "other"), so a replay silently had no triax. It is refused, naming topic and type —
 // by the reader (replay, process --record) and by the recorder's append (live --resume).

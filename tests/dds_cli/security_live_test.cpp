@@ -225,7 +225,8 @@ class SecureLive : public ::testing::Test {
       fs::copy_file(rogue + "/ca/permissions_ca.pem", forged + "/permissions_ca.pem");
       fs::copy_file(rogue + "/sensor/governance.p7s", forged + "/governance.p7s");
       std::string perm = slurp(pki + "/nav/permissions.xml");
-      const std::string from = "<publish><topics><topic>rt/auvgrav/nav</topic></topics></publish>";
+      const std::string from =
+          "<publish><topics><topic>rt/auvgrav/nav</topic><topic>rt/auvgrav/source_status</topic></topics></publish>";
       const auto at = perm.find(from);
       ok = at != std::string::npos;
       if (!ok) why += "nav/permissions.xml has no '" + from + "'\n";
@@ -404,7 +405,7 @@ TEST_F(SecureLive, AnExpiredCertificateCanNeitherInjectNorRead) {
 }
 
 TEST_F(SecureLive, PermissionsWithoutTheTopicRefuseTheEndpoints) {
-  // The nav computer's genuine identity: its signed permissions publish rt/auvgrav/nav only.
+  // The nav computer's genuine identity: its signed permissions publish rt/auvgrav/nav (and its source status) only.
   const json& p = g_world->peers.at("lacks_topic");
   SCOPED_TRACE(p.dump());
   ASSERT_EQ(p.value("participant", ""), "ok");

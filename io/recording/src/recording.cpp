@@ -202,6 +202,21 @@ bool decode(const void* blob, int size, Msg& m) {
   return dds_convert::deserialize<PubSub>(static_cast<const std::uint8_t*>(blob), static_cast<std::size_t>(size), m);
 }
 
+// An EngineStatus recorded before its loss fields existed (triax_lost … sources_lost, appended at the end):
+// the same CDR up to nav_publishers. It decodes, with those fields 0, when it is exactly that layout: its
+// body padded to 8 bytes plus the loss fields' 60 bytes is the size of the message it decodes to.
+bool decode_status(const void* blob, int size, msg::EngineStatus& m) {
+  if (decode<msg::EngineStatusPubSubType>(blob, size, m)) return true;
+  constexpr std::size_t kLossFieldBytes = 6 * 8 + 3 * 4;
+  if (size < 8) return false;
+  const auto* bytes = static_cast<const std::uint8_t*>(blob);
+  std::vector<std::uint8_t> padded(bytes, bytes + size);
+  const std::size_t body = static_cast<std::size_t>(size) - 4;
+  padded.resize(4 + (body + 7) / 8 * 8 + kLossFieldBytes, 0);
+  if (!dds_convert::deserialize<msg::EngineStatusPubSubType>(padded.data(), padded.size(), m)) return false;
+  return dds_convert::serialize<msg::EngineStatusPubSubType>(m).size() == padded.size();
+}
+
 }  // namespace
 
 // --- Recorder ----------------------------------------------------------------------------------------------
@@ -760,7 +775,7 @@ struct RecordingReader::Impl {
         }
         case Kind::kStatus: {
           msg::EngineStatus m;
-          ok = decode<msg::EngineStatusPubSubType>(blob, size, m);
+          ok = decode_status(blob, size, m);  // also the layout before the loss fields
           if (ok) out.sample = dds_convert::from_msg(m);
           break;
         }
