@@ -740,7 +740,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   }
   TrackSetPosition last_tracks = checkpoint();
   const auto start = std::chrono::steady_clock::now();
-  auto last_rx = start, last_status = start, last_checkpoint = start, last_snapshot = start;
+  auto last_rx = start, last_status = start, last_checkpoint = start, last_snapshot = start, last_source_check = start;
   const auto checkpoint_every = std::chrono::duration<double>(o.checkpoint_s);
   bool had_data = false;
   std::uint64_t boundary_duplicates[2] = {0, 0};  // resume: re-sent samples before the first new one
@@ -818,7 +818,10 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
       had_data = true;
       last_rx = now;
     }
-    check_sources(false);
+    if (now - last_source_check >= std::chrono::milliseconds(100)) {  // not per sample
+      check_sources(false);
+      last_source_check = now;
+    }
     for (const auto& ev : in_sub.take_match_events()) {
       const char* topic = ev.topic == InputTopic::kTriax ? "triax" : "nav";
       say(o.log, "live: %s publisher %s (now %d)", topic, ev.change > 0 ? "appeared" : "left", ev.current_count);
