@@ -51,6 +51,13 @@ void publish_samples(int domain, std::atomic<std::uint64_t>& triax_sent, std::at
   io::DdsNode node(d);
   io::TriaxWriter triax(node);
   io::NavWriter nav(node);
+  // What this publisher wrote, for the engine's loss accounting (README "Loss accounting"): a driver sends it
+  // at 1 Hz and once at the end of its stream (end_of_stream), so the engine can count a lost tail.
+  io::SourceStatusWriter source(node);
+  io::SourceStatusMsg status;
+  status.source_id = node.source_id();
+  status.source_name = node.participant_name();
+  status.has_triax = status.has_nav = true;
   if (!triax.wait_for_matched(1, 20s) || !nav.wait_for_matched(1, 20s)) return;
   const std::int64_t t0 = 1780293600000000000LL;  // 2026-06-01T06:00:00Z
   for (std::uint32_t i = 0; i < 2000; ++i) {
@@ -74,6 +81,16 @@ void publish_samples(int domain, std::atomic<std::uint64_t>& triax_sent, std::at
   }
   triax.wait_for_acknowledgments(10s);
   nav.wait_for_acknowledgments(10s);
+  status.t_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                    std::chrono::system_clock::now().time_since_epoch()).count();
+  status.end_of_stream = true;
+  status.triax_written = static_cast<std::int64_t>(triax.stats().published);
+  status.triax_last_seq = 1999;
+  status.triax_last_t_ns = t0 + std::int64_t{50000000} * 1999;
+  status.nav_written = static_cast<std::int64_t>(nav.stats().published);
+  status.nav_last_t_ns = t0 + std::int64_t{50000000} * 1998;
+  source.publish(status);
+  source.wait_for_acknowledgments(10s);
 }
 
 }  // namespace

@@ -359,7 +359,7 @@ TEST(Ros2MsgFiles, EveryMsgHasItsIdlAndBack) {
   const auto msgs = stems(AUVGRAV_MSG_DIR, ".msg");
   const auto idls = stems(AUVGRAV_IDL_DIR, ".idl");
   EXPECT_EQ(msgs, idls);
-  EXPECT_EQ(msgs, (std::set<std::string>{"EngineStatus", "GravityOutput", "NavSolution", "TriaxSample"}));
+  EXPECT_EQ(msgs, (std::set<std::string>{"EngineStatus", "GravityOutput", "NavSolution", "SourceStatus", "TriaxSample"}));
   const std::string cmake = slurp(fs::path(AUVGRAV_MSG_DIR) / "CMakeLists.ros2.txt");
   for (const auto& m : msgs) {
     EXPECT_NE(cmake.find("\"msg/" + m + ".msg\""), std::string::npos) << "CMakeLists.ros2.txt does not list " << m;
