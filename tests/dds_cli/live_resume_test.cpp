@@ -247,6 +247,15 @@ void restart_mid_mission(int sig, const std::string& tag, int dom, int backlog =
   const auto& res = summary["live"]["resume"];
   ASSERT_TRUE(res.is_object());
   EXPECT_EQ(res["triax_unrecovered"].get<std::uint64_t>(), triax_unrecovered);
+  // The publisher's source status (rt/auvgrav/source_status), recorded before the restart and received
+  // after it, is one source (the same participant): its end-of-stream mark says it wrote every triax, and
+  // nothing after the last one received is missing.
+  const auto& sources = summary["live"]["sources"];
+  ASSERT_EQ(sources.size(), 1u) << sources.dump();
+  EXPECT_TRUE(sources[0]["end_of_stream"].get<bool>()) << sources.dump();
+  EXPECT_EQ(sources[0]["triax_written"].get<std::uint64_t>(), sj["triax_published"].get<std::uint64_t>());
+  EXPECT_EQ(sources[0]["triax_tail_missing"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(sources[0]["nav_tail_missing"].get<std::uint64_t>(), 0u);
   if (sig == SIGINT) {
     // What the clean stop wrote after its checkpoint (the GeoJSON LineString feature and brackets, and any
     // output pipeline.finish() gave) is cut and written again.
