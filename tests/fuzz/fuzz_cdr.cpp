@@ -11,6 +11,7 @@
 #include "EngineStatusPubSubTypes.h"
 #include "GravityOutputPubSubTypes.h"
 #include "NavSolutionPubSubTypes.h"
+#include "SourceStatusPubSubTypes.h"
 #include "TriaxSamplePubSubTypes.h"
 #include "convert.hpp"
 #include "fuzz_support.hpp"
@@ -55,14 +56,15 @@ void check_type(const std::uint8_t* data, std::size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1 || size > 4096) return 0;
-  const std::uint8_t which = data[0] % 4;
+  const std::uint8_t which = data[0] % 5;
   ++data;
   --size;
   switch (which) {
     case 0: check_type<msg::TriaxSamplePubSubType, msg::TriaxSample>(data, size); break;
     case 1: check_type<msg::NavSolutionPubSubType, msg::NavSolution>(data, size); break;
     case 2: check_type<msg::GravityOutputPubSubType, msg::GravityOutput>(data, size); break;
-    default: check_type<msg::EngineStatusPubSubType, msg::EngineStatus>(data, size); break;
+    case 3: check_type<msg::EngineStatusPubSubType, msg::EngineStatus>(data, size); break;
+    default: check_type<msg::SourceStatusPubSubType, msg::SourceStatus>(data, size); break;
   }
   return 0;
 }
