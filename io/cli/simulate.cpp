@@ -168,6 +168,9 @@ class PublishingSink final : public scenarios::SimulationSink {
                    e.what(), triax ? (nav ? "triax and nav" : "triax") : "nav");
     }
   }
+  // A periodic status read while a sample is being written may count it before its seq/t_ns is stored: the
+  // status then says one sample less than written (a lower bound, never more). The end-of-stream status is
+  // sent after the last sample, exact.
   void send_statuses(bool end_of_stream) {
     const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                             std::chrono::system_clock::now().time_since_epoch()).count();
