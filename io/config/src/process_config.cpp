@@ -454,7 +454,8 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
 }
 
 void write_process_keys(const ProcessConfig& c, std::ostream& out, int indent,
-                        const std::vector<std::string>& omit_if_unset) {
+                        const std::vector<std::string>& omit_if_unset,
+                        const std::vector<std::pair<std::string, std::string>>& omit_with_reason) {
   assert(indent >= 0);
   const std::string pad(static_cast<std::size_t>(indent), ' ');
   const auto written = [&](const std::string& key) {
@@ -494,7 +495,14 @@ void write_process_keys(const ProcessConfig& c, std::ostream& out, int indent,
       comment_written = true;
     }
     if (!written(f.key.path)) continue;
+    const auto reason = std::find_if(omit_with_reason.begin(), omit_with_reason.end(),
+                                     [&](const auto& r) { return r.first == f.key.path; });
     const std::size_t depth = s.empty() ? 0 : 1 + static_cast<std::size_t>(std::count(s.begin(), s.end(), '.'));
+    if (reason != omit_with_reason.end() && !c.was_set(f.key.path)) {
+      out << pad << std::string(2 * depth, ' ') << "# " << schema::leaf_of(f.key.path) << " not set here: " << reason->second
+          << "\n";
+      continue;
+    }
     out << pad << std::string(2 * depth, ' ') << schema::leaf_of(f.key.path) << ": " << schema::value_text(f, c) << "\n";
   }
 }

@@ -8,6 +8,7 @@
 
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace auvgrav::io::yaml_strict {
@@ -27,8 +28,10 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
                                   const PathContext& paths);
 
 /// Writes every key at `indent` spaces, except that the keys listed in `omit_if_unset` which the config did
-/// not set are written as one comment line (so a reader gets them unset again).
+/// not set are written as one comment line (so a reader gets them unset again), and so are the keys of
+/// `omit_with_reason` (key, why) that it did not set, each as its own comment line with the reason.
 void write_process_keys(const ProcessConfig& config, std::ostream& out, int indent,
-                        const std::vector<std::string>& omit_if_unset);
+                        const std::vector<std::string>& omit_if_unset,
+                        const std::vector<std::pair<std::string, std::string>>& omit_with_reason = {});
 
 }  // namespace auvgrav::io::yaml_strict

@@ -812,7 +812,14 @@ void write_resolved_scenario(const ScenarioFile& file, std::ostream& out) {
   write_resolved_scenario(file.scenario, out);
   out << "# How `auvgrav scenario run` processes it (io/process_config.hpp), every value filled in.\n";
   out << "process:\n";
-  write_process_keys(file.process, out, 2, installation_keys());
+  // The default fit (ties) of a plan without a tie leg stays unset: written, it is refused on reading
+  // (parse_scenario_file), and `scenario run` only needs it when it makes a track.
+  const bool has_tie = std::any_of(file.scenario.trajectory.legs.begin(), file.scenario.trajectory.legs.end(),
+                                   [](const Leg& leg) { return leg.tie; });
+  std::vector<std::pair<std::string, std::string>> omit;
+  if (!has_tie)
+    omit.emplace_back("calibration.fit", "the plan has no tie leg, so its default (ties) would not load back");
+  write_process_keys(file.process, out, 2, installation_keys(), omit);
 }
 
 }  // namespace auvgrav::io
