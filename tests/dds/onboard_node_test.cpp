@@ -26,6 +26,16 @@ using namespace auvgrav;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
+// Stops the node and joins its thread when the test leaves its scope, a failed ASSERT included.
+struct Joiner {
+  io::StopToken& stop;
+  std::thread& t;
+  ~Joiner() {
+    stop.request_stop();
+    if (t.joinable()) t.join();
+  }
+};
+
 // The dds_cli test mission shortened to 5 min of dock and a 300 m line (~9 min of data: ~560 triax at 1 Hz,
 // ~5600 nav at 10 Hz).
 scenarios::Scenario short_mission() {
@@ -95,14 +105,7 @@ TEST(OnboardNode, RunsInAThreadReceivesEverythingStopsOnRequestAndReplaysIdentic
       failure = std::current_exception();
     }
   });
-  struct Joiner {  // a failed ASSERT below still stops and joins the node's thread
-    io::StopToken& stop;
-    std::thread& t;
-    ~Joiner() {
-      stop.request_stop();
-      if (t.joinable()) t.join();
-    }
-  } joiner{stop, runner};
+  const Joiner joiner{stop, runner};  // a failed ASSERT below still stops and joins the node's thread
 
   io::DdsNode pub_node([&] {
     io::DdsConfig d;
@@ -231,14 +234,7 @@ TailOutcome run_tail_case(const std::string& tag, int domain, bool end_of_stream
       failure = std::current_exception();
     }
   });
-  struct Joiner {
-    io::StopToken& stop;
-    std::thread& t;
-    ~Joiner() {
-      stop.request_stop();
-      if (t.joinable()) t.join();
-    }
-  } joiner{stop, runner};
+  const Joiner joiner{stop, runner};
   const auto dds = [&](const char* name) {
     io::DdsConfig d;
     d.domain_id = domain;
