@@ -169,3 +169,6 @@ target_link_libraries(cli_crossovers_netcdf_test PRIVATE auvgrav::io)  # read_tr
 # The output filter's 22-channel sweep without AVX2 (lowpass.cpp): the same bits as the plain sums.
 add_test(NAME engine_lowpass_test_no_avx2 COMMAND engine_lowpass_test --gtest_filter=*SweepOfCompleteWindows*)
 set_tests_properties(engine_lowpass_test_no_avx2 PROPERTIES ENVIRONMENT "AUVGRAV_NO_AVX2=1" LABELS unit)
+# The sensor-IIR model's 20-channel sweep without AVX2 (engine/src/iir_model.hpp): the same bits.
+add_test(NAME engine_iir_model_test_no_avx2 COMMAND engine_iir_model_test)
+set_tests_properties(engine_iir_model_test_no_avx2 PROPERTIES ENVIRONMENT "AUVGRAV_NO_AVX2=1" LABELS unit)

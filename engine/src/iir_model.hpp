@@ -6,6 +6,8 @@
 // so a ramp is delayed by exactly τ per section (5τ = 5/(2π f_c) for the cascade), as in the analog
 // filter the electronics approximate. Written independently of models::IirLowpass5 (the simulator's).
 
+#include "auvgrav/engine/lowpass.hpp"  // lowpass_uses_avx2
+
 #include <array>
 #include <cmath>
 
@@ -36,10 +38,22 @@ class IirModel5 {
       a_ = std::exp(-h / tau_);
       c_ = 1.0 - (tau_ / h) * (1.0 - a_);
     }
-    const double a = a_, c = c_;
+    if constexpr (N % 4 == 0) {
+      if (lowpass_uses_avx2()) {
+        sweep_avx2(a_, c_, x.data());
+        return;
+      }
+    }
+    sweep(a_, c_, x.data());
+  }
+
+ private:
+  // The five sections, in place on x. Every channel on its own, in the same order of IEEE operations,
+  // so the SSE2 and AVX2 builds of this loop give the same bits (no FMA: "avx2" does not enable it).
+  void sweep(double a, double c, double* __restrict x) {
     for (int s = 0; s < 5; ++s) {
-      Vec& y = y_[s];
-      Vec& xp = x_prev_[s];
+      double* __restrict y = y_[s].data();
+      double* __restrict xp = x_prev_[s].data();
       for (int i = 0; i < N; ++i) {
         const double out = a * y[i] + (1.0 - a) * xp[i] + (x[i] - xp[i]) * c;
         xp[i] = x[i];
@@ -48,8 +62,23 @@ class IirModel5 {
       }
     }
   }
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  __attribute__((target("avx2"))) void sweep_avx2(double a, double c, double* __restrict x) {
+    for (int s = 0; s < 5; ++s) {
+      double* __restrict y = y_[s].data();
+      double* __restrict xp = x_prev_[s].data();
+      for (int i = 0; i < N; ++i) {
+        const double out = a * y[i] + (1.0 - a) * xp[i] + (x[i] - xp[i]) * c;
+        xp[i] = x[i];
+        y[i] = out;
+        x[i] = out;
+      }
+    }
+  }
+#else
+  void sweep_avx2(double a, double c, double* x) { sweep(a, c, x); }
+#endif
 
- private:
   double tau_;
   double h_ = -1.0, a_ = 0.0, c_ = 0.0;  // coefficients for the interval h_ (s)
   bool primed_ = false;

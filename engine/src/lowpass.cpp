@@ -234,6 +234,7 @@ LowPassFilter::LowPassFilter(LowPassDesign design, LowPassConfig config)
   for (std::size_t k = 0; k < n; ++k) prefix_[k + 1] = prefix_[k] + design_.taps()[k];
   t_.assign(n, 0);
   flags_.assign(n, 0u);
+  row_nonfinite_.assign(n, 0u);
   values_.assign(2 * n * channels_, 0.0);
   nonfinite_.assign(channels_, 0);
 
@@ -269,11 +270,26 @@ std::int64_t LowPassFilter::time_of(std::int64_t idx) const {
   return t_evicted_ns_;
 }
 
+std::int64_t LowPassFilter::grid_index(std::int64_t t_ns) const {
+  // floor((t − anchor) / interval), remembered with the interval [lo, hi) of times that share it: the
+  // window starts advance by one sample per push, so nearly every call falls in the remembered interval
+  // and costs no division.
+  if (grid_have_ && t_ns >= grid_lo_ns_ && t_ns < grid_hi_ns_) return grid_k_;
+  const std::int64_t d = t_ns - config_.output_anchor_ns;
+  const std::int64_t k = floor_div(d, interval_ns_);
+  const std::int64_t into = d - k * interval_ns_;  // in [0, interval)
+  grid_k_ = k;
+  grid_lo_ns_ = t_ns - into;
+  grid_hi_ns_ = grid_lo_ns_ <= INT64_MAX - interval_ns_ ? grid_lo_ns_ + interval_ns_ : INT64_MAX;
+  grid_have_ = true;
+  return k;
+}
+
 bool LowPassFilter::on_grid(std::int64_t a_ns, std::int64_t b_ns) const {
   if (interval_ns_ == 0) return true;
   // A grid time anchor + k·interval in (a, b]: the window's first sample is the first at or after it.
-  return floor_div(b_ns - config_.output_anchor_ns, interval_ns_) >
-         floor_div(a_ns - config_.output_anchor_ns, interval_ns_);
+  const std::int64_t kb = grid_index(b_ns);
+  return kb > grid_index(a_ns);
 }
 
 void LowPassFilter::consider_window(std::int64_t s, bool trailing) {
@@ -502,20 +518,27 @@ std::size_t LowPassFilter::push(std::int64_t t_ns, const double* values, std::ui
   if (n_ == 0) t0_ns_ = t_ns;
   if (n_ >= n_taps_) {  // slot p holds sample n_ − N, which leaves the window
     t_evicted_ns_ = t_[p];
-    for (std::size_t c = 0; c < channels_; ++c) {
-      if (!std::isfinite(values_[p * channels_ + c])) --nonfinite_[c];
+    if (row_nonfinite_[p] != 0) {
+      for (std::size_t c = 0; c < channels_; ++c) {
+        if (!std::isfinite(values_[p * channels_ + c])) --nonfinite_[c];
+      }
     }
   }
   t_[p] = t_ns;
   flags_[p] = flags;
-  for (std::size_t c = 0; c < channels_; ++c) {
-    const double v = values[c];
-    values_[p * channels_ + c] = v;  // rows of channels, mirrored: slot p and p + N
-    values_[(p + n) * channels_ + c] = v;
-    if (!std::isfinite(v)) {
-      ++nonfinite_[c];
-      ++stats_.nonfinite_values;
+  // The row, mirrored at slot p and p + N; the per-channel counts only for a row that holds a non-finite
+  // value (row_nonfinite_ tells the eviction above whether it has to look).
+  double* row = &values_[p * channels_];
+  std::copy(values, values + channels_, row);
+  std::copy(values, values + channels_, row + n * channels_);
+  std::uint32_t bad_in_row = 0;
+  for (std::size_t c = 0; c < channels_; ++c) bad_in_row += std::isfinite(values[c]) ? 0u : 1u;
+  row_nonfinite_[p] = bad_in_row;
+  if (bad_in_row != 0) {
+    for (std::size_t c = 0; c < channels_; ++c) {
+      if (!std::isfinite(values[c])) ++nonfinite_[c];
     }
+    stats_.nonfinite_values += bad_in_row;
   }
   t_last_ns_ = t_ns;
   ++n_;

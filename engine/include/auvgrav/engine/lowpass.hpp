@@ -225,6 +225,7 @@ class LowPassFilter {
  private:
   std::int64_t time_of(std::int64_t idx) const;
   bool on_grid(std::int64_t a_ns, std::int64_t b_ns) const;
+  std::int64_t grid_index(std::int64_t t_ns) const;
   void consider_window(std::int64_t s, bool trailing);
   void emit(std::int64_t s);
   void end_segment();
@@ -243,12 +244,16 @@ class LowPassFilter {
   // so a window is len contiguous rows), mirrored at slot p and p+N.
   std::vector<std::int64_t> t_;
   std::vector<std::uint32_t> flags_;
+  std::vector<std::uint32_t> row_nonfinite_;  // non-finite values in the row of each slot
   std::vector<double> values_;
   std::vector<std::size_t> nonfinite_;
   std::int64_t n_ = 0;             // samples in the current segment
   std::int64_t t0_ns_ = 0;         // first sample time of the segment
   std::int64_t t_last_ns_ = 0;     // newest sample time
   std::int64_t t_evicted_ns_ = 0;  // time of sample n_ − 1 − N (left the ring at the last push)
+  // grid_index's one-entry cache: index grid_k_ for times in [grid_lo_ns_, grid_hi_ns_).
+  mutable bool grid_have_ = false;
+  mutable std::int64_t grid_k_ = 0, grid_lo_ns_ = 0, grid_hi_ns_ = 0;
 
   // Ready outputs.
   std::size_t out_cap_;
