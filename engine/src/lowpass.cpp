@@ -329,18 +329,20 @@ void weighted_rows_fixed(const double* taps, const double* x, std::size_t len, d
   for (std::size_t c = 0; c < C; ++c) acc_out[c] = acc[c];
 }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-// The pipeline's 22 channels with AVX2 where the CPU has it: 4 lanes instead of SSE2's 2, the same
+constexpr std::size_t kPipelineChannels = kLowPassPipelineChannels;
+// The pipeline's channels with AVX2 where the CPU has it: 4 lanes instead of SSE2's 2, the same
 // IEEE multiplies and adds in the same order per channel (no FMA: "avx2" does not enable it), so the
 // same bits (engine_lowpass_test compares the two).
-__attribute__((target("avx2"))) void weighted_rows_22_avx2(const double* taps, const double* x, std::size_t len,
-                                                          double* acc_out) {
-  double acc[22] = {};
+__attribute__((target("avx2"))) void weighted_rows_pipeline_avx2(const double* taps, const double* x, std::size_t len,
+                                                                double* acc_out) {
+  constexpr std::size_t C = kPipelineChannels;
+  double acc[C] = {};
   for (std::size_t i = 0; i < len; ++i) {
     const double h = taps[i];
-    const double* r = x + i * 22;
-    for (std::size_t c = 0; c < 22; ++c) acc[c] += h * r[c];
+    const double* r = x + i * C;
+    for (std::size_t c = 0; c < C; ++c) acc[c] += h * r[c];
   }
-  for (std::size_t c = 0; c < 22; ++c) acc_out[c] = acc[c];
+  for (std::size_t c = 0; c < C; ++c) acc_out[c] = acc[c];
 }
 const bool kHaveAvx2 = [] {
   __builtin_cpu_init();  // (this initialiser may run before libgcc's own)
@@ -348,23 +350,24 @@ const bool kHaveAvx2 = [] {
 }();
 #else
 constexpr bool kHaveAvx2 = false;
-void weighted_rows_22_avx2(const double*, const double*, std::size_t, double*) {}
+void weighted_rows_pipeline_avx2(const double*, const double*, std::size_t, double*) {}
 #endif
 }  // namespace
 
-/// For tests: whether the output filter's 22-channel sweep uses AVX2 (AUVGRAV_NO_AVX2=1: never).
+/// For tests: whether the output filter's pipeline sweep uses AVX2 (AUVGRAV_NO_AVX2=1: never).
 bool lowpass_uses_avx2() { return kHaveAvx2; }
 
 namespace {
 void weighted_rows(const double* taps, const double* x, std::size_t len, std::size_t channels, double* acc) {
   switch (channels) {
-    case 22:  // the pipeline's output filter (kOutN)
+    case kPipelineChannels:  // the pipeline's output filter (kOutN)
       if (kHaveAvx2) {
-        weighted_rows_22_avx2(taps, x, len, acc);
+        weighted_rows_pipeline_avx2(taps, x, len, acc);
       } else {
-        weighted_rows_fixed<22>(taps, x, len, acc);
+        weighted_rows_fixed<kPipelineChannels>(taps, x, len, acc);
       }
       return;
+    case 22: weighted_rows_fixed<22>(taps, x, len, acc); return;
     case 20: weighted_rows_fixed<20>(taps, x, len, acc); return;
     case 15: weighted_rows_fixed<15>(taps, x, len, acc); return;
     case 8: weighted_rows_fixed<8>(taps, x, len, acc); return;

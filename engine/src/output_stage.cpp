@@ -19,12 +19,15 @@ double tilt2_sigma_mps2(const EngineConfig& cfg) {
 }
 }  // namespace
 
-double tilt_leak_sigma_mps2(const EngineConfig& cfg, double ux, double uy) {
+double tilt_leak_sigma_mps2(const EngineConfig& cfg, double ux, double uy, double uh2) {
   const double rx = cfg.tilt_reference_set ? cfg.tilt_reference_up[0] : 0.0;
   const double ry = cfg.tilt_reference_set ? cfg.tilt_reference_up[1] : 0.0;
   const double dx = ux - rx, dy = uy - ry;
-  // Second order in the tilt (EngineConfig::scale_sigma): the Z bias and the scale factors.
-  const double q = tilt2_sigma_mps2(cfg) * std::abs(ux * ux + uy * uy - rx * rx - ry * ry);
+  // Second order in the tilt (EngineConfig::scale_sigma): the Z bias and the scale factors. Even in the
+  // tilt, so through a window it is the window's mean of |u_h|², not |ū_h|²: an attitude oscillating
+  // about level has ū_h ≈ 0 but leaks σ_q·mean |u_h|².
+  const double h2 = uh2 >= 0.0 ? uh2 : ux * ux + uy * uy;
+  const double q = tilt2_sigma_mps2(cfg) * std::abs(h2 - rx * rx - ry * ry);
   if (cfg.horizontal_bias_set) {
     const double* c = cfg.horizontal_bias_cov_mps2sq;
     return std::sqrt(std::max(0.0, c[0] * dx * dx + (c[1] + c[2]) * dx * dy + c[3] * dy * dy) + q * q);
@@ -75,7 +78,7 @@ TrackPoint OutputStage::emit(const FilteredWindow& w) {
   const double cal_sigma = v[W::kCalSigma];
   // The horizontal biases are constant: their leak through the window is b·(window's mean up − the
   // tie's), so the oscillating attitude averages out (it did not when |u_h| itself was averaged).
-  const double leak_sigma = tilt_leak_sigma_mps2(cfg_, v[W::kUpX], v[W::kUpY]);
+  const double leak_sigma = tilt_leak_sigma_mps2(cfg_, v[W::kUpX], v[W::kUpY], v[W::kUpH2]);
   const double model_sigma = v[W::kModelSigma];  // RISG's attitude-filter shortfall (0 in SISG)
   // The mount angles' error is constant: through the window it is δ·(window's mean of u × a).
   const double mount_sigma = rad_from_deg(cfg_.mount_sigma_deg) * std::hypot(v[W::kMountX], v[W::kMountY]);

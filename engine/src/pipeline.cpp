@@ -51,7 +51,8 @@ using NavVec = std::array<double, kNavChannels>;
 
 // Output-filter channels (output_stage.hpp).
 constexpr int kOutN = FilteredWindow::kChannels;
-static_assert(kOutN == 22, "lowpass.cpp weighted_rows() has a fixed-width path for this channel count: keep them equal");
+static_assert(kOutN == static_cast<int>(kLowPassPipelineChannels),
+              "lowpass.cpp weighted_rows() has a fixed-width path for this channel count: keep them equal");
 
 struct NavNode {
   std::int64_t t_ns = 0;
@@ -828,7 +829,8 @@ struct Pipeline::Impl {
     const double v[kOutN] = {e.g_obs_mps2, e.kinematic_mps2, e.eotvos_mps2, e.gamma_surface_mps2, e.free_water_mps2,
                              e.tide_mps2, e.drift_mps2, e.thermal_mps2, e.lat_deg, e.lon_deg, e.depth_m,
                              std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.up_x, e.up_y,
-                             e.model_sigma_mps2, e.depth_noise_var_m2, e.velocity_noise_mps, e.mount_x, e.mount_y};
+                             e.model_sigma_mps2, e.depth_noise_var_m2, e.velocity_noise_mps, e.mount_x, e.mount_y,
+                             e.up_x * e.up_x + e.up_y * e.up_y};
     lp->push(t_lp, v, e.flags);
     drain_lowpass();
   }

@@ -615,13 +615,14 @@ TEST(LowPassFilter, RejectsBadConfiguration) {
   EXPECT_NO_THROW(LowPassFilter(d, with([](LowPassConfig& c) { c.max_gap_s = 1.0; })));
 }
 
-// The sweep of complete windows (22 channels: the pipeline's output filter, with AVX2 where the CPU has
-// it; 20, 15, 8, 4, 1 and 7 channels on the other paths) gives, bit for bit, each channel's plain
+// The sweep of complete windows (kLowPassPipelineChannels: the pipeline's output filter, with AVX2 where the CPU has
+// it; 22, 20, 15, 8, 4, 1 and 7 channels on the other paths) gives, bit for bit, each channel's plain
 // in-order sum Σ h_k·x_k over the window. ctest runs this once more with AUVGRAV_NO_AVX2=1
-// (engine_lowpass_test_no_avx2), so both paths of the 22 channels are checked.
+// (engine_lowpass_test_no_avx2), so both paths of the pipeline channels are checked.
 TEST(LowPassFilter, SweepOfCompleteWindowsEqualsEachChannelsOwnSum) {
-  std::printf("22-channel sweep with AVX2: %s\n", lowpass_uses_avx2() ? "yes" : "no");
-  for (std::size_t channels : {22u, 20u, 15u, 8u, 4u, 1u, 7u}) {
+  std::printf("pipeline-channel sweep with AVX2: %s\n", lowpass_uses_avx2() ? "yes" : "no");
+  const std::size_t counts[] = {kLowPassPipelineChannels, 22, 20, 15, 8, 4, 1, 7};
+  for (std::size_t channels : counts) {
     const LowPassDesign d(LowPassKind::kBlackman, 30.0, 0.05);  // 600 taps at 20 Hz
     LowPassConfig cfg;
     cfg.channels = channels;

@@ -265,7 +265,11 @@ class LowPassFilter {
   LowPassStats stats_;
 };
 
-/// Whether the 22-channel sweep of complete windows (the pipeline's output filter) runs with AVX2: on
+/// The pipeline's output-filter channel count (FilteredWindow::kChannels): the sweep of complete windows
+/// has a fixed-width path for it (lowpass.cpp), with AVX2 where the CPU has it.
+constexpr std::size_t kLowPassPipelineChannels = 23;
+
+/// Whether the pipeline's sweep of complete windows (kLowPassPipelineChannels) runs with AVX2: on
 /// x86-64 CPUs that have it, unless AUVGRAV_NO_AVX2 is set when the program starts. The same bits either way.
 bool lowpass_uses_avx2();
 

@@ -21,7 +21,9 @@ struct FilteredWindow {
   /// The output filter's channels, in this order (pipeline.cpp fills them per epoch).
   enum Channel : int {
     kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma,
-    kUpX, kUpY, kModelSigma, kDepthNoiseVar, kVelNoise, kMountX, kMountY, kChannels
+    kUpX, kUpY, kModelSigma, kDepthNoiseVar, kVelNoise, kMountX, kMountY,
+    kUpH2,  ///< |u_h|² = up_x² + up_y²: its window mean carries the tilt's even (second-order) terms
+    kChannels
   };
   std::int64_t t_ns = 0;
   std::uint32_t flags = 0;  ///< the low-pass output's flags (inputs' OR, filter edge, rejected input)
@@ -40,8 +42,9 @@ struct OutputConstants {
 /// 1σ of the horizontal biases' leak into g at the up direction (ux, uy) (EpochTerms::up_x, up_y):
 /// relative to the tilt reference (EngineConfig::tilt_reference_up), the estimate's covariance when there
 /// is one (horizontal_bias_set) or σ_h·|u − u_ref|, and the second-order term of the Z bias and the scale
-/// factors (EngineConfig::scale_sigma).
-double tilt_leak_sigma_mps2(const EngineConfig& config, double ux, double uy);
+/// factors (EngineConfig::scale_sigma), which is even in the tilt: it takes `uh2`, the mean of |u_h|²
+/// over the window (≥ ux² + uy², more when the attitude oscillates); uh2 < 0 stands for ux² + uy² (one epoch).
+double tilt_leak_sigma_mps2(const EngineConfig& config, double ux, double uy, double uh2 = -1.0);
 
 class OutputStage {
  public:

@@ -1,0 +1,58 @@
+// The second-order tilt term of sigma (output_stage.cpp, tilt_leak_sigma_mps2): the Z bias's b_z(1 − u_z)
+// and the scale factors' g·(s_h − s_z)·u_h² are even in the tilt, so through an output window they follow
+// the window's mean of |u_h|², not the square of its mean tilt. An attitude rolling ±10° about level has a
+// mean tilt of 0 but a mean |u_h|² of sin²(10°)/2: the term must count it.
+#include "auvgrav/engine/output_stage.hpp"
+#include "auvgrav/models/conventions.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using auvgrav::engine::EngineConfig;
+using auvgrav::engine::FilteredWindow;
+using auvgrav::engine::OutputConstants;
+using auvgrav::engine::OutputStage;
+using auvgrav::engine::tilt_leak_sigma_mps2;
+
+constexpr double kG = 9.80665;
+constexpr double kPi = 3.14159265358979323846;
+
+// σ_q per unit |u_h|², written out from config.hpp's description: Z bias σ_h/2 and √2·g·scale_sigma.
+double sigma_q(const EngineConfig& c) { return std::sqrt(std::pow(c.horizontal_bias_mps2 / 2, 2) + 2 * std::pow(kG * c.scale_sigma, 2)); }
+
+TEST(OutputStageSigma, SecondOrderTiltTermFollowsTheWindowMeanOfTheSquaredTilt) {
+  EngineConfig cfg;  // no tilt reference, no horizontal-bias estimate: σ_leak² = (σ_h|ū_h|)² + q²
+  const double s = std::sin(10.0 * kPi / 180.0);
+  const double mean_uh2 = s * s / 2.0;  // roll ±10° (sinusoid) about level
+  const double level_only = tilt_leak_sigma_mps2(cfg, 0.0, 0.0);
+  const double rolling = tilt_leak_sigma_mps2(cfg, 0.0, 0.0, mean_uh2);
+  EXPECT_EQ(level_only, 0.0);
+  EXPECT_NEAR(rolling * 1e5, sigma_q(cfg) * mean_uh2 * 1e5, 1e-9);  // mGal
+  EXPECT_NEAR(rolling * 1e5, 0.184, 0.002);                           // ≈ 0.18 mGal with the defaults
+  // A steady tilt: the mean of the square is the square of the mean, as for a single epoch.
+  const double ux = 0.05, uy = -0.02;
+  EXPECT_DOUBLE_EQ(tilt_leak_sigma_mps2(cfg, ux, uy, ux * ux + uy * uy), tilt_leak_sigma_mps2(cfg, ux, uy));
+}
+
+TEST(OutputStageSigma, WindowSigmaCarriesTheOscillationThroughTheStage) {
+  EngineConfig cfg;
+  cfg.sensor_white_mps2_per_rthz = 0;  // sigma of the window is then the tilt term alone
+  cfg.mount_sigma_deg = 0;
+  OutputStage stage(cfg, OutputConstants{1e-3, 20.0, 0.0});
+  FilteredWindow w;
+  w.weight = 1.0;
+  w.values[FilteredWindow::kLat] = 45.0;
+  w.values[FilteredWindow::kCosH] = 1.0;
+  w.values[FilteredWindow::kSpeed] = 1.5;
+  const double still = stage.emit(w).sigma_mps2;
+  const double s = std::sin(10.0 * kPi / 180.0);
+  w.values[FilteredWindow::kUpH2] = s * s / 2.0;
+  const double rolling = stage.emit(w).sigma_mps2;
+  EXPECT_EQ(still, 0.0);
+  EXPECT_NEAR(rolling * 1e5, sigma_q(cfg) * s * s / 2.0 * 1e5, 1e-9);
+}
+
+}  // namespace
