@@ -85,4 +85,78 @@ class IirModel5 {
   std::array<Vec, 5> y_{}, x_prev_{};
 };
 
+/// The same cascade for channels that are a turning vector (the up direction u = M ẑ, pipeline.cpp):
+/// each section's input taken as the quadratic through its last three samples (second-order hold)
+/// instead of linear between the last two. Under a first-order hold a vector turning by φ per step is
+/// followed along the chord, which is shorter than the arc by φ²/12 on average, in every one of the five
+/// sections (each section's output turns as its input does); SISG's g = u·f/|u|² turns that shortening
+/// into gravity. With the quadratic the error is O(φ³) (tests/engine/iir_model_test.cpp). For an input
+/// x(s) = x0 + x1 s + x2 s² over the step h:
+///   y(h) = a·y0 + (1 − a)·x0 + x1·h·(1 − (τ/h)(1 − a)) + x2·h²·(1 − 2τ/h + 2(τ/h)²(1 − a)),
+/// from τẏ = x − y with the particular solution x − τẋ + τ²ẍ. The first step after a reset has only
+/// two samples and is linear.
+template <int N>
+class IirModel5Quadratic {
+ public:
+  using Vec = std::array<double, N>;
+  explicit IirModel5Quadratic(double corner_hz)
+      : tau_(corner_hz > 0 ? 1.0 / (2.0 * 3.14159265358979323846 * corner_hz) : 0.0) {}
+
+  bool enabled() const { return tau_ > 0; }
+  void reset() { samples_ = 0; }
+
+  void step(double h, Vec& x) {
+    if (!enabled()) return;
+    if (samples_ == 0) {
+      for (auto& st : y_) st = x;
+      for (auto& st : x_prev_) st = x;
+      samples_ = 1;
+      h_prev_ = h;
+      return;
+    }
+    if (h != h_ || h_prev_ != h_prev_used_) {
+      h_ = h;
+      h_prev_used_ = h_prev_;
+      a_ = std::exp(-h / tau_);
+      const double r = tau_ / h;
+      c1_ = 1.0 - r * (1.0 - a_);
+      c2_ = 1.0 - 2.0 * r + 2.0 * r * r * (1.0 - a_);
+      // x1·h and x2·h² of the quadratic through (−h_p, x₋₁), (0, x₀), (h, x_h):
+      //   x1·h  = [h_p²(x_h − x₀) + h²(x₀ − x₋₁)] / (h_p (h + h_p))
+      //   x2·h² = h·[h_p(x_h − x₀) − h(x₀ − x₋₁)] / (h_p (h + h_p))
+      const double hp = h_prev_, d = hp * (h + hp);
+      q_hh_ = hp * hp / d;  // x1·h: weight of (x_h − x₀)
+      q_hm_ = h * h / d;    //        weight of (x₀ − x₋₁)
+      q2_hh_ = h * hp / d;  // x2·h²: weight of (x_h − x₀)
+      q2_hm_ = h * h / d;   //        weight of (x₀ − x₋₁)
+    }
+    const bool quadratic = samples_ >= 2;
+    for (int s = 0; s < 5; ++s) {
+      for (int i = 0; i < N; ++i) {
+        const double x0 = x_prev_[s][i], xh = x[i], dh = xh - x0;
+        double x1h = dh, x2hh = 0.0;
+        if (quadratic) {
+          const double dm = x0 - x_prev2_[s][i];
+          x1h = q_hh_ * dh + q_hm_ * dm;
+          x2hh = q2_hh_ * dh - q2_hm_ * dm;
+        }
+        const double out = a_ * y_[s][i] + (1.0 - a_) * x0 + x1h * c1_ + x2hh * c2_;
+        x_prev2_[s][i] = x0;
+        x_prev_[s][i] = xh;
+        y_[s][i] = out;
+        x[i] = out;
+      }
+    }
+    samples_ = 2;
+    h_prev_ = h;
+  }
+
+ private:
+  double tau_;
+  int samples_ = 0;
+  double h_prev_ = 0, h_ = -1.0, h_prev_used_ = -1.0;
+  double a_ = 0, c1_ = 0, c2_ = 0, q_hh_ = 0, q_hm_ = 0, q2_hh_ = 0, q2_hm_ = 0;
+  std::array<Vec, 5> y_{}, x_prev_{}, x_prev2_{};
+};
+
 }  // namespace auvgrav::engine

@@ -192,6 +192,7 @@ struct Pipeline::Impl {
   bool restart_chain = true;
   std::int64_t last_node_t = 0;
   IirModel5<kNavChannels> iir;
+  IirModel5Quadratic<3> iir_up;  // the u channels (kU): second-order hold
   std::int64_t iir_delay_ns;
   Ring<NavNode> nodes{8192};
 
@@ -224,6 +225,7 @@ struct Pipeline::Impl {
         offset_ns(static_cast<std::int64_t>(std::llround(c.nav_time_offset_s * 1e9))),
         fs_limit(c.full_scale_g * kStandardGravity_mps2),
         iir(c.iir_corner_hz),
+        iir_up(c.iir_corner_hz),
         iir_delay_ns(static_cast<std::int64_t>(std::llround(iir.delay_s() * 1e9))) {
     R_mount_T = models::alignment_matrix(rad_from_deg(c.mount_pitch_deg), rad_from_deg(c.mount_roll_deg),
                                          rad_from_deg(c.mount_yaw_deg))
@@ -404,6 +406,8 @@ struct Pipeline::Impl {
   std::int64_t grid_step_ns = 0;
   std::vector<NavSample> startup;
   NavSample grid_last{};  // the last fix
+  NavSample grid_prev{};  // the fix before it (grid_prev_have)
+  bool grid_prev_have = false;
   bool grid_have = false;
   std::int64_t grid_next_ns = 0;
 
@@ -419,6 +423,7 @@ struct Pipeline::Impl {
         restart_chain = true;
       }
       grid_have = true;
+      grid_prev_have = false;
       grid_last = s;
       grid_last_col = 1.0;
       grid_next_ns = s.t_ns + grid_step_ns;
@@ -460,15 +465,34 @@ struct Pipeline::Impl {
         g.v_east_mps = mix(p1.v_east_mps, s.v_east_mps);
         g.v_north_mps = mix(p1.v_north_mps, s.v_north_mps);
         g.v_up_mps = mix(p1.v_up_mps, s.v_up_mps);
-        double h = mix_circle(p1.heading_deg, s.heading_deg);
+        // The attitude through the fix before as well (quadratic in time): a turning up vector must follow
+        // its curve across missing fixes, as the IIR model's second-order hold does between nodes
+        // (iir_model.hpp); linear in the angles, the missing fixes' curvature reached g (0.30 mGal RMS for
+        // a 5° roll with 30 % of the fixes missing, against 0.02 intact).
+        double h, pitch, roll;
+        if (grid_prev_have) {
+          const NavSample& p0 = grid_prev;
+          const double t0 = -seconds_from_ns(p1.t_ns - p0.t_ns);  // < 0, p1 at 0
+          const double l0 = t * (t - t2) / (t0 * (t0 - t2)), l2 = (t - t0) * t / (t2 * (t2 - t0));
+          const auto wrap = [](double d) { return d - 360.0 * std::round(d / 360.0); };
+          h = p1.heading_deg + l0 * wrap(p0.heading_deg - p1.heading_deg) + l2 * wrap(s.heading_deg - p1.heading_deg);
+          pitch = p1.pitch_deg + l0 * (p0.pitch_deg - p1.pitch_deg) + l2 * (s.pitch_deg - p1.pitch_deg);
+          roll = p1.roll_deg + l0 * (p0.roll_deg - p1.roll_deg) + l2 * (s.roll_deg - p1.roll_deg);
+        } else {
+          h = mix_circle(p1.heading_deg, s.heading_deg);
+          pitch = mix(p1.pitch_deg, s.pitch_deg);
+          roll = mix(p1.roll_deg, s.roll_deg);
+        }
         h -= 360.0 * std::floor(h / 360.0);
         g.heading_deg = h;
-        g.pitch_deg = mix(p1.pitch_deg, s.pitch_deg);
-        g.roll_deg = mix(p1.roll_deg, s.roll_deg);
+        g.pitch_deg = pitch;
+        g.roll_deg = roll;
         to_window(g);
       }
       grid_next_ns += grid_step_ns;
     }
+    grid_prev = grid_last;
+    grid_prev_have = true;
     grid_last = s;
   }
 
@@ -579,10 +603,16 @@ struct Pipeline::Impl {
              reduction(c.lat_deg, sensor_depth), gamma_cache(water, c.lat_deg), c.lat_deg, dlon, sensor_depth};
     if (restart_chain) {
       iir.reset();
+      iir_up.reset();
       ++segment;
       restart_chain = false;
     }
-    iir.step(seconds_from_ns(c.t_ns - last_node_t), x);
+    // The up direction turns with the attitude: its sections follow the arc, not the chord (iir_model.hpp).
+    std::array<double, 3> up{x[kU], x[kU + 1], x[kU + 2]};
+    const double step_s = seconds_from_ns(c.t_ns - last_node_t);
+    iir.step(step_s, x);
+    iir_up.step(step_s, up);
+    for (int i = 0; i < 3; ++i) x[kU + i] = up[static_cast<std::size_t>(i)];
     last_node_t = c.t_ns;
     NavNode node;
     node.t_ns = c.t_ns;
@@ -725,6 +755,18 @@ struct Pipeline::Impl {
       for (int i = kFwCh; i < kNavChannels; ++i) ch[i] = a.ch[i] + w * (b.ch[i] - a.ch[i]);
     } else {
       for (int i = 0; i < kNavChannels; ++i) ch[i] = a.ch[i] + w * (b.ch[i] - a.ch[i]);
+    }
+    // The filtered up vector turns between the nodes too: linear interpolation would cut the chord (shorter
+    // by w(1 − w)φ²/2 for a turn φ between them, which SISG's division by |u|² turns into gravity); its
+    // length is taken linear between the nodes' instead.
+    if (!exact) {
+      const double la = std::sqrt(a.ch[0] * a.ch[0] + a.ch[1] * a.ch[1] + a.ch[2] * a.ch[2]);
+      const double lb = std::sqrt(b.ch[0] * b.ch[0] + b.ch[1] * b.ch[1] + b.ch[2] * b.ch[2]);
+      const double li = std::sqrt(ch[0] * ch[0] + ch[1] * ch[1] + ch[2] * ch[2]);
+      if (li > 0) {
+        const double k = (la + w * (lb - la)) / li;
+        for (int i = 0; i < 3; ++i) ch[i] *= k;
+      }
     }
     // Position and reference terms as the sensor saw them (through the IIR); the epoch is restamped by
     // the IIR's delay, so that slowly varying gravity and the position it belongs to line up.

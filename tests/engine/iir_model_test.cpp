@@ -83,3 +83,78 @@ TEST(IirModel, RampIsDelayedByFiveTau) {
 }
 
 }  // namespace
+
+namespace {
+
+// The analog cascade itself, for a reference: the first-order-hold model at a step 1000 times finer
+// (its O(h²) error is then below 1e-12 of these signals).
+template <typename Signal>
+std::array<double, 3> analog_at(Signal x_of_t, double corner_hz, double t_end) {
+  auvgrav::engine::IirModel5<3> fine(corner_hz);
+  const double h = 1e-4;
+  std::array<double, 3> x{};
+  const long n = std::lround(t_end / h);
+  for (long k = 0; k <= n; ++k) {
+    x = x_of_t(static_cast<double>(k) * h);
+    fine.step(h, x);
+  }
+  return x;
+}
+
+TEST(IirModelQuadratic, QuadraticInputIsIntegratedExactly) {
+  // x(t) = 0.3 + 0.2 t − 0.05 t² per channel (scaled): the second-order hold is exact for it, the
+  // first-order hold is not (its chord error is h²·ẍ/12 per section).
+  const double corner_hz = 0.16, h = 0.1, t_end = 30.0;
+  const auto x_of_t = [](double t) {
+    std::array<double, 3> v;
+    for (int i = 0; i < 3; ++i) v[static_cast<std::size_t>(i)] = (i + 1) * (0.3 + 0.2 * t - 0.05 * t * t);
+    return v;
+  };
+  auvgrav::engine::IirModel5Quadratic<3> q(corner_hz);
+  auvgrav::engine::IirModel5<3> lin(corner_hz);
+  std::array<double, 3> xq{}, xl{};
+  for (int k = 0; k <= 300; ++k) {
+    xq = x_of_t(k * h);
+    xl = xq;
+    q.step(h, xq);
+    lin.step(h, xl);
+  }
+  const auto ref = analog_at(x_of_t, corner_hz, t_end);
+  for (int i = 0; i < 3; ++i) {
+    // (the first step is linear: its error has decayed by e^{-30 s/τ}·poly < 1e-9 at 30 s)
+    EXPECT_NEAR(xq[static_cast<std::size_t>(i)], ref[static_cast<std::size_t>(i)], 1e-9 * (i + 1)) << i;
+    EXPECT_GT(std::abs(xl[static_cast<std::size_t>(i)] - ref[static_cast<std::size_t>(i)]), 1e-5 * (i + 1)) << i;
+  }
+}
+
+TEST(IirModelQuadratic, RotatingUpVectorKeepsItsLength) {
+  // Roll θ(t) = 5° sin(2π·0.08 t): u = (sin θ, 0, cos θ) sampled at 10 Hz. φ = θ̇h ≤ 4.4e-3 rad per step:
+  // the chord is shorter than the arc by φ²/12 ≈ 1.6e-6 per section; the quadratic leaves O(φ³) ≈ 8.5e-8.
+  const double corner_hz = 0.16, h = 0.1;
+  const double pi = 3.14159265358979323846, amp = 5.0 * pi / 180.0;
+  const auto u_of_t = [&](double t) {
+    const double th = amp * std::sin(2 * pi * 0.08 * t);
+    return std::array<double, 3>{std::sin(th), 0.0, std::cos(th)};
+  };
+  auvgrav::engine::IirModel5Quadratic<3> q(corner_hz);
+  auvgrav::engine::IirModel5<3> lin(corner_hz);
+  double worst_q = 0, worst_lin = 0;
+  std::array<double, 3> xq{}, xl{};
+  for (int k = 0; k <= 600; ++k) {
+    xq = u_of_t(k * h);
+    xl = xq;
+    q.step(h, xq);
+    lin.step(h, xl);
+    if (k >= 300 && k % 50 == 0) {  // after 30 s, every 5 s
+      const auto ref = analog_at(u_of_t, corner_hz, k * h);
+      const auto len = [](const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
+      worst_q = std::max(worst_q, std::abs(len(xq) - len(ref)));
+      worst_lin = std::max(worst_lin, std::abs(len(xl) - len(ref)));
+    }
+  }
+  EXPECT_LT(worst_q, 8.5e-8);   // O(φ³)
+  EXPECT_GT(worst_lin, 1e-6);   // the chord's shortening, which SISG turned into gravity (≈ g·5φ²/12)
+  std::printf("length error: second-order hold %.3g, first-order hold %.3g\n", worst_q, worst_lin);
+}
+
+}  // namespace
