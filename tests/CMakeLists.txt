@@ -158,6 +158,10 @@ auvgrav_stress(clock_offset_500ms 11 navigation.time_offset_s=0.5)
 auvgrav_stress(unseen_seed 44)
 auvgrav_stress(multi_day_4_7d 12345 plan.2.lawnmower.lines=100)
 auvgrav_stress(dvl_noise_5x 519 navigation.velocity_noise_mps=0.05)
+# Harsher attitude motion: a roll of 5° (the scenario's is 0.5°). Its sigma covered 41 % / 75 % within
+# 1σ / 2σ before the up vector's IIR model followed the arc and sigma carried the attitude noise while
+# turning (README, Known limitations, "Attitude motion").
+auvgrav_stress(roll_5deg 95 motion.roll.amplitude_deg=5)
 
 # The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
 add_subdirectory(report)

@@ -62,6 +62,8 @@ void EngineConfig::validate() const {
           tilt_leak_flag_mps2);
   require(std::isfinite(calibration_flag_mps2) && calibration_flag_mps2 > 0, "calibration_flag_mps2", "must be > 0",
           calibration_flag_mps2);
+  require(std::isfinite(attitude_noise_deg) && attitude_noise_deg >= 0 && attitude_noise_deg < 10, "attitude_noise_deg",
+          "must be in [0, 10)", attitude_noise_deg);
 }
 
 std::string to_string(MotionMode m) { return m == MotionMode::kSisg ? "sisg" : "risg"; }

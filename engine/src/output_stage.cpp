@@ -82,9 +82,12 @@ TrackPoint OutputStage::emit(const FilteredWindow& w) {
   const double model_sigma = v[W::kModelSigma];  // RISG's attitude-filter shortfall (0 in SISG)
   // The mount angles' error is constant: through the window it is δ·(window's mean of u × a).
   const double mount_sigma = rad_from_deg(cfg_.mount_sigma_deg) * std::hypot(v[W::kMountX], v[W::kMountY]);
+  // The navigation's attitude noise reaching g while the vehicle turns (EpochTerms::attitude_noise_var_mps2sq):
+  // white per fix, so through the taps as the sensor noise is.
+  const double attitude_sigma = std::sqrt(std::max(0.0, v[W::kAttNoiseVar]) * h2);
   p.sigma_mps2 = std::sqrt(sensor_sigma * sensor_sigma + eot_sigma * eot_sigma + depth_sigma * depth_sigma +
                            cal_sigma * cal_sigma + leak_sigma * leak_sigma + model_sigma * model_sigma +
-                           mount_sigma * mount_sigma);
+                           mount_sigma * mount_sigma + attitude_sigma * attitude_sigma);
   p.half_wavelength_m = p.speed_mps * cfg_.filter_length_s / 2.0;
   p.flags = w.flags;
   p.up_x = v[W::kUpX];

@@ -71,6 +71,8 @@ struct NavNode {
   // The depth noise's variance on this grid node as the second differences see it: σ_d² · q, where q
   // is the node's share of the fixes' interpolation weight squared (GridSample::noise_q).
   double depth_noise_var_m2 = 0;
+  double attitude_noise_rad = 0;  // NoiseEstimates::attitude_noise_rad when the node was formed
+  double turn2 = 0;               // |ū × d²ū/dt²|² of the IIR's up vector here, 1/s⁴ (make_node)
 };
 
 // Fixed-capacity ring buffer (no allocation after construction); the capacity is a power of two so that
@@ -193,6 +195,8 @@ struct Pipeline::Impl {
   std::int64_t last_node_t = 0;
   IirModel5<kNavChannels> iir;
   IirModel5Quadratic<3> iir_up;  // the u channels (kU): second-order hold
+  std::array<std::array<double, 3>, 2> up_hist{};  // the IIR's up vector at the last two nodes
+  int up_hist_n = 0;
   std::int64_t iir_delay_ns;
   Ring<NavNode> nodes{8192};
 
@@ -314,7 +318,7 @@ struct Pipeline::Impl {
   }
 
   // The noise of the raw fixes (NoiseEstimates), from every three successive ones within a segment.
-  NoiseEstimator depth_noise, velocity_noise;
+  NoiseEstimator depth_noise, velocity_noise, attitude_noise;
   std::array<NavSample, 2> noise_prev{};
   int noise_n = 0;
   std::int64_t irregular_steps = 0;
@@ -327,6 +331,8 @@ struct Pipeline::Impl {
       depth_noise.add(dev(p.depth_m, c.depth_m, s.depth_m), h1, h2);
       velocity_noise.add(dev(p.v_east_mps, c.v_east_mps, s.v_east_mps), h1, h2);
       velocity_noise.add(dev(p.v_north_mps, c.v_north_mps, s.v_north_mps), h1, h2);
+      attitude_noise.add(rad_from_deg(dev(p.pitch_deg, c.pitch_deg, s.pitch_deg)), h1, h2);
+      attitude_noise.add(rad_from_deg(dev(p.roll_deg, c.roll_deg, s.roll_deg)), h1, h2);
       if (grid_step_ns > 0 && std::abs(static_cast<double>(s.t_ns - c.t_ns - grid_step_ns)) > 0.25 * static_cast<double>(grid_step_ns))
         ++irregular_steps;
       noise_prev[0] = noise_prev[1];
@@ -337,6 +343,9 @@ struct Pipeline::Impl {
   }
   double depth_noise_m() const { return depth_noise.ready() ? depth_noise.value() : cfg.depth_noise_m; }
   double velocity_noise_mps() const { return velocity_noise.ready() ? velocity_noise.value() : cfg.velocity_noise_mps; }
+  double attitude_noise_rad() const {
+    return attitude_noise.ready() ? attitude_noise.value() : rad_from_deg(cfg.attitude_noise_deg);
+  }
 
   // Output σ per metre of white depth noise on the nav grid: a unit impulse in one fix's depth gives
   // vertical accelerations −[1, −2, 1]/h² at three nodes; the sensor-IIR model's response to them is
@@ -604,6 +613,7 @@ struct Pipeline::Impl {
     if (restart_chain) {
       iir.reset();
       iir_up.reset();
+      up_hist_n = 0;
       ++segment;
       restart_chain = false;
     }
@@ -627,6 +637,18 @@ struct Pipeline::Impl {
     node.depth_noise_m = depth_noise_m();
     node.depth_noise_var_m2 = node.depth_noise_m * node.depth_noise_m * at(ic).noise_q;
     node.velocity_noise_mps = velocity_noise_mps();
+    node.attitude_noise_rad = attitude_noise_rad();
+    // The IIR's up vector's turn (its second difference over the last three nodes, backward by one node:
+    // the filtered vector is smooth, the fixes' white noise hardly reaches it).
+    if (up_hist_n >= 2 && step_s > 0) {
+      Vector3d ud;
+      for (int i = 0; i < 3; ++i) ud[i] = (up_hist[0][static_cast<std::size_t>(i)] - 2.0 * up_hist[1][static_cast<std::size_t>(i)] + x[kU + i]) / (step_s * step_s);
+      const Vector3d uc(x[kU], x[kU + 1], x[kU + 2]);
+      node.turn2 = uc.cross(ud).squaredNorm();
+    }
+    up_hist[0] = up_hist[1];
+    up_hist[1] = {x[kU], x[kU + 1], x[kU + 2]};
+    up_hist_n = std::min(up_hist_n + 1, 2);
     nodes.push_back(node);
   }
 
@@ -826,6 +848,11 @@ struct Pipeline::Impl {
     e.depth_noise_m = a.depth_noise_m;
     e.depth_noise_var_m2 = a.depth_noise_var_m2;
     e.velocity_noise_mps = a.velocity_noise_mps;
+    {
+      const double tau = iir.enabled() ? iir.delay_s() / 5.0 : 0.0;
+      const double k = kStandardGravity_mps2 * a.attitude_noise_rad * 5.0 * tau * tau;
+      e.attitude_noise_var_mps2sq = k * k * (a.turn2 + w * (b.turn2 - a.turn2));
+    }
     e.gamma_surface_mps2 = ch[kGammaCh];
     e.free_water_mps2 = ch[kFwCh];
     e.tide_mps2 = tide_correction(t_epoch, lat, lon, depth);
@@ -872,7 +899,8 @@ struct Pipeline::Impl {
                              e.tide_mps2, e.drift_mps2, e.thermal_mps2, e.lat_deg, e.lon_deg, e.depth_m,
                              std::sin(hr), std::cos(hr), e.speed_mps, cal_sigma, e.up_x, e.up_y,
                              e.model_sigma_mps2, e.depth_noise_var_m2, e.velocity_noise_mps, e.mount_x, e.mount_y,
-                             e.up_x * e.up_x + e.up_y * e.up_y};
+                             e.up_x * e.up_x + e.up_y * e.up_y,
+                             e.attitude_noise_var_mps2sq * seconds_from_ns(grid_step_ns) * fs_triax};
     lp->push(t_lp, v, e.flags);
     drain_lowpass();
   }
@@ -959,6 +987,8 @@ NoiseEstimates Pipeline::noise_estimates() const {
   NoiseEstimates n;
   n.depth_noise_m = impl_->depth_noise_m();
   n.velocity_noise_mps = impl_->velocity_noise_mps();
+  n.attitude_noise_rad = impl_->attitude_noise_rad();
+  n.attitude_estimated = impl_->attitude_noise.ready();
   n.depth_estimated = impl_->depth_noise.ready();
   n.velocity_estimated = impl_->velocity_noise.ready();
   n.depth_noise_gain_mps2_per_m = impl_->depth_gain;

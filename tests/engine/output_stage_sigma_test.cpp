@@ -55,4 +55,26 @@ TEST(OutputStageSigma, WindowSigmaCarriesTheOscillationThroughTheStage) {
   EXPECT_NEAR(rolling * 1e5, sigma_q(cfg) * s * s / 2.0 * 1e5, 1e-9);
 }
 
+TEST(OutputStageSigma, AttitudeNoiseWhileTurningEntersThroughTheTaps) {
+  // The channel holds the per-fix variance times (triax rate / nav rate); the stage weighs it by Σh² of
+  // the taps (over the window's weight²), as the sensor's white noise.
+  EngineConfig cfg;
+  cfg.sensor_white_mps2_per_rthz = 0;
+  cfg.mount_sigma_deg = 0;
+  const double sum_h2 = 1.0 / 180.0;  // about a 300-s Blackman at 1 Hz
+  OutputStage stage(cfg, OutputConstants{sum_h2, 1.0, 0.0});
+  FilteredWindow w;
+  w.weight = 1.0;
+  w.values[FilteredWindow::kCosH] = 1.0;
+  EXPECT_EQ(stage.emit(w).sigma_mps2, 0.0);
+  // g·σ_δ·5τ²·|u × ü| with σ_δ = 0.01°, τ = 1 s, |u × ü| = 0.01 rad/s², per fix at 10 Hz, triax at 1 Hz.
+  const double per_fix = std::pow(kG * (0.01 * kPi / 180.0) * 5.0 * 1.0 * 0.01, 2);
+  w.values[FilteredWindow::kAttNoiseVar] = per_fix * 0.1;
+  const double expected = std::sqrt(per_fix * 0.1 * sum_h2);
+  EXPECT_NEAR(stage.emit(w).sigma_mps2 * 1e5, expected * 1e5, 1e-9);
+  EXPECT_NEAR(expected * 1e5, 0.20, 0.01);  // mGal: the size that was missing at 5° of roll
+  w.weight = 0.5;  // a truncated edge window: Σh² of the renormalised taps is 4× larger
+  EXPECT_NEAR(stage.emit(w).sigma_mps2 * 1e5, 2.0 * expected * 1e5, 1e-9);
+}
+
 }  // namespace

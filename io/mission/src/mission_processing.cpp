@@ -1253,6 +1253,8 @@ void write_summary_json(const ProcessSummary& s, const std::string& path) {
                            {"depth_estimated", s.noise.depth_estimated},
                            {"velocity_noise_mps", s.noise.velocity_noise_mps},
                            {"velocity_estimated", s.noise.velocity_estimated},
+                           {"attitude_noise_deg", deg_from_rad(s.noise.attitude_noise_rad)},
+                           {"attitude_estimated", s.noise.attitude_estimated},
                            {"depth_noise_gain_mgal_per_m", mgal_from_mps2(s.noise.depth_noise_gain_mps2_per_m)},
                            {"nav_grid_step_s", seconds_from_ns(s.noise.nav_grid_step_ns)},
                            {"nav_irregular_steps", s.noise.nav_irregular_steps}};

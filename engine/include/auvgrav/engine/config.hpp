@@ -108,6 +108,9 @@ struct EngineConfig {
   double sensor_t_ref_degC = 0;
   /// Outputs whose σ_leak exceeds this are flagged kFlagTiltLeak (e.g. pitched descents).
   double tilt_leak_flag_mps2 = 1.0e-5;
+  /// Pitch/roll white noise per fix (1σ, deg) until the navigation's own is estimated (NoiseEstimates):
+  /// it enters sigma through the attitude's motion (EpochTerms::attitude_noise_var_mps2sq).
+  double attitude_noise_deg = 0.01;
   /// Outputs whose calibration σ (the drift/thermal model's covariance at that time) exceeds this are
   /// flagged kFlagCalibrationUncertain.
   double calibration_flag_mps2 = 1.0e-5;

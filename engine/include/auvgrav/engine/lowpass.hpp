@@ -267,7 +267,7 @@ class LowPassFilter {
 
 /// The pipeline's output-filter channel count (FilteredWindow::kChannels): the sweep of complete windows
 /// has a fixed-width path for it (lowpass.cpp), with AVX2 where the CPU has it.
-constexpr std::size_t kLowPassPipelineChannels = 23;
+constexpr std::size_t kLowPassPipelineChannels = 24;
 
 /// Whether the pipeline's sweep of complete windows (kLowPassPipelineChannels) runs with AVX2: on
 /// x86-64 CPUs that have it, unless AUVGRAV_NO_AVX2 is set when the program starts. The same bits either way.

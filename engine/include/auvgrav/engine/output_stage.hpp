@@ -23,6 +23,7 @@ struct FilteredWindow {
     kGObs, kKin, kEot, kGamma, kFw, kTide, kDrift, kThermal, kLat, kLon, kDepth, kSinH, kCosH, kSpeed, kCalSigma,
     kUpX, kUpY, kModelSigma, kDepthNoiseVar, kVelNoise, kMountX, kMountY,
     kUpH2,  ///< |u_h|² = up_x² + up_y²: its window mean carries the tilt's even (second-order) terms
+    kAttNoiseVar,  ///< EpochTerms::attitude_noise_var_mps2sq × (triax rate / nav rate): Σh² of the taps gives its σ²
     kChannels
   };
   std::int64_t t_ns = 0;

@@ -92,6 +92,13 @@ struct EpochTerms {
   /// The depth noise's variance as the grid's second differences see it (m²): depth_noise_m² on an
   /// intact grid, more where missing fixes were interpolated (the fixes' weights are shared).
   double depth_noise_var_m2 = 0;
+  /// The navigation's pitch/roll noise σ_δ (rad, NoiseEstimates) reaching g while the vehicle turns, as a
+  /// variance per navigation fix (m²/s⁴): g²·σ_δ²·(5τ²)²·|ū × d²ū/dt²|², τ the sensor IIR's section
+  /// constant, ū the IIR's up vector. An attitude error δ at one fix moves the up vector the sensor IIR
+  /// sees by δ × u over its memory, while the vehicle turns on; its projection on the gravity the sensor
+  /// measured is g·δ·(u × Σ w ū) ≈ g·δ·5τ²(u × ü) (the IIR's weights w, centred: their own variance 5τ²
+  /// twice, halved). The output stage weighs it by the taps over the fixes (pipeline.cpp, to_lowpass).
+  double attitude_noise_var_mps2sq = 0;
   std::uint32_t flags = 0;
   /// Gravity at the sensor after motion, Eötvös and tide, before the sensor-error model:
   /// the quantity a tie compares with its station value.
@@ -105,7 +112,8 @@ struct EpochTerms {
 struct NoiseEstimates {
   double depth_noise_m = 0;          ///< in use (estimated, or configured until estimated)
   double velocity_noise_mps = 0;     ///< DVL horizontal velocity, per axis
-  bool depth_estimated = false, velocity_estimated = false;
+  double attitude_noise_rad = 0;     ///< pitch and roll, per angle
+  bool depth_estimated = false, velocity_estimated = false, attitude_estimated = false;
   /// Output σ per metre of depth noise: the gain of second difference → sensor IIR → triax epochs →
   /// output filter, computed from the configured chain (0 until the filter is built).
   double depth_noise_gain_mps2_per_m = 0;
