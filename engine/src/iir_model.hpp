@@ -125,22 +125,21 @@ class IirModel5Quadratic {
       //   x1·h  = [h_p²(x_h − x₀) + h²(x₀ − x₋₁)] / (h_p (h + h_p))
       //   x2·h² = h·[h_p(x_h − x₀) − h(x₀ − x₋₁)] / (h_p (h + h_p))
       const double hp = h_prev_, d = hp * (h + hp);
-      q_hh_ = hp * hp / d;  // x1·h: weight of (x_h − x₀)
-      q_hm_ = h * h / d;    //        weight of (x₀ − x₋₁)
-      q2_hh_ = h * hp / d;  // x2·h²: weight of (x_h − x₀)
-      q2_hm_ = h * h / d;   //        weight of (x₀ − x₋₁)
+      const double q_hh = hp * hp / d;  // x1·h: weight of (x_h − x₀)
+      const double q_hm = h * h / d;    //        weight of (x₀ − x₋₁)
+      const double q2_hh = h * hp / d;  // x2·h²: weight of (x_h − x₀)
+      const double q2_hm = h * h / d;   //        weight of (x₀ − x₋₁)
+      // y(h) = a·y0 + w0·x₀ + wh·x_h + wm·x₋₁ (the terms above gathered per sample)
+      wh_ = c1_ * q_hh + c2_ * q2_hh;
+      wm_ = -c1_ * q_hm + c2_ * q2_hm;
+      w0_ = (1.0 - a_) - c1_ * q_hh + c1_ * q_hm - c2_ * q2_hh - c2_ * q2_hm;
     }
     const bool quadratic = samples_ >= 2;
     for (int s = 0; s < 5; ++s) {
       for (int i = 0; i < N; ++i) {
-        const double x0 = x_prev_[s][i], xh = x[i], dh = xh - x0;
-        double x1h = dh, x2hh = 0.0;
-        if (quadratic) {
-          const double dm = x0 - x_prev2_[s][i];
-          x1h = q_hh_ * dh + q_hm_ * dm;
-          x2hh = q2_hh_ * dh - q2_hm_ * dm;
-        }
-        const double out = a_ * y_[s][i] + (1.0 - a_) * x0 + x1h * c1_ + x2hh * c2_;
+        const double x0 = x_prev_[s][i], xh = x[i];
+        const double out = quadratic ? a_ * y_[s][i] + w0_ * x0 + wh_ * xh + wm_ * x_prev2_[s][i]
+                                     : a_ * y_[s][i] + (1.0 - a_) * x0 + (xh - x0) * c1_;
         x_prev2_[s][i] = x0;
         x_prev_[s][i] = xh;
         y_[s][i] = out;
@@ -155,7 +154,7 @@ class IirModel5Quadratic {
   double tau_;
   int samples_ = 0;
   double h_prev_ = 0, h_ = -1.0, h_prev_used_ = -1.0;
-  double a_ = 0, c1_ = 0, c2_ = 0, q_hh_ = 0, q_hm_ = 0, q2_hh_ = 0, q2_hm_ = 0;
+  double a_ = 0, c1_ = 0, c2_ = 0, w0_ = 0, wh_ = 0, wm_ = 0;
   std::array<Vec, 5> y_{}, x_prev_{}, x_prev2_{};
 };
 

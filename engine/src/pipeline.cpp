@@ -73,6 +73,7 @@ struct NavNode {
   double depth_noise_var_m2 = 0;
   double attitude_noise_rad = 0;  // NoiseEstimates::attitude_noise_rad when the node was formed
   double turn2 = 0;               // |ū × d²ū/dt²|² of the IIR's up vector here, 1/s⁴ (make_node)
+  double up_len = 0;              // |ū| (the length the epochs between nodes interpolate)
 };
 
 // Fixed-capacity ring buffer (no allocation after construction); the capacity is a power of two so that
@@ -129,9 +130,11 @@ class NoiseEstimator {
  public:
   static constexpr std::size_t kBlock = 256;
   // r: deviation of the middle of three values from the line through the outer two; h1, h2: the steps.
-  void add(double r, double h1, double h2) {
-    const double k = 1.0 + (h1 * h1 + h2 * h2) / ((h1 + h2) * (h1 + h2));  // Var(r) / σ²
-    block_[n_++] = std::abs(r) / std::sqrt(k);
+  // √(Var(r) / σ²) for the steps h1, h2 (the same for every channel of one triple of fixes).
+  static double scale(double h1, double h2) { return std::sqrt(1.0 + (h1 * h1 + h2 * h2) / ((h1 + h2) * (h1 + h2))); }
+  void add(double r, double h1, double h2) { add_scaled(r, scale(h1, h2)); }
+  void add_scaled(double r, double sqrt_k) {
+    block_[n_++] = std::abs(r) / sqrt_k;
     if (n_ < kBlock) return;
     std::nth_element(block_.begin(), block_.begin() + kBlock / 2, block_.end());
     const double b = 1.4826 * block_[kBlock / 2];
@@ -328,11 +331,12 @@ struct Pipeline::Impl {
       const NavSample &p = noise_prev[0], &c = noise_prev[1];
       const double h1 = seconds_from_ns(c.t_ns - p.t_ns), h2 = seconds_from_ns(s.t_ns - c.t_ns);
       const auto dev = [&](double yp, double yc, double yn) { return yc - (h2 * yp + h1 * yn) / (h1 + h2); };
-      depth_noise.add(dev(p.depth_m, c.depth_m, s.depth_m), h1, h2);
-      velocity_noise.add(dev(p.v_east_mps, c.v_east_mps, s.v_east_mps), h1, h2);
-      velocity_noise.add(dev(p.v_north_mps, c.v_north_mps, s.v_north_mps), h1, h2);
-      attitude_noise.add(rad_from_deg(dev(p.pitch_deg, c.pitch_deg, s.pitch_deg)), h1, h2);
-      attitude_noise.add(rad_from_deg(dev(p.roll_deg, c.roll_deg, s.roll_deg)), h1, h2);
+      const double sk = NoiseEstimator::scale(h1, h2);
+      depth_noise.add_scaled(dev(p.depth_m, c.depth_m, s.depth_m), sk);
+      velocity_noise.add_scaled(dev(p.v_east_mps, c.v_east_mps, s.v_east_mps), sk);
+      velocity_noise.add_scaled(dev(p.v_north_mps, c.v_north_mps, s.v_north_mps), sk);
+      attitude_noise.add_scaled(rad_from_deg(dev(p.pitch_deg, c.pitch_deg, s.pitch_deg)), sk);
+      attitude_noise.add_scaled(rad_from_deg(dev(p.roll_deg, c.roll_deg, s.roll_deg)), sk);
       if (grid_step_ns > 0 && std::abs(static_cast<double>(s.t_ns - c.t_ns - grid_step_ns)) > 0.25 * static_cast<double>(grid_step_ns))
         ++irregular_steps;
       noise_prev[0] = noise_prev[1];
@@ -638,6 +642,7 @@ struct Pipeline::Impl {
     node.depth_noise_var_m2 = node.depth_noise_m * node.depth_noise_m * at(ic).noise_q;
     node.velocity_noise_mps = velocity_noise_mps();
     node.attitude_noise_rad = attitude_noise_rad();
+    node.up_len = std::sqrt(x[kU] * x[kU] + x[kU + 1] * x[kU + 1] + x[kU + 2] * x[kU + 2]);
     // The IIR's up vector's turn (its second difference over the last three nodes, backward by one node:
     // the filtered vector is smooth, the fixes' white noise hardly reaches it).
     if (up_hist_n >= 2 && step_s > 0) {
@@ -782,8 +787,7 @@ struct Pipeline::Impl {
     // by w(1 − w)φ²/2 for a turn φ between them, which SISG's division by |u|² turns into gravity); its
     // length is taken linear between the nodes' instead.
     if (!exact) {
-      const double la = std::sqrt(a.ch[0] * a.ch[0] + a.ch[1] * a.ch[1] + a.ch[2] * a.ch[2]);
-      const double lb = std::sqrt(b.ch[0] * b.ch[0] + b.ch[1] * b.ch[1] + b.ch[2] * b.ch[2]);
+      const double la = a.up_len, lb = b.up_len;
       const double li = std::sqrt(ch[0] * ch[0] + ch[1] * ch[1] + ch[2] * ch[2]);
       if (li > 0) {
         const double k = (la + w * (lb - la)) / li;
