@@ -50,7 +50,8 @@ class IirModel5 {
  private:
   // The five sections, in place on x. Every channel on its own, in the same order of IEEE operations,
   // so the SSE2 and AVX2 builds of this loop give the same bits (no FMA: "avx2" does not enable it).
-  void sweep(double a, double c, double* __restrict x) {
+  // Inlined into both, so each is compiled for its own target.
+  __attribute__((always_inline)) inline void sections(double a, double c, double* __restrict x) {
     for (int s = 0; s < 5; ++s) {
       double* __restrict y = y_[s].data();
       double* __restrict xp = x_prev_[s].data();
@@ -62,19 +63,9 @@ class IirModel5 {
       }
     }
   }
+  void sweep(double a, double c, double* __restrict x) { sections(a, c, x); }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-  __attribute__((target("avx2"))) void sweep_avx2(double a, double c, double* __restrict x) {
-    for (int s = 0; s < 5; ++s) {
-      double* __restrict y = y_[s].data();
-      double* __restrict xp = x_prev_[s].data();
-      for (int i = 0; i < N; ++i) {
-        const double out = a * y[i] + (1.0 - a) * xp[i] + (x[i] - xp[i]) * c;
-        xp[i] = x[i];
-        y[i] = out;
-        x[i] = out;
-      }
-    }
-  }
+  __attribute__((target("avx2"))) void sweep_avx2(double a, double c, double* __restrict x) { sections(a, c, x); }
 #else
   void sweep_avx2(double a, double c, double* x) { sweep(a, c, x); }
 #endif

@@ -101,6 +101,20 @@ std::array<double, 3> analog_at(Signal x_of_t, double corner_hz, double t_end) {
   return x;
 }
 
+// The same input through the second-order-hold model and the first-order-hold one.
+struct BothHolds {
+  auvgrav::engine::IirModel5Quadratic<3> q;
+  auvgrav::engine::IirModel5<3> lin;
+  std::array<double, 3> xq{}, xl{};
+  explicit BothHolds(double corner_hz) : q(corner_hz), lin(corner_hz) {}
+  void step(double h, const std::array<double, 3>& x) {
+    xq = x;
+    xl = x;
+    q.step(h, xq);
+    lin.step(h, xl);
+  }
+};
+
 TEST(IirModelQuadratic, QuadraticInputIsIntegratedExactly) {
   // x(t) = 0.3 + 0.2 t − 0.05 t² per channel (scaled): the second-order hold is exact for it, the
   // first-order hold is not (its chord error is h²·ẍ/12 per section).
@@ -110,15 +124,10 @@ TEST(IirModelQuadratic, QuadraticInputIsIntegratedExactly) {
     for (int i = 0; i < 3; ++i) v[static_cast<std::size_t>(i)] = (i + 1) * (0.3 + 0.2 * t - 0.05 * t * t);
     return v;
   };
-  auvgrav::engine::IirModel5Quadratic<3> q(corner_hz);
-  auvgrav::engine::IirModel5<3> lin(corner_hz);
-  std::array<double, 3> xq{}, xl{};
-  for (int k = 0; k <= 300; ++k) {
-    xq = x_of_t(k * h);
-    xl = xq;
-    q.step(h, xq);
-    lin.step(h, xl);
-  }
+  BothHolds m(corner_hz);
+  for (int k = 0; k <= 300; ++k) m.step(h, x_of_t(k * h));
+  const auto& xq = m.xq;
+  const auto& xl = m.xl;
   const auto ref = analog_at(x_of_t, corner_hz, t_end);
   for (int i = 0; i < 3; ++i) {
     // (the first step is linear: its error has decayed by e^{-30 s/τ}·poly < 1e-9 at 30 s)
@@ -136,15 +145,12 @@ TEST(IirModelQuadratic, RotatingUpVectorKeepsItsLength) {
     const double th = amp * std::sin(2 * pi * 0.08 * t);
     return std::array<double, 3>{std::sin(th), 0.0, std::cos(th)};
   };
-  auvgrav::engine::IirModel5Quadratic<3> q(corner_hz);
-  auvgrav::engine::IirModel5<3> lin(corner_hz);
+  BothHolds m(corner_hz);
+  const auto& xq = m.xq;
+  const auto& xl = m.xl;
   double worst_q = 0, worst_lin = 0;
-  std::array<double, 3> xq{}, xl{};
   for (int k = 0; k <= 600; ++k) {
-    xq = u_of_t(k * h);
-    xl = xq;
-    q.step(h, xq);
-    lin.step(h, xl);
+    m.step(h, u_of_t(k * h));
     if (k >= 300 && k % 50 == 0) {  // after 30 s, every 5 s
       const auto ref = analog_at(u_of_t, corner_hz, k * h);
       const auto len = [](const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
