@@ -480,8 +480,8 @@ struct Pipeline::Impl {
         g.v_up_mps = mix(p1.v_up_mps, s.v_up_mps);
         // The attitude through the fix before as well (quadratic in time): a turning up vector must follow
         // its curve across missing fixes, as the IIR model's second-order hold does between nodes
-        // (iir_model.hpp); linear in the angles, the missing fixes' curvature reached g (0.30 mGal RMS for
-        // a 5° roll with 30 % of the fixes missing, against 0.02 intact).
+        // (iir_model.hpp). Linear in the angles, the missing fixes' curvature reached g: 0.26 mGal RMS
+        // for a 5° roll with 30 % of the fixes missing and error-free data, 0.022 now (0.007 intact).
         double h, pitch, roll;
         if (grid_prev_have) {
           const NavSample& p0 = grid_prev;
@@ -852,7 +852,7 @@ struct Pipeline::Impl {
     e.depth_noise_m = a.depth_noise_m;
     e.depth_noise_var_m2 = a.depth_noise_var_m2;
     e.velocity_noise_mps = a.velocity_noise_mps;
-    {
+    if (cfg.mode == MotionMode::kSisg) {  // (RISG does not project on the navigation's up vector)
       const double tau = iir.enabled() ? iir.delay_s() / 5.0 : 0.0;
       const double k = kStandardGravity_mps2 * a.attitude_noise_rad * 5.0 * tau * tau;
       e.attitude_noise_var_mps2sq = k * k * (a.turn2 + w * (b.turn2 - a.turn2));

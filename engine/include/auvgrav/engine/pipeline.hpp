@@ -98,6 +98,7 @@ struct EpochTerms {
   /// sees by δ × u over its memory, while the vehicle turns on; its projection on the gravity the sensor
   /// measured is g·δ·(u × Σ w ū) ≈ g·δ·5τ²(u × ü) (the IIR's weights w, centred: their own variance 5τ²
   /// twice, halved). The output stage weighs it by the taps over the fixes (pipeline.cpp, to_lowpass).
+  /// SISG only (0 in RISG, which does not project on the navigation's up vector).
   double attitude_noise_var_mps2sq = 0;
   std::uint32_t flags = 0;
   /// Gravity at the sensor after motion, Eötvös and tide, before the sensor-error model:
