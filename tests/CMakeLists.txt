@@ -162,6 +162,12 @@ auvgrav_stress(dvl_noise_5x 519 navigation.velocity_noise_mps=0.05)
 # 1σ / 2σ before the up vector's IIR model followed the arc and sigma carried the attitude noise while
 # turning (README, Known limitations, "Attitude motion").
 auvgrav_stress(roll_5deg 95 motion.roll.amplitude_deg=5)
+# A roll of 10° and a pitch of 5°: the clock-offset check's estimator took the IIR's shortening of the
+# turning up vector for heave, found 60 ms where there was none, and `process` applied it (10° roll,
+# seed 93: 0.92 mGal RMS, 29 % / 62 % within 1σ / 2σ; 0.41, 64 % / 94 % since V's prediction has the
+# rotation's term, engine/src/time_offset.cpp).
+auvgrav_stress(roll_10deg 96 motion.roll.amplitude_deg=10)
+auvgrav_stress(pitch_5deg 96 motion.pitch.amplitude_deg=5)
 
 # The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
 add_subdirectory(report)

@@ -1,6 +1,7 @@
 #include "auvgrav/engine/time_offset.hpp"
 
 #include "auvgrav/models/conventions.hpp"
+#include "auvgrav/models/frames.hpp"
 #include "iir_model.hpp"
 
 #include <algorithm>
@@ -23,11 +24,17 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<TriaxSample>& triax, c
     r.message = "the triax times do not increase (the last is not after the first)";
     return r;
   }
-  // Predicted vertical acceleration at nav epochs: a_U = −d̈ (3-point, uneven grid), then the IIR model.
+  // Predicted change of V at nav epochs: the vertical acceleration a_U = −d̈ (3-point, uneven grid)
+  // through the IIR model, plus what the IIR does to a turning sensor: it reads the body's up vector
+  // C^T ẑ through its sections, whose length |IIR[C^T ẑ]| < 1 falls with the attitude rate, so V reads
+  // g·|IIR[C^T ẑ]| (a constant mount rotation leaves that length as it is). Without this term a 10°
+  // roll (0.02–0.1 Hz) moved V as much as the heave did and put the peak 60 ms off a true offset of 0,
+  // which the engine then applied: −0.9 mGal RMS with error-free data (tests/engine/time_offset_test).
   std::vector<double> tn, an;
   tn.reserve(nav.size());
   an.reserve(nav.size());
   IirModel5<1> iir(iir_corner_hz);
+  IirModel5Quadratic<3> iir_up(iir_corner_hz);
   for (std::size_t i = 1; i + 1 < nav.size(); ++i) {
     const double h1 = seconds_from_ns(nav[i].t_ns - nav[i - 1].t_ns), h2 = seconds_from_ns(nav[i + 1].t_ns - nav[i].t_ns);
     if (!(h1 > 0) || !(h2 > 0)) continue;
@@ -35,8 +42,13 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<TriaxSample>& triax, c
                       (h1 * h2 * (h1 + h2));
     std::array<double, 1> x{-d2};
     iir.step(h1, x);
+    const Eigen::Matrix3d C = models::body_to_enu(rad_from_deg(nav[i].heading_deg), rad_from_deg(nav[i].pitch_deg),
+                                                  rad_from_deg(nav[i].roll_deg));
+    std::array<double, 3> up{C(2, 0), C(2, 1), C(2, 2)};  // C^T ẑ
+    iir_up.step(h1, up);
+    const double up_len = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
     tn.push_back(seconds_from_ns(nav[i].t_ns - triax.front().t_ns));
-    an.push_back(x[0]);
+    an.push_back(x[0] + kStandardGravity_mps2 * (up_len - 1.0));
   }
   // Measured: V minus its 120-s running mean (the vertical specific force dominates V).
   const std::size_t n = triax.size();

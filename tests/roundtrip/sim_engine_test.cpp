@@ -267,6 +267,37 @@ TEST(RoundTrip, TimeOffsetEstimate) {
   EXPECT_NEAR(est.offset_s, 0.35, 0.05) << "correlation " << est.correlation;
 }
 
+// The same under a 10° roll (0.02–0.1 Hz) with the heave: the IIR shortens the turning sensor's up vector,
+// so V falls with the attitude rate by as much as the heave moves it. The estimator used to predict V
+// from the heave alone; its peak then sat 60 ms off a true offset of 0 on the survey (seed 93), and
+// `process` applied the 60 ms (it uses a reliable estimate more than 50 ms from the configured offset):
+// 0.84 mGal RMS with error-free data, against 0.21 with the rotation's term in the prediction.
+TEST(RoundTrip, TimeOffsetEstimateUnderHarshRoll) {
+  for (const double offset_s : {0.0, 0.35}) {
+    Scenario s = quiet();
+    s.motion = Motion{};
+    s.motion.roll.amplitude = 10.0;  // deg
+    s.navigation.time_offset_s = offset_s;
+    s.navigation.errors_enabled = true;
+    s.sensor.noise_enabled = true;
+    s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 100, 1800)};
+    s.trajectory.legs.front().depth_m = 100;
+    struct Keep : SimulationSink {
+      std::vector<TriaxSample> t;
+      std::vector<NavSample> n;
+      void on_triax(const TriaxSample& x, const TruthSample&) override { t.push_back(x); }
+      void on_nav(const NavSample& x) override { n.push_back(x); }
+      void on_tie(const GravityTie&) override {}
+    } k;
+    Simulator(s).run(k);
+    const auto est = engine::estimate_time_offset(k.t, k.n, 2.0, 0.16);
+    std::printf("10 deg roll, true offset %.2f s: estimate %.4f s (correlation %.3f)\n", offset_s, est.offset_s,
+                est.correlation);
+    EXPECT_TRUE(est.reliable) << est.message;
+    EXPECT_NEAR(est.offset_s, offset_s, 0.015) << "correlation " << est.correlation;
+  }
+}
+
 // Irregular navigation: fixes missing at random and time stamps with ±20 ms of jitter must leave the
 // track where the intact record puts it. Kinematic accelerations are second differences of the pressure
 // depth (1 cm noise here): on the raw uneven steps the stencils do not telescope through the IIR and
