@@ -329,13 +329,12 @@ void weighted_rows_fixed(const double* taps, const double* x, std::size_t len, d
   for (std::size_t c = 0; c < C; ++c) acc_out[c] = acc[c];
 }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-constexpr std::size_t kPipelineChannels = kLowPassPipelineChannels;
 // The pipeline's channels with AVX2 where the CPU has it: 4 lanes instead of SSE2's 2, the same
 // IEEE multiplies and adds in the same order per channel (no FMA: "avx2" does not enable it), so the
 // same bits (engine_lowpass_test compares the two).
 __attribute__((target("avx2"))) void weighted_rows_pipeline_avx2(const double* taps, const double* x, std::size_t len,
                                                                 double* acc_out) {
-  constexpr std::size_t C = kPipelineChannels;
+  constexpr std::size_t C = kLowPassPipelineChannels;
   double acc[C] = {};
   for (std::size_t i = 0; i < len; ++i) {
     const double h = taps[i];
@@ -360,11 +359,11 @@ bool lowpass_uses_avx2() { return kHaveAvx2; }
 namespace {
 void weighted_rows(const double* taps, const double* x, std::size_t len, std::size_t channels, double* acc) {
   switch (channels) {
-    case kPipelineChannels:  // the pipeline's output filter (kOutN)
+    case kLowPassPipelineChannels:  // the pipeline's output filter (kOutN)
       if (kHaveAvx2) {
         weighted_rows_pipeline_avx2(taps, x, len, acc);
       } else {
-        weighted_rows_fixed<kPipelineChannels>(taps, x, len, acc);
+        weighted_rows_fixed<kLowPassPipelineChannels>(taps, x, len, acc);
       }
       return;
     case 22: weighted_rows_fixed<22>(taps, x, len, acc); return;

@@ -29,7 +29,8 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<TriaxSample>& triax, c
   // C^T ẑ through its sections, whose length |IIR[C^T ẑ]| < 1 falls with the attitude rate, so V reads
   // g·|IIR[C^T ẑ]| (a constant mount rotation leaves that length as it is). Without this term a 10°
   // roll (0.02–0.1 Hz) moved V as much as the heave did and put the peak 60 ms off a true offset of 0,
-  // which the engine then applied: −0.9 mGal RMS with error-free data (tests/engine/time_offset_test).
+  // which the engine then applied: 0.84 mGal RMS with error-free data, 0.21 with the term
+  // (tests/roundtrip/sim_engine_test.cpp, TimeOffsetEstimateUnderHarshRoll).
   std::vector<double> tn, an;
   tn.reserve(nav.size());
   an.reserve(nav.size());
