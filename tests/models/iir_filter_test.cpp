@@ -260,3 +260,51 @@ TEST(IirLowpass5Foh, UnitDcGainAndLowFrequencyAmplitude) {
   }
   EXPECT_NEAR(peak, std::pow(1 + (f0 / fc) * (f0 / fc), -2.5), 2e-4);
 }
+
+// Second-order-hold form: a quadratic input comes out exactly as the analog cascade's, once the start's
+// transient has decayed: (1 + τD)⁻⁵ x = x − 5τ x′ + 15τ² x″ for x = q t² + l t + c.
+TEST(IirLowpass5Soh, QuadraticInputIsExactAtAnyDt) {
+  const double fc = 0.16, tau = 1.0 / (2.0 * 3.14159265358979323846 * fc);
+  const double q = 0.013, l = -0.4, c = 9.8;
+  for (double dt : {0.05, 0.5, 1.0}) {
+    const auvgrav::models::IirLowpass5Design d(fc, dt);
+    auvgrav::models::IirLowpass5Soh<double> f(d);
+    auvgrav::models::IirLowpass5Foh<double> g(d);
+    const int n = static_cast<int>(400.0 / dt);
+    double y = 0, yl = 0, t = 0;
+    for (int i = 0; i <= n; ++i) {
+      t = i * dt;
+      y = f.step(q * t * t + l * t + c);
+      yl = g.step(q * t * t + l * t + c);
+    }
+    const double analog = q * t * t + l * t + c - 5.0 * tau * (2.0 * q * t + l) + 15.0 * tau * tau * 2.0 * q;
+    EXPECT_NEAR(y, analog, 1e-9 * std::abs(analog)) << dt;
+    EXPECT_GT(std::abs(yl - analog), 1e-4 * q * dt * dt) << "the linear hold is not exact here: " << dt;
+  }
+}
+
+// A turning unit vector (the body's up axis in the sensor frame under a roll at 0.1 rad/s): the linear
+// hold follows the chord and shortens it; the quadratic hold stays on the arc to O(φ³). Reference: the
+// linear hold at a 100 times finer step (its chord error falls with dt²).
+TEST(IirLowpass5Soh, TurningVectorKeepsTheArcsLength) {
+  using V = Eigen::Vector3d;
+  const double fc = 0.16, w = 0.1, dt = 0.05, fine = dt / 100;
+  const auto up = [&](double t) { return V(0.0, std::sin(0.3 * std::sin(w * t / 0.3)), std::cos(0.3 * std::sin(w * t / 0.3))); };
+  auvgrav::models::IirLowpass5Soh<V> soh(auvgrav::models::IirLowpass5Design(fc, dt));
+  auvgrav::models::IirLowpass5Foh<V> foh(auvgrav::models::IirLowpass5Design(fc, dt));
+  auvgrav::models::IirLowpass5Foh<V> ref(auvgrav::models::IirLowpass5Design(fc, fine));
+  double max_soh = 0, max_foh = 0;
+  for (int k = 0; k <= 600000; ++k) {  // 300 s
+    const double t = k * fine;
+    const V r = ref.step(up(t));
+    if (k % 100 != 0) continue;
+    const V s = soh.step(up(t)), l = foh.step(up(t));
+    if (t < 60) continue;  // the start's transient
+    max_soh = std::max(max_soh, std::abs(s.norm() - r.norm()));
+    max_foh = std::max(max_foh, std::abs(l.norm() - r.norm()));
+  }
+  std::printf("turning vector, |length error| vs the fine reference: quadratic hold %.3g, linear hold %.3g\n", max_soh,
+              max_foh);
+  EXPECT_LT(max_soh, 0.1 * max_foh);
+  EXPECT_GT(max_foh, 1e-7);  // the chord effect is there to be removed
+}

@@ -24,8 +24,21 @@
 
 #include <array>
 #include <complex>
+#include <type_traits>
 
 namespace auvgrav::models {
+
+namespace detail {
+// Zero of a filter's value type (a scalar, or a fixed-size Eigen vector, whose default is uninitialised).
+template <typename T>
+T zero_of() {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return T(0);
+  } else {
+    return T::Zero();
+  }
+}
+}  // namespace detail
 
 class IirLowpass5Design {
  public:
@@ -96,7 +109,10 @@ class IirLowpass5Foh {
  public:
   explicit IirLowpass5Foh(const IirLowpass5Design& design)
       : a_(1.0 - design.section_gain()),
-        c_(1.0 - design.section_gain() / (2.0 * 3.14159265358979323846 * design.corner_hz() * design.dt_s())) {}
+        c_(1.0 - design.section_gain() / (2.0 * 3.14159265358979323846 * design.corner_hz() * design.dt_s())) {
+    y_.fill(detail::zero_of<T>());
+    x_prev_.fill(detail::zero_of<T>());
+  }
 
   T step(const T& x) {
     if (!primed_) {
@@ -121,6 +137,61 @@ class IirLowpass5Foh {
   double a_, c_;
   bool primed_ = false;
   std::array<T, IirLowpass5Design::kStages> y_{}, x_prev_{};
+};
+
+/// The same five analog sections for an input that is quadratic between samples (second-order hold):
+/// over [t_{n−1}, t_n] the input is the parabola through x[n−2], x[n−1], x[n],
+///   x(s) = x[n−1] + b·s + c·s²,  b = (x[n] − x[n−2]) / (2 dt),  c = (x[n] − 2x[n−1] + x[n−2]) / (2 dt²),
+/// and τ ẏ = x − y is integrated exactly over the interval (a = e^{−dt/τ}; the particular solutions of
+/// the input's 1, s and s² terms are 1, s − τ and s² − 2τs + 2τ²):
+///   y[n] = a·y[n−1] + (1 − a)·x[n−1] + b·(dt − τ(1 − a)) + c·(dt² − 2τ·dt + 2τ²(1 − a)).
+/// A quadratic input is filtered exactly (IirLowpass5Foh is exact for a linear one). Why it matters: a
+/// turning vector such as the body's up axis in the sensor frame is curved in time (its second
+/// derivative is −ω² times itself); a linear hold follows the chord, shorter than the arc by ≈ φ²/12 on
+/// average for a turn φ per sample, and every section shortens it again: at 20 Hz a 15° roll at
+/// 0.02–0.1 Hz shortened the simulated specific force by ~1e-6 g, as much as a mGal. The quadratic
+/// hold's error is O(φ³). Until the third sample (and after reset()) it steps as IirLowpass5Foh.
+template <typename T>
+class IirLowpass5Soh {
+ public:
+  explicit IirLowpass5Soh(const IirLowpass5Design& design)
+      : dt_(design.dt_s()), tau_(1.0 / (2.0 * 3.14159265358979323846 * design.corner_hz())),
+        a_(1.0 - design.section_gain()),
+        w1_(dt_ - tau_ * (1.0 - a_)),
+        w2_(dt_ * dt_ - 2.0 * tau_ * dt_ + 2.0 * tau_ * tau_ * (1.0 - a_)) {
+    y_.fill(detail::zero_of<T>());
+    x1_.fill(detail::zero_of<T>());
+    x2_.fill(detail::zero_of<T>());
+  }
+  T step(const T& x) {
+    if (samples_ == 0) {
+      y_.fill(x);
+      x1_.fill(x);
+      x2_.fill(x);
+      samples_ = 1;
+      return x;
+    }
+    T u = x;
+    for (int i = 0; i < IirLowpass5Design::kStages; ++i) {
+      // The first interval has no earlier sample: the line through x[n−1], x[n] (c = 0).
+      const T b = samples_ >= 2 ? T((u - x2_[i]) / (2.0 * dt_)) : T((u - x1_[i]) / dt_);
+      const T c = samples_ >= 2 ? T((u - 2.0 * x1_[i] + x2_[i]) / (2.0 * dt_ * dt_)) : detail::zero_of<T>();
+      const T out = a_ * y_[i] + (1.0 - a_) * x1_[i] + w1_ * b + w2_ * c;
+      x2_[i] = x1_[i];
+      x1_[i] = u;
+      y_[i] = out;
+      u = out;
+    }
+    if (samples_ < 2) ++samples_;
+    return u;
+  }
+  void reset() { samples_ = 0; }
+  bool primed() const { return samples_ > 0; }
+
+ private:
+  double dt_, tau_, a_, w1_, w2_;
+  int samples_ = 0;
+  std::array<T, IirLowpass5Design::kStages> y_{}, x1_{}, x2_{};
 };
 
 }  // namespace auvgrav::models
