@@ -102,8 +102,8 @@ class IirLowpass5 {
 /// hold), integrating τ ẏ = x − y exactly over each interval (τ = 1/(2π f_c), a = e^{−dt/τ} = 1 − k):
 ///   y[n] = a·y[n−1] + (1 − a)·x[n−1] + (x[n] − x[n−1])·(1 − (τ/dt)(1 − a))
 /// A ramp is delayed by exactly τ per section, i.e. 5/(2π f_c) for the cascade — the analog delay —
-/// at any dt, where IirLowpass5 falls short by ≈ 5 dt/2. The simulator uses this form to stand for the
-/// electronics' (effectively continuous) filter.
+/// at any dt, where IirLowpass5 falls short by ≈ 5 dt/2. (The simulator stands for the electronics'
+/// effectively continuous filter with IirLowpass5Soh below: this linear hold shortens a turning vector.)
 template <typename T>
 class IirLowpass5Foh {
  public:
@@ -154,11 +154,13 @@ class IirLowpass5Foh {
 template <typename T>
 class IirLowpass5Soh {
  public:
-  explicit IirLowpass5Soh(const IirLowpass5Design& design)
-      : dt_(design.dt_s()), tau_(1.0 / (2.0 * 3.14159265358979323846 * design.corner_hz())),
-        a_(1.0 - design.section_gain()),
-        w1_(dt_ - tau_ * (1.0 - a_)),
-        w2_(dt_ * dt_ - 2.0 * tau_ * dt_ + 2.0 * tau_ * tau_ * (1.0 - a_)) {
+  explicit IirLowpass5Soh(const IirLowpass5Design& design) {
+    const double dt = design.dt_s(), tau = 1.0 / (2.0 * 3.14159265358979323846 * design.corner_hz());
+    a_ = 1.0 - design.section_gain();
+    const double w1 = dt - tau * (1.0 - a_), w2 = dt * dt - 2.0 * tau * dt + 2.0 * tau * tau * (1.0 - a_);
+    kb_ = w1 / (2.0 * dt);       // b·w1 = kb·(x[n] − x[n−2])
+    kc_ = w2 / (2.0 * dt * dt);  // c·w2 = kc·(x[n] − 2x[n−1] + x[n−2])
+    kl_ = w1 / dt;               // the first interval's line: b = (x[n] − x[n−1]) / dt
     y_.fill(detail::zero_of<T>());
     x1_.fill(detail::zero_of<T>());
     x2_.fill(detail::zero_of<T>());
@@ -172,24 +174,31 @@ class IirLowpass5Soh {
       return x;
     }
     T u = x;
+    if (samples_ == 1) {  // no earlier sample yet: the line through x[n−1], x[n]
+      for (int i = 0; i < IirLowpass5Design::kStages; ++i) {
+        const T out = a_ * y_[i] + (1.0 - a_) * x1_[i] + kl_ * (u - x1_[i]);
+        x2_[i] = x1_[i];
+        x1_[i] = u;
+        y_[i] = out;
+        u = out;
+      }
+      samples_ = 2;
+      return u;
+    }
     for (int i = 0; i < IirLowpass5Design::kStages; ++i) {
-      // The first interval has no earlier sample: the line through x[n−1], x[n] (c = 0).
-      const T b = samples_ >= 2 ? T((u - x2_[i]) / (2.0 * dt_)) : T((u - x1_[i]) / dt_);
-      const T c = samples_ >= 2 ? T((u - 2.0 * x1_[i] + x2_[i]) / (2.0 * dt_ * dt_)) : detail::zero_of<T>();
-      const T out = a_ * y_[i] + (1.0 - a_) * x1_[i] + w1_ * b + w2_ * c;
+      const T out = a_ * y_[i] + (1.0 - a_) * x1_[i] + kb_ * (u - x2_[i]) + kc_ * (u - 2.0 * x1_[i] + x2_[i]);
       x2_[i] = x1_[i];
       x1_[i] = u;
       y_[i] = out;
       u = out;
     }
-    if (samples_ < 2) ++samples_;
     return u;
   }
   void reset() { samples_ = 0; }
   bool primed() const { return samples_ > 0; }
 
  private:
-  double dt_, tau_, a_, w1_, w2_;
+  double a_ = 0, kb_ = 0, kc_ = 0, kl_ = 0;
   int samples_ = 0;
   std::array<T, IirLowpass5Design::kStages> y_{}, x1_{}, x2_{};
 };
