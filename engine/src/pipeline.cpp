@@ -191,6 +191,8 @@ struct Pipeline::Impl {
   std::int64_t seg_count = 0;    // grid samples pushed in this segment
   std::int64_t next_centre = 1;  // the next node to form (index in the segment)
   int vel_half = 1;              // K: half-width of the velocity slope window, grid steps
+  int lever_half = 1;            // half-width of the lever arm's second-derivative window, grid steps
+  int node_half = 1;             // max(vel_half, lever_half): the grid samples a node waits for
   models::SurfaceGammaGrid gamma_cache;
   std::int64_t last_nav_t = INT64_MIN;
   std::int64_t segment = 0;
@@ -522,7 +524,9 @@ struct Pipeline::Impl {
       vel_half = cfg.mode == MotionMode::kSisg && cfg.velocity_smoothing_s > 0 && h > 0
                      ? std::max(1, static_cast<int>(std::llround(0.5 * cfg.velocity_smoothing_s / h)))
                      : 1;
-      ring.resize(static_cast<std::size_t>(2 * vel_half + 2));
+      lever_half = h > 0 ? std::max(1, static_cast<int>(std::llround(0.5 * kLeverSmoothing_s / h))) : 1;
+      node_half = std::max(vel_half, lever_half);
+      ring.resize(static_cast<std::size_t>(2 * node_half + 2));
     }
     GridSample& g = ring[static_cast<std::size_t>(seg_count % static_cast<std::int64_t>(ring.size()))];
     g.s = s;
@@ -530,8 +534,8 @@ struct Pipeline::Impl {
     g.L = g.C * lever;
     g.noise_q = 0;
     ++seg_count;
-    while (next_centre <= seg_count - 2 && seg_count - 1 - next_centre >= std::min<std::int64_t>(vel_half, next_centre)) {
-      make_node(next_centre, static_cast<int>(std::min<std::int64_t>(vel_half, next_centre)));
+    while (next_centre <= seg_count - 2 && seg_count - 1 - next_centre >= std::min<std::int64_t>(node_half, next_centre)) {
+      make_node(next_centre, static_cast<int>(std::min<std::int64_t>(node_half, next_centre)));
       ++next_centre;
     }
     drain_triax(false);
@@ -539,7 +543,7 @@ struct Pipeline::Impl {
   // The segment's last nodes, with the window shrinking to what remains (at a gap and at the end).
   void flush_nodes() {
     while (next_centre <= seg_count - 2) {
-      const auto w = std::min<std::int64_t>({vel_half, next_centre, seg_count - 1 - next_centre});
+      const auto w = std::min<std::int64_t>({node_half, next_centre, seg_count - 1 - next_centre});
       make_node(next_centre, static_cast<int>(w));
       ++next_centre;
     }
@@ -578,6 +582,15 @@ struct Pipeline::Impl {
   }
   const GridSample& at(std::int64_t j) const { return ring[static_cast<std::size_t>(j % static_cast<std::int64_t>(ring.size()))]; }
 
+  // The lever arm's acceleration is the second derivative of L = C l from the fixes' attitude. The
+  // attitude's white noise δ makes that derivative noisy (≈ δ·|l|·√6/h² per node), and the node's own
+  // rotation M, noisy by the same δ, multiplies it: the product is rectified (E[δ_c·(−2δ_c/h²)] ≠ 0), a
+  // bias of ≈ 2σ_δ²|l|/h² that fluctuates with the noise: 0.18 mGal RMS on the survey (seed 94, 0.05°
+  // pitch/roll noise, 0.5 m lever, no other error), 0.03 with the lever at 0. The derivative is therefore
+  // the quadratic least-squares fit's over ±kLeverSmoothing_s/2 (exact for a quadratic motion; its
+  // centre weight, which sets the bias, is 1/86 of the three-point stencil's at 10 Hz).
+  static constexpr double kLeverSmoothing_s = 1.0;
+
   void make_node(std::int64_t ic, int w) {
     const NavSample &p = at(ic - 1).s, &c = at(ic).s, &n = at(ic + 1).s;
     const double h1 = seconds_from_ns(c.t_ns - p.t_ns), h2 = seconds_from_ns(n.t_ns - c.t_ns);
@@ -585,7 +598,21 @@ struct Pipeline::Impl {
     // Lever arm: position of the sensor relative to the nav reference in ENU, L = C_b^n l.
     const Vector3d &Lp = at(ic - 1).L, &Lc = at(ic).L, &Ln = at(ic + 1).L;
     Vector3d lever_acc;
-    for (int i = 0; i < 3; ++i) lever_acc[i] = d2_3pt(Lp[i], Lc[i], Ln[i], h1, h2);
+    const int wl = std::min(w, lever_half);
+    if (wl > 1) {  // L'' = 2 a₂ / h², a₂ = Σ (k² − c̄) L_k / Σ (k² − c̄)², c̄ = wl(wl + 1)/3 (uniform grid)
+      const double cbar = wl * (wl + 1.0) / 3.0;
+      Vector3d num = Vector3d::Zero();
+      double den = 0;
+      for (int k = -wl; k <= wl; ++k) {
+        const double q = k * k - cbar;
+        num += q * at(ic + k).L;
+        den += q * q;
+      }
+      lever_acc = (2.0 / (den * h1 * h1)) * num;
+    } else {
+      for (int i = 0; i < 3; ++i) lever_acc[i] = d2_3pt(Lp[i], Lc[i], Ln[i], h1, h2);
+    }
+    w = std::min(w, vel_half);  // the velocity slope's window
     // Kinematic acceleration: DVL velocity differentiated; vertical from the pressure depth
     // (v_U = −ḋ, v̇_U = −d̈; physics.md §2).
     const double vU = -d1_3pt(p.depth_m, c.depth_m, n.depth_m, h1, h2);
