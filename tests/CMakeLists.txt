@@ -168,6 +168,10 @@ auvgrav_stress(roll_5deg 95 motion.roll.amplitude_deg=5)
 # rotation's term, engine/src/time_offset.cpp).
 auvgrav_stress(roll_10deg 96 motion.roll.amplitude_deg=10)
 auvgrav_stress(pitch_5deg 96 motion.pitch.amplitude_deg=5)
+# Pitch/roll noise of 0.05° (the scenario's is 0.01°): on the 0.5 m lever arm the three-point second
+# derivative of the noisy attitude, times the node's equally noisy rotation, was rectified (seed 94: 0.355
+# mGal RMS, 50 % / 81 %; 0.21, 71 % / 97 % with the quadratic fit over ±0.5 s, engine/src/pipeline.cpp).
+auvgrav_stress(attitude_noise_0_05deg 94 navigation.pitch_roll_noise_deg=0.05)
 
 # The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
 add_subdirectory(report)

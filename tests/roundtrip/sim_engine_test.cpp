@@ -244,6 +244,41 @@ TEST(RoundTrip, UnmeasuredMountLeaksAccelerationsIntoSigmaAndTheFlag) {
   EXPECT_LT(old_within_2, leaking / 2);  // the old sigma missed them
 }
 
+// The navigation's pitch/roll noise on a lever arm: the lever's acceleration is a second derivative of
+// the attitude, and the node's rotation is noisy by the same noise, so the three-point stencil's product
+// was rectified into a fluctuating bias (0.18 mGal RMS on the survey for 0.05° on a 0.5 m lever). With
+// the derivative from the quadratic fit over ±0.5 s the bias is 1/86 of the stencil's: the track with the
+// lever against the same mission (the same noise) without it, no ties here to take the bias out (6.04 mGal
+// RMS with the stencil, 0.071 now; the rest is the fit's own, smaller rectified bias).
+TEST(RoundTrip, AttitudeNoiseOnTheLeverArm) {
+  Scenario s = quiet();
+  s.navigation.errors_enabled = true;
+  s.navigation.position_drift_fraction = 0;
+  s.navigation.fix_sigma_m = 0;
+  s.navigation.velocity_noise_mps = s.navigation.velocity_bias_mps = 0;
+  s.navigation.heading_noise_deg = s.navigation.heading_bias_deg = 0;
+  s.navigation.pitch_roll_bias_deg = 0;
+  s.navigation.depth_noise_m = 0;
+  s.navigation.pitch_roll_noise_deg = 0.05;
+  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 3600), leg(Leg::Kind::kCruise, 180, 1.5, 200, 3600)};
+  Scenario s0 = s;
+  s.sensor.lever_arm_m[1] = 0.5;
+  s.sensor.lever_arm_m[2] = -0.2;
+  auto cfg = config_for(s), cfg0 = config_for(s0);
+  cfg.filter_length_s = cfg0.filter_length_s = 300;
+  const auto r = run(s, cfg), r0 = run(s0, cfg0);
+  ASSERT_EQ(r.track.size(), r0.track.size());
+  ASSERT_GT(r.track.size(), 500u);
+  double ss = 0;
+  for (std::size_t i = 0; i < r.track.size(); ++i) {
+    ASSERT_EQ(r.track[i].t_ns, r0.track[i].t_ns);
+    ss += std::pow(mgal_from_mps2(r.track[i].anomaly_mps2 - r0.track[i].anomaly_mps2), 2);
+  }
+  const double rms = std::sqrt(ss / static_cast<double>(r.track.size()));
+  std::printf("0.05 deg attitude noise: track with the 0.5 m lever minus without, RMS %.4f mGal\n", rms);
+  EXPECT_LT(rms, 0.15);
+}
+
 // Nav–triax clock offset by cross-correlation of vertical accelerations (heave ±0.3 m): the simulator's
 // nav clock runs 0.35 s ahead; the estimate must find it.
 TEST(RoundTrip, TimeOffsetEstimate) {
