@@ -9,7 +9,9 @@
 #include <cstring>
 #include <stdexcept>
 
-#include <fmt/format.h>  // fmt::detail::dragonbox::to_decimal (exported by libfmt)
+// Header-only: dragonbox inlined here instead of a call into libfmt.so for every number.
+#define FMT_HEADER_ONLY
+#include <fmt/format.h>  // fmt::detail::dragonbox::to_decimal
 
 namespace auvgrav::io {
 namespace {
