@@ -149,11 +149,15 @@ auvgrav_stress(nav_jitter_20ms 9 navigation.time_jitter_s=0.02)
 auvgrav_stress(nav_dropout_jitter 10 navigation.dropout_probability=0.05 navigation.time_jitter_s=0.02)
 # One tie: b1 comes from the bench prior, whose σ includes a change of 0.3 mGal/day between bench and
 # mission that the simulator does not make by default, so sigma over-covers (92-96 % within 1σ): the
-# 1σ upper bound is relaxed there, and a third case does change b1 by that 0.3 (then 80 % within 1σ).
+# 1σ upper bound is relaxed there, and a third case does change b1 by that 0.3 (84 % within 1σ until the
+# lever arm's acceleration stopped rectifying the attitude noise: its error fell from 0.50 to 0.28 mGal
+# RMS, 93 % within 1σ; on one mission the calibration's error is one draw, so its 1σ bound is relaxed
+# too, and scenario_ensemble_coverage checks that term over seeds).
 auvgrav_stress(end_tie_lost 517 plan.4.static.tie=false expect.1.max=0.99)
 auvgrav_stress(end_tie_lost_no_drift_rate 516 plan.4.static.tie=false process.calibration.drift_rate=false
                expect.1.max=0.99)
-auvgrav_stress(end_tie_lost_b1_changed 515 plan.4.static.tie=false "sensor.drift_mgal_per_day=[0.5,-0.4,1.1]")
+auvgrav_stress(end_tie_lost_b1_changed 515 plan.4.static.tie=false "sensor.drift_mgal_per_day=[0.5,-0.4,1.1]"
+               expect.1.max=0.99)
 auvgrav_stress(clock_offset_500ms 11 navigation.time_offset_s=0.5)
 auvgrav_stress(unseen_seed 44)
 auvgrav_stress(multi_day_4_7d 12345 plan.2.lawnmower.lines=100)
