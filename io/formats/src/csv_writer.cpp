@@ -219,6 +219,18 @@ CsvWriter& CsvWriter::num(double v) {
   return *this;
 }
 
+CsvWriter& CsvWriter::nums(std::initializer_list<double> v) {
+  reserve(40 * v.size());
+  char* p = buf_ + len_;
+  for (const double x : v) {
+    if (!first_) *p++ = ',';
+    first_ = false;
+    p = format_shortest(x, p);
+  }
+  len_ = static_cast<std::size_t>(p - buf_);
+  return *this;
+}
+
 CsvWriter& CsvWriter::integer(std::int64_t v) {
   reserve(40);
   sep();

@@ -27,22 +27,22 @@ MissionCsvWriter::MissionCsvWriter(const std::string& dir, std::function<void(do
       progress_(std::move(progress)) {}
 
 void MissionCsvWriter::on_triax(const TriaxSample& s, const scenarios::TruthSample& t) {
-  triax_.time(s.t_ns).num(s.ax_mps2).num(s.ay_mps2).num(s.az_mps2).num(s.v_mps2).num(s.temp_degC).integer(s.seq).integer(
-      s.status);
+  triax_.time(s.t_ns).nums({s.ax_mps2, s.ay_mps2, s.az_mps2, s.v_mps2, s.temp_degC}).integer(s.seq).integer(s.status);
   triax_.end_row();
-  truth_.time(t.t_ns).num(t.lat_deg).num(t.lon_deg).num(t.depth_m);
-  truth_.num(mgal_from_mps2(t.g_true_mps2)).num(mgal_from_mps2(t.gamma_depth_mps2)).num(mgal_from_mps2(t.anomaly_mps2));
-  truth_.num(mgal_from_mps2(t.tide_mps2)).num(t.f_true_mps2);
-  truth_.num(mgal_from_mps2(t.bias_mps2)).num(mgal_from_mps2(t.scale_mps2)).num(mgal_from_mps2(t.misalignment_mps2));
-  truth_.num(mgal_from_mps2(t.drift_mps2)).num(mgal_from_mps2(t.thermal_mps2)).num(mgal_from_mps2(t.noise_mps2));
-  truth_.num(t.temp_degC).num(t.v_east_mps).num(t.v_north_mps).num(t.v_up_mps);
-  truth_.num(t.heading_deg).num(t.pitch_deg).num(t.roll_deg).integer(t.line_id).integer(t.clipped ? 1 : 0);
+  truth_.time(t.t_ns).nums({t.lat_deg, t.lon_deg, t.depth_m, mgal_from_mps2(t.g_true_mps2),
+                            mgal_from_mps2(t.gamma_depth_mps2), mgal_from_mps2(t.anomaly_mps2),
+                            mgal_from_mps2(t.tide_mps2), t.f_true_mps2, mgal_from_mps2(t.bias_mps2),
+                            mgal_from_mps2(t.scale_mps2), mgal_from_mps2(t.misalignment_mps2),
+                            mgal_from_mps2(t.drift_mps2), mgal_from_mps2(t.thermal_mps2),
+                            mgal_from_mps2(t.noise_mps2), t.temp_degC, t.v_east_mps, t.v_north_mps, t.v_up_mps,
+                            t.heading_deg, t.pitch_deg, t.roll_deg});
+  truth_.integer(t.line_id).integer(t.clipped ? 1 : 0);
   truth_.end_row();
 }
 
 void MissionCsvWriter::on_nav(const NavSample& s) {
-  nav_.time(s.t_ns).num(s.lat_deg).num(s.lon_deg).num(s.depth_m).num(s.v_east_mps).num(s.v_north_mps).num(s.v_up_mps);
-  nav_.num(s.heading_deg).num(s.pitch_deg).num(s.roll_deg);
+  nav_.time(s.t_ns).nums({s.lat_deg, s.lon_deg, s.depth_m, s.v_east_mps, s.v_north_mps, s.v_up_mps, s.heading_deg,
+                          s.pitch_deg, s.roll_deg});
   nav_.end_row();
 }
 

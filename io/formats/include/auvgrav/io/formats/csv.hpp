@@ -36,6 +36,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
@@ -69,6 +70,8 @@ class CsvWriter {
 
   CsvWriter& time(std::int64_t t_ns);
   CsvWriter& num(double v);
+  /// The values in order, as num() each (one buffer check for them all).
+  CsvWriter& nums(std::initializer_list<double> v);
   CsvWriter& integer(std::int64_t v);
   void end_row();
   /// Flushes and closes; @throws std::runtime_error on a write error (disk full…).
