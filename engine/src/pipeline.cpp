@@ -600,13 +600,14 @@ struct Pipeline::Impl {
     Vector3d lever_acc;
     const int wl = std::min(w, lever_half);
     if (wl > 1) {  // L'' = 2 a₂ / h², a₂ = Σ (k² − c̄) L_k / Σ (k² − c̄)², c̄ = wl(wl + 1)/3 (uniform grid)
-      const double cbar = wl * (wl + 1.0) / 3.0;
+      const double m = wl, cbar = m * (m + 1.0) / 3.0;
+      const double den = m * (m + 1.0) * (2.0 * m + 1.0) * (2.0 * m - 1.0) * (2.0 * m + 3.0) / 45.0;  // Σ (k² − c̄)²
+      const std::size_t R = ring.size();
+      std::size_t j = static_cast<std::size_t>((ic - wl) % static_cast<std::int64_t>(R));
       Vector3d num = Vector3d::Zero();
-      double den = 0;
       for (int k = -wl; k <= wl; ++k) {
-        const double q = k * k - cbar;
-        num += q * at(ic + k).L;
-        den += q * q;
+        num += (k * k - cbar) * ring[j].L;
+        if (++j == R) j = 0;
       }
       lever_acc = (2.0 / (den * h1 * h1)) * num;
     } else {
