@@ -497,11 +497,12 @@ SimulationStats Simulator::run(SimulationSink& sink) {
 
   std::optional<models::IirLowpass5Design> design;
   if (sn.iir_enabled) design.emplace(sn.iir_corner_hz, dt);
-  // The electronics' filter, effectively continuous, on a second-order hold: the body's up axis turns,
-  // and a linear hold would shorten it along the chord (iir_filter.hpp; a 15° roll at 20 Hz: 0.78 mGal
-  // RMS of the survey's track with error-free data, 0.04 at 100 Hz).
+  // The electronics' filter, effectively continuous, on a second-order hold for the specific force: the
+  // body's up axis turns, and a linear hold would shorten it along the chord (iir_filter.hpp; a 15° roll at
+  // 20 Hz: 0.78 mGal RMS of the survey's track with error-free data, 0.04 at 100 Hz). The truth's error
+  // terms (scalars, no turning vector) keep the linear hold, which costs less.
   using Filt3 = models::IirLowpass5Soh<Vector3d>;
-  using Filt1 = models::IirLowpass5Soh<double>;
+  using Filt1 = models::IirLowpass5Foh<double>;
   std::optional<Filt3> f_out;
   std::array<std::optional<Filt1>, 6> f_err;  // bias, scale, misalignment, drift, thermal, noise
   if (design) {
