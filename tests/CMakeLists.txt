@@ -176,6 +176,10 @@ auvgrav_stress(pitch_5deg 96 motion.pitch.amplitude_deg=5)
 # derivative of the noisy attitude, times the node's equally noisy rotation, was rectified (seed 94: 0.355
 # mGal RMS, 50 % / 81 %; 0.21, 71 % / 97 % with the quadratic fit over ±0.5 s, engine/src/pipeline.cpp).
 auvgrav_stress(attitude_noise_0_05deg 94 navigation.pitch_roll_noise_deg=0.05)
+# Navigation at 1 Hz: the noise estimates took the motion's curvature for noise (depth 0.020 m, attitude
+# 0.041° for a true 0.010 of each), sigma covered 99.9 % within 1σ; 70 % / 97 % with the fourth
+# differences' estimates beside the three-point ones (engine/src/pipeline.cpp, observe_noise).
+auvgrav_stress(nav_1hz 206 navigation.rate_hz=1)
 
 # The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
 add_subdirectory(report)

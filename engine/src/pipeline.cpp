@@ -322,13 +322,23 @@ struct Pipeline::Impl {
     resample(s, gap);
   }
 
-  // The noise of the raw fixes (NoiseEstimates), from every three successive ones within a segment.
+  // The noise of the raw fixes (NoiseEstimates), from every three successive ones within a segment: the
+  // middle one's deviation from the line through its neighbours. That deviation also holds the motion's
+  // curvature, h²/2 times its second derivative, which a slow navigation rate lets through: at 1 Hz the
+  // survey's heave and attitude motion (0.02–0.1 Hz) read as 0.020 m of depth noise for a true 0.010 and
+  // 0.041° of attitude noise for 0.010, and sigma covered 99.9 % of the errors within 1σ. So a second
+  // estimate takes the fourth difference of five fixes on a near-uniform step (y₀ − 4y₁ + 6y₂ − 4y₃ + y₄,
+  // √70 σ for white noise), which sees the motion's fourth derivative times h⁴ instead; each noise is the
+  // smaller of the two (on white noise both estimate σ: at 10 Hz they agree).
   NoiseEstimator depth_noise, velocity_noise, attitude_noise;
+  NoiseEstimator depth_noise4, velocity_noise4, attitude_noise4;
   std::array<NavSample, 2> noise_prev{};
   int noise_n = 0;
+  std::array<NavSample, 4> noise_hist{};  // the four fixes before s (fourth differences)
+  int noise_hist_n = 0;
   std::int64_t irregular_steps = 0;
   void observe_noise(const NavSample& s, bool gap) {
-    if (gap) noise_n = 0;
+    if (gap) noise_n = noise_hist_n = 0;
     if (noise_n == 2) {
       const NavSample &p = noise_prev[0], &c = noise_prev[1];
       const double h1 = seconds_from_ns(c.t_ns - p.t_ns), h2 = seconds_from_ns(s.t_ns - c.t_ns);
@@ -346,11 +356,40 @@ struct Pipeline::Impl {
     } else {
       noise_prev[static_cast<std::size_t>(noise_n++)] = s;
     }
+    if (noise_hist_n == 4) {
+      const auto& q = noise_hist;
+      std::int64_t lo = s.t_ns - q[3].t_ns, hi = lo;
+      for (int i = 0; i < 3; ++i) {
+        const std::int64_t d = q[static_cast<std::size_t>(i) + 1].t_ns - q[static_cast<std::size_t>(i)].t_ns;
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+      if (4 * hi <= 5 * lo) {  // steps within 25 % of each other
+        const double k = std::sqrt(70.0);
+        const auto d4 = [&](double NavSample::*f) {
+          return q[0].*f - 4.0 * q[1].*f + 6.0 * q[2].*f - 4.0 * q[3].*f + s.*f;
+        };
+        depth_noise4.add_scaled(d4(&NavSample::depth_m), k);
+        velocity_noise4.add_scaled(d4(&NavSample::v_east_mps), k);
+        velocity_noise4.add_scaled(d4(&NavSample::v_north_mps), k);
+        attitude_noise4.add_scaled(rad_from_deg(d4(&NavSample::pitch_deg)), k);
+        attitude_noise4.add_scaled(rad_from_deg(d4(&NavSample::roll_deg)), k);
+      }
+      for (std::size_t i = 0; i < 3; ++i) noise_hist[i] = noise_hist[i + 1];
+      noise_hist[3] = s;
+    } else {
+      noise_hist[static_cast<std::size_t>(noise_hist_n++)] = s;
+    }
   }
-  double depth_noise_m() const { return depth_noise.ready() ? depth_noise.value() : cfg.depth_noise_m; }
-  double velocity_noise_mps() const { return velocity_noise.ready() ? velocity_noise.value() : cfg.velocity_noise_mps; }
+  static double smaller(const NoiseEstimator& a, const NoiseEstimator& b) {
+    return b.ready() ? std::min(a.value(), b.value()) : a.value();
+  }
+  double depth_noise_m() const { return depth_noise.ready() ? smaller(depth_noise, depth_noise4) : cfg.depth_noise_m; }
+  double velocity_noise_mps() const {
+    return velocity_noise.ready() ? smaller(velocity_noise, velocity_noise4) : cfg.velocity_noise_mps;
+  }
   double attitude_noise_rad() const {
-    return attitude_noise.ready() ? attitude_noise.value() : rad_from_deg(cfg.attitude_noise_deg);
+    return attitude_noise.ready() ? smaller(attitude_noise, attitude_noise4) : rad_from_deg(cfg.attitude_noise_deg);
   }
 
   // Output σ per metre of white depth noise on the nav grid: a unit impulse in one fix's depth gives

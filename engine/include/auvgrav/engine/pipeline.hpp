@@ -109,7 +109,9 @@ struct EpochTerms {
 /// The navigation's white noise as the data show it (pipeline.cpp, NoiseEstimator): from each three
 /// successive fixes, the middle one's deviation from the line through its neighbours (uneven steps
 /// allowed), normalised to the noise of one fix; 1.4826·median per block of 256 triples, blocks combined
-/// geometrically (the most recent ~64 weigh most). Until the first block is complete, the configured value.
+/// geometrically (the most recent ~64 weigh most). The same from the fourth differences of five fixes on
+/// a near-uniform step, which a slowly sampled motion's curvature does not reach; the smaller of the two
+/// is used. Until the first block is complete, the configured value.
 struct NoiseEstimates {
   double depth_noise_m = 0;          ///< in use (estimated, or configured until estimated)
   double velocity_noise_mps = 0;     ///< DVL horizontal velocity, per axis
