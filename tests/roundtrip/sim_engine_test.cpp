@@ -279,13 +279,16 @@ TEST(RoundTrip, AttitudeNoiseOnTheLeverArm) {
   EXPECT_LT(rms, 0.15);
 }
 
-// Nav–triax clock offset by cross-correlation of vertical accelerations (heave ±0.3 m): the simulator's
-// nav clock runs 0.35 s ahead; the estimate must find it.
-TEST(RoundTrip, TimeOffsetEstimate) {
+// Nav–triax clock offset by cross-correlation of vertical accelerations (heave ±0.3 m) on a 30-min cruise
+// with the scenario's motion (roll amplitude roll_deg), nav clock offset_s ahead, 1 cm depth noise, DVL
+// and sensor noise included.
+namespace {
+engine::TimeOffsetEstimate offset_on_cruise(double offset_s, double roll_deg) {
   Scenario s = quiet();
   s.motion = Motion{};
-  s.navigation.time_offset_s = 0.35;
-  s.navigation.errors_enabled = true;  // 1 cm depth noise and DVL noise included
+  s.motion.roll.amplitude = roll_deg;
+  s.navigation.time_offset_s = offset_s;
+  s.navigation.errors_enabled = true;
   s.sensor.noise_enabled = true;
   s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 100, 1800)};
   s.trajectory.legs.front().depth_m = 100;
@@ -297,7 +300,13 @@ TEST(RoundTrip, TimeOffsetEstimate) {
     void on_tie(const GravityTie&) override {}
   } k;
   Simulator(s).run(k);
-  const auto est = engine::estimate_time_offset(k.t, k.n, 2.0, 0.16);
+  return engine::estimate_time_offset(k.t, k.n, 2.0, 0.16);
+}
+}  // namespace
+
+// The simulator's nav clock runs 0.35 s ahead; the estimate must find it.
+TEST(RoundTrip, TimeOffsetEstimate) {
+  const auto est = offset_on_cruise(0.35, Motion{}.roll.amplitude);
   EXPECT_TRUE(est.reliable) << est.message;
   EXPECT_NEAR(est.offset_s, 0.35, 0.05) << "correlation " << est.correlation;
 }
@@ -309,23 +318,7 @@ TEST(RoundTrip, TimeOffsetEstimate) {
 // 0.84 mGal RMS with error-free data, against 0.21 with the rotation's term in the prediction.
 TEST(RoundTrip, TimeOffsetEstimateUnderHarshRoll) {
   for (const double offset_s : {0.0, 0.35}) {
-    Scenario s = quiet();
-    s.motion = Motion{};
-    s.motion.roll.amplitude = 10.0;  // deg
-    s.navigation.time_offset_s = offset_s;
-    s.navigation.errors_enabled = true;
-    s.sensor.noise_enabled = true;
-    s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 100, 1800)};
-    s.trajectory.legs.front().depth_m = 100;
-    struct Keep : SimulationSink {
-      std::vector<TriaxSample> t;
-      std::vector<NavSample> n;
-      void on_triax(const TriaxSample& x, const TruthSample&) override { t.push_back(x); }
-      void on_nav(const NavSample& x) override { n.push_back(x); }
-      void on_tie(const GravityTie&) override {}
-    } k;
-    Simulator(s).run(k);
-    const auto est = engine::estimate_time_offset(k.t, k.n, 2.0, 0.16);
+    const auto est = offset_on_cruise(offset_s, 10.0);
     std::printf("10 deg roll, true offset %.2f s: estimate %.4f s (correlation %.3f)\n", offset_s, est.offset_s,
                 est.correlation);
     EXPECT_TRUE(est.reliable) << est.message;
