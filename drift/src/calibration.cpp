@@ -941,4 +941,35 @@ CalibrationModel fit_calibration(const std::vector<CalibrationObservation>& obse
   return fitter.run();
 }
 
+CalibrationModel carried_from_bench(const CalibrationModel& bench, double b0_change_mps2, double b1_change_mps2_per_day,
+                                    const std::string& note) {
+  if (bench.is_none()) throw std::invalid_argument("carried_from_bench: no calibration to carry");
+  if (!(std::isfinite(b0_change_mps2) && b0_change_mps2 >= 0))
+    throw std::invalid_argument("carried_from_bench: b0_change_mps2 must be finite and >= 0");
+  if (!(std::isfinite(b1_change_mps2_per_day) && b1_change_mps2_per_day >= 0))
+    throw std::invalid_argument("carried_from_bench: b1_change_mps2_per_day must be finite and >= 0");
+  CalibrationModel::Contents c = bench.contents();
+  const auto b1 = static_cast<std::size_t>(Parameter::kB1), b0 = static_cast<std::size_t>(Parameter::kB0);
+  char buf[160];
+  if (b1_change_mps2_per_day > 0) {
+    c.parameters[b1].estimated = true;
+    c.covariance(static_cast<Eigen::Index>(b1), static_cast<Eigen::Index>(b1)) +=
+        b1_change_mps2_per_day * b1_change_mps2_per_day;
+    std::snprintf(buf, sizeof buf,
+                  "b1 variance inflated by (%.3g mGal/day)^2 for a change of the drift rate between the bench and "
+                  "the mission (assumed)",
+                  mgal_from_mps2(b1_change_mps2_per_day));
+    c.warnings.emplace_back(buf);
+  }
+  c.parameters[b0].estimated = true;
+  c.covariance(static_cast<Eigen::Index>(b0), static_cast<Eigen::Index>(b0)) += b0_change_mps2 * b0_change_mps2;
+  std::snprintf(buf, sizeof buf,
+                "b0 variance inflated by (%.3g mGal)^2 for a change of the level between the bench and the mission "
+                "(assumed)",
+                mgal_from_mps2(b0_change_mps2));
+  c.warnings.emplace_back(buf);
+  c.data_used += note;
+  return CalibrationModel(c);
+}
+
 }  // namespace auvgrav::drift

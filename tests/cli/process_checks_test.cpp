@@ -83,3 +83,47 @@ TEST(CliProcessChecks, ATieFitThatFindsNoDataBlamesTheTimeZoneNotTheTies) {
   ASSERT_NE(cause, std::string::npos) << r.err;
   EXPECT_TRUE(ties == std::string::npos || cause < ties) << r.err;
 }
+
+// A calibration without a tie of this mission is carried from its own data (a bench's, days before):
+// its level may have changed since (drift::carried_from_bench). Taken as it was, the main job's mission
+// without its ties was 4.7 mGal off with a sigma of 0.17 mGal and no flag. Now: a warning, every output
+// flagged calibration provisional (256), and the 5-mGal level change in its sigma.
+TEST(CliProcessChecks, ACalibrationWithoutTiesIsProvisionalAndSaysSo) {
+  const auto& m = mission();
+  const auto fitted = run_cli({"process", "--triax", m.tmp / "sim/triax.csv", "--nav", m.tmp / "sim/nav.csv", "--ties",
+                               m.tmp / "sim/ties.csv", "--out", m.tmp / "out_tied"});
+  ASSERT_EQ(fitted.exit_code, 0) << fitted.err;
+  const auto r = run_cli({"process", "--triax", m.tmp / "sim/triax.csv", "--nav", m.tmp / "sim/nav.csv",
+                          "--calibration", m.tmp / "out_tied/calibration.json", "--out", m.tmp / "out_untied"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no ties (--ties): the given calibration is carried to this mission with b0 +- 5 mGal"),
+            std::string::npos)
+      << r.err;
+  std::ifstream in(m.tmp / "out_untied/anomaly.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+    b = std::min(line.find(',', a), line.size());
+    names.push_back(line.substr(a, b - a));
+  }
+  const auto col = [&](const char* n) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  const std::size_t i_sigma = col("sigma_mgal"), i_flags = col("flags");
+  ASSERT_LT(i_flags, names.size());
+  int rows = 0, provisional = 0, wide = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+      b = std::min(line.find(',', a), line.size());
+      f.push_back(line.substr(a, b - a));
+    }
+    ++rows;
+    if (std::stoul(f[i_flags]) & 256u) ++provisional;
+    if (std::stod(f[i_sigma]) >= 5.0) ++wide;
+  }
+  ASSERT_GT(rows, 10);
+  EXPECT_EQ(provisional, rows);
+  EXPECT_EQ(wide, rows);
+}

@@ -983,6 +983,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   // Calibration: fitted (pass 1) to the ties and/or static periods, or the prior as it is, or none.
   const auto fit = config.calibration.fit;
   bool fitted = false;  // calibration.json is written with the track, at the end
+  std::uint32_t calibration_flags = 0;  // OR-ed into every epoch (a calibration carried without a tie)
   const bool static_fit = fit == CalibrationPlan::Fit::kStatic || fit == CalibrationPlan::Fit::kTiesStatic;
   if ((fit == CalibrationPlan::Fit::kTies && !inputs.ties.empty()) || static_fit) {
     // The fit pass uses the offset estimated above (not estimated a second time).
@@ -1027,6 +1028,24 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   } else if (fit == CalibrationPlan::Fit::kTies && inputs.ties.empty() && !(prior && !prior->is_none())) {
     throw std::runtime_error("calibration.fit = ties but no ties file was given (--ties), and no calibration "
                              "(--calibration) either; give one, or set calibration.fit: none");
+  } else if (prior && !prior->is_none() && inputs.ties.empty()) {
+    // A calibration and no tie of this mission: it is carried from its own data (a bench's, days
+    // before), so its level and drift rate may have changed since, as live assumes until a tie
+    // (drift::carried_from_bench). Taken as it was, the main job's mission processed without its ties was
+    // 4.7 mGal off with a sigma of 0.17 mGal and no flag; now its sigma carries the 5 mGal and its
+    // outputs are flagged calibration provisional.
+    sum.calibration = drift::carried_from_bench(
+        *prior, kMps2PerMgal * drift::kBenchToMissionB0ChangeMgal,
+        kMps2PerMgal * drift::kBenchToMissionB1ChangeMgalPerDay,
+        "; carried to this mission without a tie (provisional)");
+    sum.calibration_source = "given calibration file, extrapolated (provisional: no tie of this mission)";
+    calibration_flags = engine::kFlagCalibrationProvisional;
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "no ties (--ties): the given calibration is carried to this mission with b0 +- %.3g mGal and b1 +- "
+                  "%.3g mGal/day assumed; every output is flagged calibration provisional",
+                  drift::kBenchToMissionB0ChangeMgal, drift::kBenchToMissionB1ChangeMgalPerDay);
+    sum.warnings.push_back(buf);
   } else if (prior && !prior->is_none()) {
     sum.calibration = *prior;
     sum.calibration_source = "given calibration file";
@@ -1069,6 +1088,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     }
   });
   if (windows) pipeline.set_window_tap([&](const engine::FilteredWindow& w) { windows->write(w); });
+  if (calibration_flags != 0) pipeline.set_calibration(sum.calibration, calibration_flags);
   auto triax = open_mission_triax(inputs);
   const bool cached = nav_cache.cache.written;
   std::unique_ptr<NavSource> nav;

@@ -38,21 +38,9 @@ LiveTieCalibration::LiveTieCalibration(const drift::CalibrationModel& bench, std
                                 "calibration.prior_file)");
   if (!(std::isfinite(b1_change_) && b1_change_ >= 0))
     throw std::invalid_argument("--tie-b1-change-mgal-per-day: must be finite and >= 0");
-  drift::CalibrationModel::Contents c = bench.contents();
-  // The drift rate may change between the bench and the mission (assumption, live_tie.hpp).
-  if (b1_change_ > 0) {
-    c.parameters[kB1].estimated = true;
-    c.covariance(kB1, kB1) += b1_change_ * b1_change_;
-    c.warnings.push_back("b1 variance inflated by (" + fmt("%.3g", mgal_from_mps2(b1_change_), 0) +
-                         " mGal/day)^2 for a change of the drift rate between the bench and the mission (assumed)");
-  }
-  // So may the level (a power cycle, transport): kDefaultB0ChangeMgal.
-  c.parameters[kB0].estimated = true;
-  c.covariance(kB0, kB0) += std::pow(kMps2PerMgal * kDefaultB0ChangeMgal, 2);
-  c.warnings.push_back("b0 variance inflated by (" + fmt("%.3g", kDefaultB0ChangeMgal, 0) +
-                       " mGal)^2 for a change of the level between the bench and the mission (assumed)");
-  c.data_used += "; applied onboard extrapolated from the bench (provisional until a mission tie)";
-  provisional_ = drift::CalibrationModel(c);
+  // The drift rate and the level may change between the bench and the mission (assumption, live_tie.hpp).
+  provisional_ = drift::carried_from_bench(bench, kMps2PerMgal * kDefaultB0ChangeMgal, b1_change_,
+                                           "; applied onboard extrapolated from the bench (provisional until a mission tie)");
   current_ = provisional_;
   std::sort(ties.begin(), ties.end(),
             [](const GravityTie& a, const GravityTie& b) { return a.t_start_ns < b.t_start_ns; });

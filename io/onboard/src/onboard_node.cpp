@@ -91,11 +91,20 @@ ProcessConfig causal(ProcessConfig c) {
   return c;
 }
 
-// The tie re-estimation of b0 (nullptr without a ties file).
+// The tie re-estimation of b0. Without a ties file, a calibration is still the bench's carried to the
+// mission: provisional, with the level and drift-rate changes in its σ, flagged (nullptr: no calibration).
+// (Until 2026-12-25 it was applied as it was: the main job's replay without --ties was 4.7 mGal off with
+// a sigma of 0.17 mGal and no flag.)
 std::shared_ptr<LiveTieCalibration> make_ties(const OnboardConfig& o, const ProcessConfig& c) {
-  if (o.ties_file.empty()) return nullptr;
-  std::vector<GravityTie> ties = read_ties(o.ties_file);
-  if (ties.empty())
+  if (o.ties_file.empty() && o.calibration.is_none()) return nullptr;
+  std::vector<GravityTie> ties;
+  if (o.ties_file.empty()) {
+    say(o.log, "live: WARNING: no --ties: the bench calibration is extrapolated to the mission, provisional (b0 +- "
+               "%.3g mGal assumed, outputs flagged calibration provisional)", kDefaultB0ChangeMgal);
+  } else {
+    ties = read_ties(o.ties_file);
+  }
+  if (!o.ties_file.empty() && ties.empty())
     say(o.log, "live: WARNING: '%s' holds no ties: the bench calibration stays provisional", o.ties_file.c_str());
   return std::make_shared<LiveTieCalibration>(o.calibration, std::move(ties), c,
                                               mps2_from_mgal(o.tie_b1_change_mgal_per_day));

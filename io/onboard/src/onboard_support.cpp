@@ -62,7 +62,8 @@ std::string config_fingerprint(const ProcessConfig& cfg, const drift::Calibratio
 }
 
 std::string ties_fingerprint_text(const std::string& ties_file, double tie_b1_change_mgal_per_day) {
-  if (ties_file.empty()) return "";
+  // Without ties the calibration is still carried from the bench with the b1 change (make_ties).
+  if (ties_file.empty()) return "ties: none\ntie_b1_change_mgal_per_day: " + std::to_string(tie_b1_change_mgal_per_day) + "\n";
   std::ifstream in(ties_file, std::ios::binary);
   std::ostringstream t;
   t << "ties:\n" << in.rdbuf() << "\ntie_b1_change_mgal_per_day: " << tie_b1_change_mgal_per_day << "\n";

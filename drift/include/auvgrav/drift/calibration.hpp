@@ -232,4 +232,20 @@ struct FitOptions {
 CalibrationModel fit_calibration(const std::vector<CalibrationObservation>& observations,
                                  const FitOptions& options);
 
+/// Default change of the drift rate b1 between a bench calibration and the mission, 1σ, mGal/day.
+inline constexpr double kBenchToMissionB1ChangeMgalPerDay = 0.3;
+/// Default change of the level b0 between the bench and the mission, 1σ, mGal: a quartz triax that is
+/// powered down, shipped and restarted comes back with an offset of a few mGal (assumption; the
+/// simulator's mission restarts the drift, which the bench extrapolated over 6 days misses by 4.9 mGal).
+inline constexpr double kBenchToMissionB0ChangeMgal = 5.0;
+
+/// A bench calibration carried to a mission it has no data of: var(b1) += b1_change², var(b0) +=
+/// b0_change² (both marked estimated), each said in the warnings, and `note` appended to data_used.
+/// Until a mission tie fixes b0, this is what the calibration's σ honestly is.
+/// @param b0_change_mps2          1σ change of the level, m/s² (≥ 0)
+/// @param b1_change_mps2_per_day  1σ change of the drift rate, m/s²/day (≥ 0)
+/// @throws std::invalid_argument for a negative or non-finite change, or a none() calibration.
+CalibrationModel carried_from_bench(const CalibrationModel& bench, double b0_change_mps2, double b1_change_mps2_per_day,
+                                    const std::string& note);
+
 }  // namespace auvgrav::drift

@@ -57,12 +57,10 @@
 namespace auvgrav::io {
 
 /// Default between-calibration change of the drift rate, 1σ (see the file comment).
-inline constexpr double kDefaultB1ChangeMgalPerDay = 0.3;
-/// Default change of the level b0 between the bench and the mission, 1σ: a quartz triax that is powered
-/// down, shipped and restarted comes back with an offset of a few mGal (assumption; the simulator's
-/// mission restarts the drift, which the bench extrapolated over 6 days misses by 4.9 mGal). Until a
-/// mission tie, the outputs carry it in sigma and are flagged calibration provisional.
-inline constexpr double kDefaultB0ChangeMgal = 5.0;
+inline constexpr double kDefaultB1ChangeMgalPerDay = drift::kBenchToMissionB1ChangeMgalPerDay;
+/// Default change of the level b0 between the bench and the mission, 1σ (drift::carried_from_bench).
+/// Until a mission tie, the outputs carry it in sigma and are flagged calibration provisional.
+inline constexpr double kDefaultB0ChangeMgal = drift::kBenchToMissionB0ChangeMgal;
 
 /// Assumed horizontal gravity gradient between two visits of a rest site, (m/s²)/m: 1 mGal/km, 1σ (a
 /// typical anomaly gradient; within the 100-m site radius it is at most 0.1 mGal). Enters R of a revisit.
