@@ -116,7 +116,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size >= 8) {
     std::int64_t t = 0;
     std::memcpy(&t, data, 8);
-    const std::int64_t secs = t / 1'000'000'000;
+    // The parsers' range is on the whole seconds as printed (floored: 1677-09-21T00:12:44.67Z is
+    // -9223372036 s + 0.33 s, outside it, though t / 1e9 truncates to -9223372035).
+    const std::int64_t secs = t / 1'000'000'000 - (t % 1'000'000'000 < 0 ? 1 : 0);
     if (secs <= kMaxSecs && secs >= -kMaxSecs) {
       char out[32] = {};
       std::int64_t cached_day = INT64_MIN;

@@ -153,7 +153,8 @@ std::size_t format_time(std::int64_t t_ns, char* out, std::int64_t& cached_day, 
     --day;
   }
   if (day != cached_day) {
-    const std::string s = models::format_iso8601_utc_ns(day * kNsPerDay);  // YYYY-MM-DDT...
+    // The date of t_ns itself (day * kNsPerDay overflows on the earliest day of the int64 range).
+    const std::string s = models::format_iso8601_utc_ns(t_ns);  // YYYY-MM-DDT...
     std::memcpy(cached_date, s.data(), 10);
     cached_day = day;
   }
