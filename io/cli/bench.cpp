@@ -24,6 +24,7 @@
 #include "auvgrav/io/mission/scenario_run.hpp"
 #include "auvgrav/io/formats/track_writers.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
+#include "auvgrav/scenarios/threaded_sink.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 
@@ -237,6 +238,23 @@ void add_bench(CLI::App& app, Context& ctx) {
       const double bytes = static_cast<double>(fs::file_size(dir / "triax.csv") + fs::file_size(dir / "nav.csv") +
                                                fs::file_size(dir / "truth.csv"));
       r.add("csv_write_mb_per_s", bytes / 1e6 / sw.wall(), "MB/s");
+    }
+    // 2a. What `simulate --out` does: the simulator and the CSV writer on two threads (ThreadedSink),
+    //     wall time (the 30-day projection at the wall rate: both cores busy).
+    {
+      const fs::path sim_dir = dir / "simulate";
+      const Stopwatch sw;
+      {
+        scenarios::Simulator sim(sc);
+        io::MissionCsvWriter w(sim_dir.string());
+        scenarios::ThreadedSink threaded(w);
+        sim.run(threaded);
+        threaded.finish();
+        w.close();
+      }
+      add_stage(r, "simulate_csv", sw, n_triax);
+      r.add("projected_30day_simulate_csv_wall_s", n30 / (n_triax / std::max(sw.wall(), 1e-9)), "s");
+      fs::remove_all(sim_dir);
     }
     // 2b. Binary writing (triax + nav as AUVGRAV1).
     {

@@ -8,6 +8,7 @@
 #include "auvgrav/io/config/scenario_file.hpp"
 #include "auvgrav/io/formats/staged_file.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
+#include "auvgrav/scenarios/threaded_sink.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/onboard_args.hpp"
@@ -410,7 +411,9 @@ void add_simulate(CLI::App& app, Context& ctx) {
                      o->backlog_samples);
       }
     } else {
-      st = sim.run(*writer);
+      scenarios::ThreadedSink threaded(*writer);  // the simulation and the CSV formatting on two cores
+      st = sim.run(threaded);
+      threaded.finish();
     }
     if (writer) writer->close();
     if (resolved) resolved->commit();

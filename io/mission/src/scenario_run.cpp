@@ -13,6 +13,7 @@
 #include "auvgrav/models/rotation.hpp"
 #include "auvgrav/models/tilt.hpp"
 #include "auvgrav/scenarios/simulator.hpp"
+#include "auvgrav/scenarios/threaded_sink.hpp"
 
 #include <Eigen/Core>
 
@@ -63,7 +64,11 @@ SimOutcome simulate_to(const ScenarioFile& sf, const std::string& dir) {
   scenarios::Simulator sim(sf.scenario);
   MissionCsvWriter writer(dir);
   SimOutcome o;
-  o.stats = sim.run(writer);
+  {
+    scenarios::ThreadedSink threaded(writer);  // the simulation and the CSV formatting on two cores
+    o.stats = sim.run(threaded);
+    threaded.finish();
+  }
   writer.close();
   return o;
 }
