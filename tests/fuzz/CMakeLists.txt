@@ -47,4 +47,5 @@ foreach(h ${AUVGRAV_FUZZ_HARNESSES})
   set_tests_properties(fuzz_${h} PROPERTIES LABELS fuzz TIMEOUT 300)
 endforeach()
 target_link_libraries(fuzz_cdr PRIVATE auvgrav_dds_types)
+target_link_libraries(fuzz_calibration PRIVATE nlohmann_json::nlohmann_json)  # the harness compares documents
 auvgrav_sanitizer_test_environment()  # sanitizer builds: ASan/LSan/UBSan options of these tests
