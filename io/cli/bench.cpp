@@ -239,21 +239,23 @@ void add_bench(CLI::App& app, Context& ctx) {
                                                fs::file_size(dir / "truth.csv"));
       r.add("csv_write_mb_per_s", bytes / 1e6 / sw.wall(), "MB/s");
     }
-    // 2a. What `simulate --out` does: the simulator and the CSV writer on two threads (ThreadedSink),
-    //     wall time (the 30-day projection at the wall rate: both cores busy).
-    {
+    // 2a. What `simulate --out` does: the simulator (and the nav rows) on this thread, the triax and truth
+    //     rows on a second (ThreadedSink); wall time, and the 30-day projection at the wall rate (both cores
+    //     busy). simulate_csv_one_writer: every row on the second thread (for comparison).
+    for (const bool nav_on_caller : {true, false}) {
       const fs::path sim_dir = dir / "simulate";
       const Stopwatch sw;
       {
         scenarios::Simulator sim(sc);
         io::MissionCsvWriter w(sim_dir.string());
-        scenarios::ThreadedSink threaded(w);
+        scenarios::ThreadedSink threaded(w, 4096, 4, nav_on_caller);
         sim.run(threaded);
         threaded.finish();
         w.close();
       }
-      add_stage(r, "simulate_csv", sw, n_triax);
-      r.add("projected_30day_simulate_csv_wall_s", n30 / (n_triax / std::max(sw.wall(), 1e-9)), "s");
+      const std::string key = nav_on_caller ? "simulate_csv" : "simulate_csv_one_writer";
+      add_stage(r, key, sw, n_triax);
+      r.add("projected_30day_" + key + "_wall_s", n30 / (n_triax / std::max(sw.wall(), 1e-9)), "s");
       fs::remove_all(sim_dir);
     }
     // 2b. Binary writing (triax + nav as AUVGRAV1).

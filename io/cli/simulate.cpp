@@ -411,7 +411,8 @@ void add_simulate(CLI::App& app, Context& ctx) {
                      o->backlog_samples);
       }
     } else {
-      scenarios::ThreadedSink threaded(*writer);  // the simulation and the CSV formatting on two cores
+      // The simulation and the nav rows on this thread, the triax and truth rows on a second.
+      scenarios::ThreadedSink threaded(*writer, 4096, 4, /*nav_on_caller=*/true);
       st = sim.run(threaded);
       threaded.finish();
     }

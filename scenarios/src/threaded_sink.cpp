@@ -13,8 +13,8 @@ void ThreadedSink::Block::clear() {
   progress.clear();
 }
 
-ThreadedSink::ThreadedSink(SimulationSink& target, std::size_t block_events, std::size_t blocks)
-    : target_(target), block_events_(block_events) {
+ThreadedSink::ThreadedSink(SimulationSink& target, std::size_t block_events, std::size_t blocks, bool nav_on_caller)
+    : target_(target), block_events_(block_events), nav_on_caller_(nav_on_caller) {
   if (block_events == 0) throw std::invalid_argument("ThreadedSink: block_events must be > 0");
   if (blocks < 2) throw std::invalid_argument("ThreadedSink: blocks must be >= 2");
   for (std::size_t i = 0; i < blocks; ++i) {
@@ -22,7 +22,7 @@ ThreadedSink::ThreadedSink(SimulationSink& target, std::size_t block_events, std
     b->order.reserve(block_events);
     b->triax.reserve(block_events);
     b->truth.reserve(block_events);
-    b->nav.reserve(block_events);
+    if (!nav_on_caller) b->nav.reserve(block_events);
     free_.push_back(b.get());
     storage_.push_back(std::move(b));
   }
@@ -54,6 +54,10 @@ void ThreadedSink::on_triax(const TriaxSample& sample, const TruthSample& truth)
 }
 
 void ThreadedSink::on_nav(const NavSample& sample) {
+  if (nav_on_caller_) {
+    target_.on_nav(sample);
+    return;
+  }
   Block& b = *current_;
   b.order.push_back(Kind::kNav);
   b.nav.push_back(sample);

@@ -20,7 +20,9 @@ namespace {
 // Every call as one line, doubles by their bits: equal logs mean the same calls, values and order.
 struct Log : SimulationSink {
   std::vector<std::string> lines;
-  std::thread::id thread;
+  std::vector<std::string> nav_lines;  // with split_nav: on_nav's apart (it may run on another thread)
+  bool split_nav = false;
+  std::thread::id thread, nav_thread;
   template <typename T>
   static std::string bytes(const T& v) {
     std::string s(sizeof(T), '\0');
@@ -32,7 +34,10 @@ struct Log : SimulationSink {
     lines.push_back("T" + std::to_string(s.t_ns) + bytes(s.az_mps2) + bytes(s.temp_degC) + bytes(t.g_true_mps2) +
                     bytes(t.anomaly_mps2));
   }
-  void on_nav(const NavSample& s) override { lines.push_back("N" + std::to_string(s.t_ns) + bytes(s.lat_deg)); }
+  void on_nav(const NavSample& s) override {
+    nav_thread = std::this_thread::get_id();
+    (split_nav ? nav_lines : lines).push_back("N" + std::to_string(s.t_ns) + bytes(s.lat_deg));
+  }
   void on_tie(const GravityTie& t) override { lines.push_back("G" + std::to_string(t.t_start_ns) + bytes(t.g_mps2)); }
   void on_progress(double f) override { lines.push_back("P" + bytes(f)); }
 };
@@ -68,6 +73,25 @@ TEST(ThreadedSink, DeliversTheSameCallsInTheSameOrder) {
     EXPECT_TRUE(via.lines == direct.lines) << "block " << block;
     EXPECT_NE(via.thread, std::this_thread::get_id()) << "the target ran on the worker";
   }
+}
+
+TEST(ThreadedSink, NavOnTheCallerKeepsEachKindsOrder) {
+  const Scenario sc = short_mission();
+  Log direct;
+  direct.split_nav = true;
+  Simulator(sc).run(direct);
+  Log via;
+  via.split_nav = true;
+  {
+    ThreadedSink t(via, 64, 3, /*nav_on_caller=*/true);
+    Simulator(sc).run(t);
+    t.finish();
+  }
+  ASSERT_GT(direct.nav_lines.size(), 100u);
+  EXPECT_TRUE(via.nav_lines == direct.nav_lines);
+  EXPECT_TRUE(via.lines == direct.lines);  // the triax, ties and progress, in order
+  EXPECT_EQ(via.nav_thread, std::this_thread::get_id());
+  EXPECT_NE(via.thread, std::this_thread::get_id());
 }
 
 struct Failing : SimulationSink {

@@ -65,7 +65,8 @@ SimOutcome simulate_to(const ScenarioFile& sf, const std::string& dir) {
   MissionCsvWriter writer(dir);
   SimOutcome o;
   {
-    scenarios::ThreadedSink threaded(writer);  // the simulation and the CSV formatting on two cores
+    // The simulation and the nav rows on this thread, the triax and truth rows on a second.
+    scenarios::ThreadedSink threaded(writer, 4096, 4, /*nav_on_caller=*/true);
     o.stats = sim.run(threaded);
     threaded.finish();
   }

@@ -8,6 +8,12 @@
 /// were received. The producer waits when every block is in flight. An exception thrown by the target is
 /// kept, the remaining blocks are dropped, and it is rethrown to the producer at its next hand-off and by
 /// finish(): the simulation stops soon after a failing write, as without the thread.
+///
+/// With `nav_on_caller`, on_nav is called on the producer's thread at once (the rest on the worker), which
+/// balances the two threads when the target formats the navigation too (MissionCsvWriter: the simulator
+/// and the nav rows on one core, the triax and truth rows on the other). Each kind keeps its order, but
+/// the order between navigation and the other kinds is no longer kept: only for a target whose on_nav
+/// may run beside its other calls (one file per kind).
 
 #include "auvgrav/scenarios/simulator.hpp"
 
@@ -27,7 +33,8 @@ class ThreadedSink final : public SimulationSink {
  public:
   /// `target` must outlive this object. `block_events` samples per block, `blocks` blocks (≥ 2).
   /// @throws std::invalid_argument if block_events is 0 or blocks < 2.
-  explicit ThreadedSink(SimulationSink& target, std::size_t block_events = 4096, std::size_t blocks = 4);
+  explicit ThreadedSink(SimulationSink& target, std::size_t block_events = 4096, std::size_t blocks = 4,
+                        bool nav_on_caller = false);
   /// Stops the worker (without rethrowing: call finish() to know the outcome).
   ~ThreadedSink() override;
   ThreadedSink(const ThreadedSink&) = delete;
@@ -61,6 +68,7 @@ class ThreadedSink final : public SimulationSink {
 
   SimulationSink& target_;
   std::size_t block_events_;
+  bool nav_on_caller_;
   std::vector<std::unique_ptr<Block>> storage_;
   Block* current_ = nullptr;
   std::mutex mutex_;
