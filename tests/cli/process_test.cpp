@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -100,6 +101,29 @@ TEST(CliProcess, BadLinesAreCountedAndTheRunContinues) {
   EXPECT_NE(txt.find("triax_bad.csv:201"), std::string::npos) << txt;
   EXPECT_NE(txt.find("triax_bad.csv:301"), std::string::npos) << txt;
   EXPECT_EQ(r.json()["triax_in"].get<double>(), static_cast<double>(lines(m.f("triax.csv")) - 1 - 3));
+
+  // The same run with the triax parsed on the engine's thread (pass 2 reads CSV on a second one by
+  // default, io/formats/prefetch_source.hpp): the same track, bytes, and the same counts and messages.
+  ::setenv("AUVGRAV_READ_THREAD", "0", 1);
+  const auto one = run_cli({"process", "--triax", (m.dir / "triax_bad.csv").string(), "--nav", m.f("nav.csv"),
+                            "--config", (m.dir / "cfg2.yaml").string(), "--out", (m.dir / "bad1").string(), "--json"});
+  ::unsetenv("AUVGRAV_READ_THREAD");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto text = [](const fs::path& p) {
+    std::ifstream f(p);
+    std::stringstream b;
+    b << f.rdbuf();
+    return b.str();
+  };
+  EXPECT_FALSE(text(m.dir / "bad" / "anomaly.csv").empty());
+  EXPECT_EQ(text(m.dir / "bad" / "anomaly.csv"), text(m.dir / "bad1" / "anomaly.csv"));
+  for (const char* key : {"triax_in", "outputs", "triax_bad_lines"}) {
+    if (!r.json().contains(key)) continue;
+    EXPECT_EQ(r.json()[key], one.json()[key]) << key;
+  }
+  const std::string txt1 = text(m.dir / "bad1" / "summary.txt");
+  for (const char* where : {"triax_bad.csv:101", "triax_bad.csv:201", "triax_bad.csv:301"})
+    EXPECT_NE(txt1.find(where), std::string::npos) << txt1;
 }
 
 TEST(CliProcess, FitWritesACalibrationAndRefusesWithoutTies) {

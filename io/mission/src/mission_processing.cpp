@@ -3,6 +3,7 @@
 #include "auvgrav/engine/lowpass.hpp"
 #include "auvgrav/io/formats/binary.hpp"
 #include "auvgrav/io/formats/calibration_file.hpp"
+#include "auvgrav/io/formats/prefetch_source.hpp"
 #include "auvgrav/io/mission/input_checks.hpp"
 #include "auvgrav/io/mission/track_metadata.hpp"
 #include "auvgrav/io/formats/staged_file.hpp"
@@ -1097,7 +1098,14 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   } else {
     nav = open_mission_nav(inputs);
   }
-  SpanTriaxSource triax_span(*triax);
+  // Text (and recorded) triax is parsed on a second core, a block ahead of the engine: −17 % wall time,
+  // +6 % CPU from CSV at 20 Hz (README, Performance, "A reader thread"). Not binary: its reading costs
+  // less than the hand-over. AUVGRAV_READ_THREAD=0: on this thread.
+  std::optional<PrefetchTriaxSource> triax_ahead;
+  const char* read_thread = std::getenv("AUVGRAV_READ_THREAD");
+  const bool threaded_read = read_thread == nullptr || std::string(read_thread) != "0";
+  if (threaded_read && dynamic_cast<const BinaryTriaxReader*>(triax.get()) == nullptr) triax_ahead.emplace(*triax);
+  SpanTriaxSource triax_span(triax_ahead ? static_cast<TriaxSource&>(*triax_ahead) : *triax);
   SpanNavSource nav_span(*nav);
   feed_pipeline(pipeline, triax_span, nav_span, ec.nav_time_offset_s, progress);
   engine::RunCounters counters = pipeline.counters();
@@ -1142,7 +1150,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
                              " s (dropped fixes or jitter): the fixes were put on the uniform grid");
     }
   }
-  sum.triax_reader = triax->stats();
+  sum.triax_reader = triax_ahead ? triax_ahead->stats() : triax->stats();
   sum.nav_reader = cached ? nav_cache.cache.stats : nav->stats();
   sum.outputs = writers.points();
   check_run_result(sum.counters, sum.outputs, triax_span.span(), sum.triax_reader, nav_span.span(), sum.nav_reader,
