@@ -64,7 +64,6 @@ class PrefetchSource : public Source {
 
   const ReaderStats& stats() const override { return started_ ? stats_ : inner_.stats(); }
 
-
  protected:
   Source& inner() {
     if (started_) throw std::logic_error("PrefetchSource: the wrapped source is the reader thread's");
@@ -156,9 +155,7 @@ class PrefetchTriaxSource final : public PrefetchSource<TriaxSource, TriaxSample
   bool restrict_to_windows(TimeWindows windows) override { return inner().restrict_to_windows(std::move(windows)); }
 };
 
-class PrefetchNavSource final : public PrefetchSource<NavSource, NavSample> {
- public:
-  using PrefetchSource::PrefetchSource;
-};
+// (PrefetchSource<NavSource, NavSample> reads navigation the same way; no pass uses it yet: the tie pass
+// measured slower with it, README, Performance, "A reader thread".)
 
 }  // namespace auvgrav::io
