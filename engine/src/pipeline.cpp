@@ -332,15 +332,15 @@ struct Pipeline::Impl {
   // smaller of the two (on white noise both estimate σ: at 10 Hz they agree).
   NoiseEstimator depth_noise, velocity_noise, attitude_noise;
   NoiseEstimator depth_noise4, velocity_noise4, attitude_noise4;
-  std::array<NavSample, 2> noise_prev{};
-  int noise_n = 0;
-  std::array<NavSample, 4> noise_hist{};  // the four fixes before s (fourth differences)
-  int noise_hist_n = 0;
+  // The last four fixes of the segment, oldest first from noise_head (a ring: no copies per fix).
+  std::array<NavSample, 4> noise_ring{};
+  std::size_t noise_head = 0, noise_n = 0;
   std::int64_t irregular_steps = 0;
   void observe_noise(const NavSample& s, bool gap) {
-    if (gap) noise_n = noise_hist_n = 0;
-    if (noise_n == 2) {
-      const NavSample &p = noise_prev[0], &c = noise_prev[1];
+    if (gap) noise_n = 0;
+    const auto q = [&](std::size_t i) -> const NavSample& { return noise_ring[(noise_head + i) & 3]; };
+    if (noise_n >= 2) {
+      const NavSample &p = q(noise_n - 2), &c = q(noise_n - 1);
       const double h1 = seconds_from_ns(c.t_ns - p.t_ns), h2 = seconds_from_ns(s.t_ns - c.t_ns);
       const auto dev = [&](double yp, double yc, double yn) { return yc - (h2 * yp + h1 * yn) / (h1 + h2); };
       const double sk = NoiseEstimator::scale(h1, h2);
@@ -351,23 +351,18 @@ struct Pipeline::Impl {
       attitude_noise.add_scaled(rad_from_deg(dev(p.roll_deg, c.roll_deg, s.roll_deg)), sk);
       if (grid_step_ns > 0 && std::abs(static_cast<double>(s.t_ns - c.t_ns - grid_step_ns)) > 0.25 * static_cast<double>(grid_step_ns))
         ++irregular_steps;
-      noise_prev[0] = noise_prev[1];
-      noise_prev[1] = s;
-    } else {
-      noise_prev[static_cast<std::size_t>(noise_n++)] = s;
     }
-    if (noise_hist_n == 4) {
-      const auto& q = noise_hist;
-      std::int64_t lo = s.t_ns - q[3].t_ns, hi = lo;
-      for (int i = 0; i < 3; ++i) {
-        const std::int64_t d = q[static_cast<std::size_t>(i) + 1].t_ns - q[static_cast<std::size_t>(i)].t_ns;
+    if (noise_n == 4) {
+      std::int64_t lo = s.t_ns - q(3).t_ns, hi = lo;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const std::int64_t d = q(i + 1).t_ns - q(i).t_ns;
         lo = std::min(lo, d);
         hi = std::max(hi, d);
       }
       if (4 * hi <= 5 * lo) {  // steps within 25 % of each other
         const double k = std::sqrt(70.0);
         const auto d4 = [&](double NavSample::*f) {
-          return q[0].*f - 4.0 * q[1].*f + 6.0 * q[2].*f - 4.0 * q[3].*f + s.*f;
+          return q(0).*f - 4.0 * q(1).*f + 6.0 * q(2).*f - 4.0 * q(3).*f + s.*f;
         };
         depth_noise4.add_scaled(d4(&NavSample::depth_m), k);
         velocity_noise4.add_scaled(d4(&NavSample::v_east_mps), k);
@@ -375,10 +370,10 @@ struct Pipeline::Impl {
         attitude_noise4.add_scaled(rad_from_deg(d4(&NavSample::pitch_deg)), k);
         attitude_noise4.add_scaled(rad_from_deg(d4(&NavSample::roll_deg)), k);
       }
-      for (std::size_t i = 0; i < 3; ++i) noise_hist[i] = noise_hist[i + 1];
-      noise_hist[3] = s;
+      noise_ring[noise_head] = s;  // the oldest goes
+      noise_head = (noise_head + 1) & 3;
     } else {
-      noise_hist[static_cast<std::size_t>(noise_hist_n++)] = s;
+      noise_ring[(noise_head + noise_n++) & 3] = s;
     }
   }
   static double smaller(const NoiseEstimator& a, const NoiseEstimator& b) {

@@ -99,14 +99,18 @@ TEST(CliProcessChecks, ACalibrationWithoutTiesIsProvisionalAndSaysSo) {
   EXPECT_NE(r.err.find("no ties (--ties): the given calibration is carried to this mission with b0 +- 5 mGal"),
             std::string::npos)
       << r.err;
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+      b = std::min(line.find(',', a), line.size());
+      f.push_back(line.substr(a, b - a));
+    }
+    return f;
+  };
   std::ifstream in(m.tmp / "out_untied/anomaly.csv");
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> names;
-  for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
-    b = std::min(line.find(',', a), line.size());
-    names.push_back(line.substr(a, b - a));
-  }
+  const std::vector<std::string> names = split(line);
   const auto col = [&](const char* n) {
     return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
   };
@@ -114,11 +118,7 @@ TEST(CliProcessChecks, ACalibrationWithoutTiesIsProvisionalAndSaysSo) {
   ASSERT_LT(i_flags, names.size());
   int rows = 0, provisional = 0, wide = 0;
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
-      b = std::min(line.find(',', a), line.size());
-      f.push_back(line.substr(a, b - a));
-    }
+    const std::vector<std::string> f = split(line);
     ++rows;
     if (std::stoul(f[i_flags]) & 256u) ++provisional;
     if (std::stod(f[i_sigma]) >= 5.0) ++wide;

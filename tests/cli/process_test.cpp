@@ -93,10 +93,13 @@ TEST(CliProcess, BadLinesAreCountedAndTheRunContinues) {
   auto r = run_cli({"process", "--triax", (m.dir / "triax_bad.csv").string(), "--nav", m.f("nav.csv"), "--config",
                     (m.dir / "cfg2.yaml").string(), "--out", (m.dir / "bad").string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ifstream sj(m.dir / "bad" / "summary.txt");
-  std::stringstream ss;
-  ss << sj.rdbuf();
-  const std::string txt = ss.str();
+  const auto text = [](const fs::path& p) {
+    std::ifstream f(p);
+    std::stringstream b;
+    b << f.rdbuf();
+    return b.str();
+  };
+  const std::string txt = text(m.dir / "bad" / "summary.txt");
   EXPECT_NE(txt.find("triax_bad.csv:101"), std::string::npos) << txt;
   EXPECT_NE(txt.find("triax_bad.csv:201"), std::string::npos) << txt;
   EXPECT_NE(txt.find("triax_bad.csv:301"), std::string::npos) << txt;
@@ -109,12 +112,6 @@ TEST(CliProcess, BadLinesAreCountedAndTheRunContinues) {
                             "--config", (m.dir / "cfg2.yaml").string(), "--out", (m.dir / "bad1").string(), "--json"});
   ::unsetenv("AUVGRAV_READ_THREAD");
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  const auto text = [](const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream b;
-    b << f.rdbuf();
-    return b.str();
-  };
   EXPECT_FALSE(text(m.dir / "bad" / "anomaly.csv").empty());
   EXPECT_EQ(text(m.dir / "bad" / "anomaly.csv"), text(m.dir / "bad1" / "anomaly.csv"));
   for (const char* key : {"triax_in", "outputs", "triax_bad_lines"}) {
