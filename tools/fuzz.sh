@@ -2,7 +2,8 @@
 # Fuzzing the readers (tests/fuzz; README "Tests", "Fuzzing"). Uses the sanitizer build of
 # tools/test.sh --sanitize (build-asan/: clang, ASan + UBSan, -DAUVGRAV_FUZZ=ON); installs what it needs.
 #   tools/fuzz.sh                     the short run of the test suite: ctest -L fuzz (each harness
-#                                     AUVGRAV_FUZZ_SECONDS = 2 s, -seed=1, from the seed corpus)
+#                                     a fixed number of inputs, AUVGRAV_FUZZ_RUNS_<name> in
+#                                     tests/fuzz/CMakeLists.txt, -seed=1, from the seed corpus: reproducible)
 #   tools/fuzz.sh --long [SECONDS] [HARNESS...]
 #                                     each harness (default: all) SECONDS long (default 600), from the seed
 #                                     corpus plus what earlier long runs found (out-fuzz/corpus/<name>, kept),
