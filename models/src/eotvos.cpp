@@ -73,8 +73,17 @@ Eigen::Vector3d transport_rate_enu(double lat_deg, double h_m, const Eigen::Vect
 }
 
 Eigen::Vector3d coriolis_transport_enu(double lat_deg, double h_m, const Eigen::Vector3d& v_enu) {
-  // (2ω_ie + ω_en) × v (Jekeli 2001 eq. 4.88; Titterton & Weston 2004 §3.5.3)
-  return (2.0 * earth_rate_enu(lat_deg) + transport_rate_enu(lat_deg, h_m, v_enu)).cross(v_enu);
+  // (2ω_ie + ω_en) × v (Jekeli 2001 eq. 4.88; Titterton & Weston 2004 §3.5.3): earth_rate_enu and
+  // transport_rate_enu written out with one sin φ for both and the radii (the engine calls this at every
+  // navigation node); the same expressions, so the same bits as composing the two (eotvos_test).
+  check_lat(lat_deg);
+  const double phi = rad_from_deg(lat_deg);
+  const double s = std::sin(phi), c = std::cos(phi);
+  const auto r = NormalGravity::WGS84().radii_from_sin_lat(s);
+  const Eigen::Vector3d omega_ie(0.0, kOmegaEarth_radps * c, kOmegaEarth_radps * s);
+  const Eigen::Vector3d omega_en(-v_enu.y() / (r.meridian_m + h_m), v_enu.x() / (r.prime_vertical_m + h_m),
+                                 v_enu.x() * std::tan(phi) / (r.prime_vertical_m + h_m));
+  return (2.0 * omega_ie + omega_en).cross(v_enu);
 }
 
 Eigen::Vector3d kinematic_acceleration_enu(double lat_deg, double h_m, const Eigen::Vector3d& v_enu,

@@ -94,6 +94,11 @@ double NormalGravity::prime_vertical_radius_m(double lat_deg) const {
   return impl_->a / std::sqrt(1.0 - impl_->e2 * s * s);
 }
 
+NormalGravity::Radii NormalGravity::radii_from_sin_lat(double s) const {
+  const double w2 = 1.0 - impl_->e2 * s * s;
+  return {impl_->a * (1.0 - impl_->e2) / (w2 * std::sqrt(w2)), impl_->a / std::sqrt(w2)};
+}
+
 WaterColumn::WaterColumn(double rho_w_kgm3, double geoid_height_m, double exterior_gradient_mgal_per_m,
                          const NormalGravity& field)
     : field_(&field), rho_w_kgm3_(rho_w_kgm3), geoid_height_m_(geoid_height_m) {

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -149,6 +150,34 @@ TEST(EotvosProperties, UpComponentOfCoriolisTransportIsMinusEotvos) {
       }
     }
   }
+}
+
+// coriolis_transport_enu shares one sin φ between the Earth rate and the radii: it must stay the
+// composition of earth_rate_enu and transport_rate_enu bit for bit (the track files depend on it).
+TEST(EotvosProperties, CoriolisTransportIsTheCompositionBitForBit) {
+  std::uint64_t state = 88172645463325252ULL;  // xorshift64: reproducible, no <random> distribution
+  const auto uniform = [&](double lo, double hi) {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (int i = 0; i < 200000; ++i) {
+    const double lat = i == 0 ? 90.0 : i == 1 ? -90.0 : i == 2 ? 0.0 : uniform(-90.0, 90.0);
+    const double h = uniform(-11000.0, 3000.0);
+    const Eigen::Vector3d v(uniform(-30.0, 30.0), uniform(-30.0, 30.0), uniform(-3.0, 3.0));
+    const Eigen::Vector3d composed = (2.0 * m::earth_rate_enu(lat) + m::transport_rate_enu(lat, h, v)).cross(v);
+    const Eigen::Vector3d c = m::coriolis_transport_enu(lat, h, v);
+    for (int k = 0; k < 3; ++k) {
+      if (std::isnan(composed[k])) {
+        EXPECT_TRUE(std::isnan(c[k])) << lat;
+      } else {
+        ASSERT_EQ(c[k], composed[k]) << "lat " << lat << " h " << h << " v " << v.transpose() << " axis " << k;
+      }
+    }
+  }
+  for (double lat : {90.5, -91.0, std::nan("")})
+    EXPECT_THROW(m::coriolis_transport_enu(lat, 0.0, Eigen::Vector3d(1, 1, 0)), std::invalid_argument) << lat;
 }
 
 TEST(EotvosProperties, BadLatitudeThrows) {

@@ -124,6 +124,53 @@ TEST(Frames, BodyToEnuIsARotation) {
   }
 }
 
+// body_to_enu is written out element by element (frames.cpp); it must equal Titterton & Weston's
+// product Rz(ψ)·Ry(θ)·Rx(φ) between the NED↔ENU / FRD↔RFU swaps, as Eigen multiplies the matrices, to
+// the last bit (the track files depend on it; a zero's sign aside, which no later step can see).
+TEST(Frames, BodyToEnuEqualsTheProductOfTheThreeRotationsBitForBit) {
+  const auto rz = [](double a) {
+    Eigen::Matrix3d m;
+    m << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+    return m;
+  };
+  const auto ry = [](double a) {
+    Eigen::Matrix3d m;
+    m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
+    return m;
+  };
+  const auto rx = [](double a) {
+    Eigen::Matrix3d m;
+    m << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
+    return m;
+  };
+  Eigen::Matrix3d t;
+  t << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  std::mt19937_64 gen(20261225);
+  std::uniform_real_distribution<double> heading(0.0, 2.0 * kPi), pitch(-0.5 * kPi, 0.5 * kPi), roll(-kPi, kPi);
+  std::uniform_real_distribution<double> wide(-10.0, 10.0);
+  const double special[] = {0.0, -0.0, 0.5 * kPi, -0.5 * kPi, kPi, -kPi, 1e-300, 2.0 * kPi};
+  int mismatches = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    double h, p, r;
+    if (i < 512) {  // every triple of the special angles
+      h = special[i % 8];
+      p = special[(i / 8) % 8];
+      r = special[(i / 64) % 8];
+    } else if (i % 2 == 0) {
+      h = heading(gen), p = pitch(gen), r = roll(gen);
+    } else {
+      h = wide(gen), p = wide(gen), r = wide(gen);
+    }
+    const Eigen::Matrix3d want = t * (rz(h) * ry(p) * rx(r)) * t;
+    const Eigen::Matrix3d got = body_to_enu(h, p, r);
+    for (int k = 0; k < 9; ++k)
+      if (!(got(k) == want(k))) {
+        if (++mismatches <= 5) ADD_FAILURE() << "h " << h << " p " << p << " r " << r << " element " << k << ": " << got(k) << " vs " << want(k);
+      }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
 TEST(Frames, AttitudeRoundTripRandom) {
   std::mt19937 gen(4);
   std::uniform_real_distribution<double> heading(-4 * kPi, 4 * kPi);  // wraps several times

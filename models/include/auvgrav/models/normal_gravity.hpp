@@ -57,6 +57,12 @@ class NormalGravity {
   /// Meridian radius of curvature R_M and prime-vertical radius R_N of the WGS84 ellipsoid, metres.
   double meridian_radius_m(double lat_deg) const;
   double prime_vertical_radius_m(double lat_deg) const;
+  /// Both radii from sin φ (the caller has it and has checked φ): the same expressions, the same bits.
+  struct Radii {
+    double meridian_m;
+    double prime_vertical_m;
+  };
+  Radii radii_from_sin_lat(double sin_lat) const;
 
   ~NormalGravity();
   NormalGravity(const NormalGravity&) = delete;
