@@ -922,9 +922,10 @@ CalibrationModel::Evaluation CalibrationModel::evaluate(std::int64_t t_ns, doubl
   // The expressions of drift_error_mps2 (DriftModel::error_mps2), thermal_error_mps2
   // (ThermalModel::error_mps2), gradient and sigma_mps2, in their order: the same bits.
   const double dt = elapsed_day(t_ns);
-  const double b0 = parameter(Parameter::kB0).value, b1 = parameter(Parameter::kB1).value;
-  const double a = parameter(Parameter::kA).value, tau = parameter(Parameter::kTau).value;
-  const double c = parameter(Parameter::kC).value, d = parameter(Parameter::kD).value;
+  const auto value = [this](Parameter p) { return c_.parameters[static_cast<std::size_t>(p)].value; };  // (no copy: per epoch)
+  const double b0 = value(Parameter::kB0), b1 = value(Parameter::kB1);
+  const double a = value(Parameter::kA), tau = value(Parameter::kTau);
+  const double c = value(Parameter::kC), d = value(Parameter::kD);
   const double e = std::exp(-dt / tau);
   Evaluation r;
   r.drift_mps2 = b0 + b1 * dt + (dt < 0 ? 0.0 : a) * (1.0 - e);

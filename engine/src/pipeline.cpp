@@ -144,15 +144,17 @@ class NoiseEstimator {
     ++blocks_;
     const double w = 1.0 / static_cast<double>(std::min<std::int64_t>(blocks_, 64));
     log_est_ = blocks_ == 1 ? std::log(b_pos) : (1 - w) * log_est_ + w * std::log(b_pos);
+    value_ = std::exp(log_est_);  // once per block, not at every node that reads it
   }
   bool ready() const { return blocks_ > 0; }
-  double value() const { return std::exp(log_est_); }
+  double value() const { return value_; }
 
  private:
   std::array<double, kBlock> block_{};
   std::size_t n_ = 0;
   std::int64_t blocks_ = 0;
   double log_est_ = 0;
+  double value_ = 1.0;  // exp(log_est_)
 };
 
 }  // namespace
