@@ -102,6 +102,15 @@ class Ring {
     head_ = (head_ + 1) & mask_;
     --size_;
   }
+  std::size_t capacity() const { return buf_.size(); }
+  // Twice the capacity, the same elements in the same order (one allocation: not for a hot path).
+  void grow() {
+    std::vector<T> b(2 * buf_.size());
+    for (std::size_t i = 0; i < size_; ++i) b[i] = (*this)[i];
+    buf_.swap(b);
+    mask_ = buf_.size() - 1;
+    head_ = 0;
+  }
 
  private:
   std::vector<T> buf_;
@@ -208,9 +217,20 @@ struct Pipeline::Impl {
   Ring<NavNode> nodes{8192};
 
   // Triax.
-  Ring<TriaxSample> queue{1 << 15};
+  // Triax samples waiting for the navigation that covers them, each with dT/dt as of its own time (the
+  // temperatures up to it: not those that arrived while it waited, which depend on how triax and nav
+  // arrivals interleave, and ran 15 s ahead with the velocity smoothing).
+  struct QueuedTriax {
+    TriaxSample s;
+    double dtemp_dt_Kps = 0;
+  };
+  Ring<QueuedTriax> queue{1 << 15};
   std::int64_t last_triax_t = INT64_MIN;
   std::uint32_t pending_flags = 0;
+  // The temperatures of the last 60 s and the one before them (dT/dt). The ring starts at 4 096 (68 Hz
+  // for 60 s) and doubles when a faster logger fills it, up to kMaxTemps (17 kHz); at 100 Hz it had cut
+  // the window to 41 s before.
+  static constexpr std::size_t kMaxTemps = std::size_t{1} << 20;
   Ring<std::pair<std::int64_t, double>> temps{4096};
 
   // Tide cache: kTideStepNs grid, linear interpolation (see tide_correction).
@@ -761,10 +781,15 @@ struct Pipeline::Impl {
     if (last_triax_t != INT64_MIN && seconds_from_ns(s.t_ns - last_triax_t) > cfg.max_triax_gap_s) ++counters.triax_gaps;
     last_triax_t = s.t_ns;
     // Temperature history for dT/dt (causal, over ~60 s).
+    if (temps.full() && temps.capacity() < kMaxTemps && seconds_from_ns(s.t_ns - temps[1].first) < 60.0) temps.grow();
     temps.push_back({s.t_ns, s.temp_degC});
     while (temps.size() > 2 && seconds_from_ns(s.t_ns - temps[1].first) >= 60.0) temps.pop_front();
     if (!windows.empty() && !in_windows(s.t_ns)) return;
-    queue.push_back(s);
+    const double dtemp_dt = temps.size() >= 2 && temps.back().first > temps.front().first
+                                ? (temps.back().second - temps.front().second) /
+                                      seconds_from_ns(temps.back().first - temps.front().first)
+                                : 0.0;
+    queue.push_back({s, dtemp_dt});
     if (queue.full()) drain_triax(true);
     drain_triax(false);
   }
@@ -799,10 +824,10 @@ struct Pipeline::Impl {
   // navigation can no longer cover.
   void drain_triax(bool force) {
     while (!queue.empty()) {
-      const TriaxSample& s = queue.front();
-      const bool covered = !nodes.empty() && nodes.back().t_ns >= s.t_ns;
+      const QueuedTriax& q = queue.front();
+      const bool covered = !nodes.empty() && nodes.back().t_ns >= q.s.t_ns;
       if (!covered && !force) return;
-      process_triax(s);
+      process_triax(q.s, q.dtemp_dt_Kps);
       queue.pop_front();
       force = false;
     }
@@ -826,7 +851,7 @@ struct Pipeline::Impl {
     return tide_v0 + (tide_v1 - tide_v0) * (static_cast<double>(t_ns - node) / static_cast<double>(kTideStepNs));
   }
 
-  void process_triax(const TriaxSample& s) {
+  void process_triax(const TriaxSample& s, double dtemp_dt_Kps) {
     // Find the nav nodes bracketing s.t_ns in one segment.
     while (nodes.size() >= 2 && nodes[1].t_ns < s.t_ns) nodes.pop_front();
     const bool exact = !nodes.empty() && nodes[0].t_ns == s.t_ns;
@@ -925,10 +950,7 @@ struct Pipeline::Impl {
     e.free_water_mps2 = ch[kFwCh];
     e.tide_mps2 = tide_correction(t_epoch, lat, lon, depth);
     e.temp_degC = s.temp_degC;
-    e.dtemp_dt_Kps = temps.size() >= 2 && temps.back().first > temps.front().first
-                         ? (temps.back().second - temps.front().second) /
-                               seconds_from_ns(temps.back().first - temps.front().first)
-                         : 0.0;
+    e.dtemp_dt_Kps = dtemp_dt_Kps;
     double cal_sigma = 0.0;
     if (have_calibration) {
       const auto c = calib.evaluate(t_epoch, e.temp_degC, e.dtemp_dt_Kps);
