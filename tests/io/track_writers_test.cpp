@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -609,3 +610,63 @@ TEST_F(TrackWritersTest, AppendRefusesFilesItCannotContinue) {
   opt.cut_to = at;
   expect_refused(opt, "file missing but the checkpoint has points");
 }
+
+// The writers format each double through a per-thread memo of the last values' text (track_writers.cpp,
+// ShortestMemo: 64 slots by the bits). Values drawn from a pool of 300 (hits, misses, two values in one
+// slot) and fresh random ones: every number in the CSV and in the GeoJSON coordinates must be
+// std::to_chars's shortest text of the value written, as without the memo.
+TEST_F(TrackWritersTest, NumbersAreTheShortestTextOfTheirValueThroughTheMemo) {
+  std::mt19937_64 gen(1225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> pool(300);
+  for (auto& v : pool) v = u(gen) * std::pow(10.0, static_cast<double>(gen() % 12) - 4.0);
+  pool[0] = -0.0;
+  pool[1] = 0.0;
+  pool[2] = 1e-300;
+  const auto pick = [&]() { return gen() % 4 == 0 ? u(gen) * 1e3 : pool[gen() % pool.size()]; };
+  std::vector<TrackPoint> pts(4000, known_point());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    pts[i].t_ns += static_cast<std::int64_t>(i) * 10'000'000'000;
+    pts[i].lat_deg = std::fmod(pick(), 90.0);
+    pts[i].lon_deg = std::fmod(pick(), 180.0);
+    pts[i].depth_m = pick();
+    pts[i].heading_deg = pick();
+    pts[i].speed_mps = pick();
+    pts[i].half_wavelength_m = pick();
+  }
+  const std::string out = path("memo");
+  {
+    TrackWriterSet set(out);
+    for (const auto& p : pts) set.write(p);
+    set.close();
+  }
+  const auto shortest = [](double v) {
+    char b[64];
+    const auto r = std::to_chars(b, b + sizeof b, v);
+    return std::string(b, r.ptr);
+  };
+  const auto csv = lines(out + "/anomaly.csv");
+  ASSERT_EQ(csv.size(), pts.size() + 1);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto f = split(csv[i + 1], ',');
+    ASSERT_GE(f.size(), 8u);
+    ASSERT_EQ(f[1], shortest(pts[i].lat_deg)) << i;
+    ASSERT_EQ(f[2], shortest(pts[i].lon_deg)) << i;
+    ASSERT_EQ(f[3], shortest(pts[i].depth_m)) << i;
+    ASSERT_EQ(f[5], shortest(pts[i].heading_deg)) << i;
+    ASSERT_EQ(f[6], shortest(pts[i].speed_mps)) << i;
+    ASSERT_EQ(f[f.size() - 2], shortest(pts[i].half_wavelength_m)) << i;
+  }
+  // The GeoJSON points' coordinates, in order: "coordinates":[lon,lat]
+  const std::string g = slurp(out + "/anomaly.geojson");
+  const std::string key = "\"coordinates\":[";
+  std::size_t at = 0, n = 0;
+  for (; (at = g.find(key, at)) != std::string::npos; ++n) {
+    at += key.size();
+    const std::size_t end = g.find(']', at);
+    ASSERT_LT(n, pts.size());
+    ASSERT_EQ(g.substr(at, end - at), shortest(pts[n].lon_deg) + "," + shortest(pts[n].lat_deg)) << n;
+  }
+  EXPECT_EQ(n, pts.size());
+}
+

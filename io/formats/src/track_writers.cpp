@@ -8,19 +8,53 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <system_error>
 
 namespace auvgrav::io {
 
 namespace detail {
+
+/// The shortest text of the last doubles formatted on this thread, by their bits (direct-mapped, 64
+/// entries): the track writers write the same values of a point in several files (the CSV, the GeoJSON
+/// point and its line; lat and lon twice in the GeoJSON), so all but the first copy is a look-up instead
+/// of a formatting. The text is format_shortest's, so the files are the same bytes
+/// (io_track_writers_test compares with the numbers formatted afresh).
+class ShortestMemo {
+ public:
+  char* write(double v, char* out) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    Entry& e = entries_[(bits * 0x9E3779B97F4A7C15ULL) >> 58];
+    if (e.len != 0 && e.bits == bits) {
+      std::memcpy(out, e.text, sizeof e.text);  // (fixed size: the caller reserved 32 bytes)
+      return out + e.len;
+    }
+    char* const end = format_shortest(v, out);
+    e.bits = bits;
+    e.len = static_cast<std::uint8_t>(end - out);
+    std::memcpy(e.text, out, sizeof e.text);
+    return end;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t bits = 0;
+    std::uint8_t len = 0;  // 0: empty (a number's text has at least one character)
+    char text[32] = {};
+  };
+  std::array<Entry, 64> entries_{};
+};
 
 /// Buffered writer over a FILE* it owns. Number formatting with std::to_chars (no allocation).
 class OutFile {
@@ -72,10 +106,11 @@ class OutFile {
     std::memcpy(buf_.get() + len_, s.data(), s.size());
     len_ += s.size();
   }
-  /// Shortest round-trip form (format_shortest: std::to_chars's text, faster).
+  /// Shortest round-trip form (format_shortest: std::to_chars's text, faster), through this thread's memo.
   void num(double v) {
+    static thread_local ShortestMemo memo;
     reserve(32);
-    len_ = static_cast<std::size_t>(format_shortest(v, buf_.get() + len_) - buf_.get());
+    len_ = static_cast<std::size_t>(memo.write(v, buf_.get() + len_) - buf_.get());
   }
   /// Fixed decimals; "-0.000" is written "0.000".
   void fixed(double v, int decimals) {
