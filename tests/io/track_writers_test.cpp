@@ -670,3 +670,30 @@ TEST_F(TrackWritersTest, NumbersAreTheShortestTextOfTheirValueThroughTheMemo) {
   EXPECT_EQ(n, pts.size());
 }
 
+// MGD77T rounds the time to its 1e-4-min tick and splits it into a date and a time of day. At both ends of
+// the int64 ns range (1677-09-21 and 2262-04-11) that must stay in range: the start of the first day is
+// before −2⁶³ ns, and rounding up the last 3 ms would pass 2⁶³ − 1 (the sanitizer pass runs this under
+// UBSan; format_time had the first overflow, fuzz_time found it).
+TEST_F(TrackWritersTest, Mgd77tDatesAtBothEndsOfTheTimeRange) {
+  TrackPoint lo = known_point(), hi = known_point();
+  lo.t_ns = std::numeric_limits<std::int64_t>::min();
+  hi.t_ns = std::numeric_limits<std::int64_t>::max();
+  {
+    Mgd77tWriter w(path("ends.m77t"), survey("END"));
+    w.write(lo);
+    w.write(hi);
+    w.close();
+  }
+  const auto all = lines(path("ends.m77t"));
+  ASSERT_EQ(all.size(), 4u);
+  const auto a = split(all[2], '\t'), b = split(all[3], '\t');
+  ASSERT_GE(a.size(), 4u);
+  ASSERT_GE(b.size(), 4u);
+  // −2⁶³ ns is 1677-09-21T00:12:43.145224192Z: 00 h 12.7191 min, rounded to the tick (TIME is the number
+  // hhmm.mmmm, so without leading zeros, as tab-separated MGD77T writes it).
+  EXPECT_EQ(a[2], "16770921");
+  EXPECT_EQ(a[3], "12.7191");
+  // 2⁶³ − 1 ns is 2262-04-11T23:47:16.854775807Z (the last 3 ms saturate: the tick before).
+  EXPECT_EQ(b[2], "22620411");
+  EXPECT_EQ(b[3], "2347.2809");
+}

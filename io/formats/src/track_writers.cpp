@@ -856,11 +856,15 @@ void Mgd77tWriter::write(const engine::TrackPoint& p) {
   o.put(survey_id_);
   o.put("\t0\t");
   // 3 DATE, 4 TIME: round to the TIME resolution (1e-4 min = 6 ms) first, so 23:59:59.998 becomes the next day
+  // (In the int64 range throughout: the rounding saturates in the last 3 ms before 2262-04-11, and the day's
+  // date and time of day come from tr itself, not from the day's start, which is before −2⁶³ ns on the
+  // first day, 1677-09-21; format_time had that overflow, fuzz_time found it.)
   constexpr std::int64_t kTick = 6'000'000;
-  const std::int64_t tr = floor_div(p.t_ns + kTick / 2, kTick) * kTick;
+  const std::int64_t t_sat = std::min(p.t_ns, std::numeric_limits<std::int64_t>::max() - kTick / 2);
+  const std::int64_t tr = floor_div(t_sat + kTick / 2, kTick) * kTick;
   const std::int64_t day = floor_div(tr, kNsPerDay);
   if (day != cached_day_) {
-    const std::string iso = models::format_iso8601_utc_ns(day * kNsPerDay);  // YYYY-MM-DDT…
+    const std::string iso = models::format_iso8601_utc_ns(tr);  // YYYY-MM-DDT…
     std::memcpy(date_, iso.data(), 4);
     std::memcpy(date_ + 4, iso.data() + 5, 2);
     std::memcpy(date_ + 6, iso.data() + 8, 2);
@@ -868,7 +872,9 @@ void Mgd77tWriter::write(const engine::TrackPoint& p) {
   }
   o.put(std::string_view(date_, 8));
   o.put('\t');
-  const std::int64_t ticks = (tr - day * kNsPerDay) / kTick;  // 1e-4 min since midnight
+  std::int64_t in_day = tr % kNsPerDay;
+  if (in_day < 0) in_day += kNsPerDay;
+  const std::int64_t ticks = in_day / kTick;  // 1e-4 min since midnight
   const std::int64_t hh = ticks / 600'000;
   const std::int64_t mm = (ticks / 10'000) % 60;
   const std::int64_t frac = ticks % 10'000;
