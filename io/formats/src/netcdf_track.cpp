@@ -89,7 +89,7 @@ NetcdfTrackWriter::NetcdfTrackWriter(const std::string& path, const NetcdfTrackO
       int v = -1;
       check(nc_def_var(ncid_, d.name, NC_DOUBLE, 1, &obs, &v), path, d.name);
       check(nc_def_var_chunking(ncid_, v, NC_CHUNKED, &chunk), path, d.name);
-      check(nc_def_var_deflate(ncid_, v, 1, 1, 4), path, d.name);
+      check(nc_def_var_deflate(ncid_, v, 1, 1, 1), path, d.name);
       const std::string name(d.name);
       if (name != "time") double_att(ncid_, v, "_FillValue", nan, path);  // CF: no missing times
       text_att(ncid_, v, "units", d.units, path);
