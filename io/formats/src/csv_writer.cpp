@@ -2,6 +2,7 @@
 
 #include "auvgrav/models/time.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -91,6 +92,36 @@ void write_width(std::uint64_t v, int width, char* p) {
   write_width32(static_cast<std::uint32_t>(v), width, p);
 }
 }  // namespace
+
+char* format_fixed(double v, int decimals, char* out) {
+  static constexpr double kScale[10] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};  // exact doubles
+  if (decimals >= 0 && decimals <= 9 && std::isfinite(v)) {
+    const double P = kScale[decimals];
+    const double p = v * P;
+    if (std::abs(p) < 0x1p52) {
+      // p = v·P rounded; below 2⁵² its ulp u ≤ 1/2 divides both p and the integer r nearest to it, so
+      // p − r is exact and, unless it is ±1/2, at most 1/2 − u from r, while the exact v·P is within u/2
+      // of p: v·P rounds to r too. At ±1/2 (a tie in p, whatever the exact product) std::to_chars decides.
+      const double r = std::nearbyint(p);
+      if (std::abs(p - r) < 0.5) {
+        char* q = out;
+        if (std::signbit(v)) *q++ = '-';
+        const auto n = static_cast<std::uint64_t>(std::abs(r));
+        const std::uint64_t whole = n / kPow10[decimals], frac = n % kPow10[decimals];
+        const int w = whole == 0 ? 1 : count_digits(whole);
+        write_width(whole, w, q);
+        q += w;
+        if (decimals > 0) {
+          *q++ = '.';
+          write_width(frac, decimals, q);
+          q += decimals;
+        }
+        return q;
+      }
+    }
+  }
+  return std::to_chars(out, out + 311 + std::max(decimals, 0), v, std::chars_format::fixed, decimals).ptr;
+}
 
 char* format_shortest(double v, char* out) {
   if (!std::isfinite(v) || v == 0.0) return std::to_chars(out, out + 32, v).ptr;  // nan, inf, ±0

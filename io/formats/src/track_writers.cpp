@@ -114,10 +114,9 @@ class OutFile {
   }
   /// Fixed decimals; "-0.000" is written "0.000".
   void fixed(double v, int decimals) {
-    reserve(64);
+    reserve(311 + static_cast<std::size_t>(std::max(decimals, 0)));  // (format_fixed: DBL_MAX has 309 digits)
     char* const b = buf_.get() + len_;
-    const auto r = std::to_chars(b, b + 64, v, std::chars_format::fixed, decimals);
-    std::size_t n = static_cast<std::size_t>(r.ptr - b);
+    std::size_t n = static_cast<std::size_t>(format_fixed(v, decimals, b) - b);  // std::to_chars's text
     if (n > 1 && b[0] == '-') {
       bool zero = true;
       for (std::size_t i = 1; i < n; ++i) zero = zero && (b[i] == '0' || b[i] == '.');

@@ -58,6 +58,15 @@ inline constexpr std::string_view kTruthHeader =
 /// `out`; returns the end.
 char* format_shortest(double v, char* out);
 
+/// Fixed-point text of a finite v with `decimals` digits after the point, byte for byte what
+/// std::to_chars(first, last, v, std::chars_format::fixed, decimals) writes (the correctly rounded
+/// decimal of v's exact binary value, "-" for a negative v even when the digits are all 0). For 0–9
+/// decimals and |v|·10^decimals < 2⁵², the digits come from v·10^decimals rounded to the nearest integer
+/// (provably the correct rounding unless the rounded product is a half); a half, and every other case, is
+/// left to std::to_chars (about 10× the instructions). Checked against std::to_chars on millions of values
+/// (io_shortest_double_test). Needs 311 + decimals chars at `out` (DBL_MAX has 309 digits); returns the end.
+char* format_fixed(double v, int decimals, char* out);
+
 /// Buffered line writer with allocation-free number and time formatting (std::to_chars, shortest
 /// round-trip doubles; times as ISO 8601 with 9 fractional digits, the date part cached per day).
 class CsvWriter {
