@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -531,10 +532,23 @@ std::size_t LowPassFilter::push(std::int64_t t_ns, const double* values, std::ui
   // The row, mirrored at slot p and p + N; the per-channel counts only for a row that holds a non-finite
   // value (row_nonfinite_ tells the eviction above whether it has to look).
   double* row = &values_[p * channels_];
-  std::copy(values, values + channels_, row);
-  std::copy(values, values + channels_, row + n * channels_);
   std::uint32_t bad_in_row = 0;
-  for (std::size_t c = 0; c < channels_; ++c) bad_in_row += std::isfinite(values[c]) ? 0u : 1u;
+  if (channels_ == kLowPassPipelineChannels) {
+    // The pipeline's rows: fixed-size copies (no memmove call per row), and the finiteness from the sum,
+    // which is finite only if every value is (a NaN or ±inf makes it NaN or ±inf; an overflow to inf
+    // makes it count one by one below).
+    constexpr std::size_t C = kLowPassPipelineChannels;
+    std::memcpy(row, values, C * sizeof(double));
+    std::memcpy(row + n * C, values, C * sizeof(double));
+    double sum = 0.0;
+    for (std::size_t c = 0; c < C; ++c) sum += values[c];
+    if (!std::isfinite(sum))
+      for (std::size_t c = 0; c < C; ++c) bad_in_row += std::isfinite(values[c]) ? 0u : 1u;
+  } else {
+    std::copy(values, values + channels_, row);
+    std::copy(values, values + channels_, row + n * channels_);
+    for (std::size_t c = 0; c < channels_; ++c) bad_in_row += std::isfinite(values[c]) ? 0u : 1u;
+  }
   row_nonfinite_[p] = bad_in_row;
   if (bad_in_row != 0) {
     for (std::size_t c = 0; c < channels_; ++c) {

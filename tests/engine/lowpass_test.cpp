@@ -651,3 +651,52 @@ TEST(LowPassFilter, SweepOfCompleteWindowsEqualsEachChannelsOwnSum) {
     EXPECT_GT(complete, 50) << channels;
   }
 }
+
+// The pipeline's rows (kLowPassPipelineChannels) take their finiteness from the row's sum (lowpass.cpp,
+// push). With NaN, +inf and −inf in some channels, and rows of finite values whose sum overflows to inf,
+// every channel must come out as a one-channel filter fed that channel alone gives it (the generic path):
+// the same bits, support and flags.
+TEST(LowPassFilter, PipelineRowsWithNonFiniteValuesEqualOneChannelFilters) {
+  constexpr std::size_t C = kLowPassPipelineChannels;
+  const LowPassDesign d(LowPassKind::kBlackman, 30.0, 0.05);
+  LowPassConfig cfg;
+  cfg.channels = C;
+  cfg.output_interval_s = 2.0;
+  cfg.emit_edges = true;
+  const int n = 6000;
+  std::mt19937_64 rng(24);
+  std::normal_distribution<double> n01;
+  std::vector<std::vector<double>> x(n, std::vector<double>(C));
+  for (int i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < C; ++c) x[static_cast<std::size_t>(i)][c] = 9.8 + 1e-3 * n01(rng);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int i : {100, 1500, 1501, 3333}) x[static_cast<std::size_t>(i)][3] = std::nan("");
+  x[2000][7] = inf;
+  x[2600][C - 1] = -inf;
+  x[2600][0] = std::nan("");
+  for (int i : {4000, 4001}) {  // all finite, but the row's sum is inf
+    x[static_cast<std::size_t>(i)][5] = 1.7e308;
+    x[static_cast<std::size_t>(i)][6] = 1.7e308;
+  }
+  LowPassFilter all(d, cfg);
+  const auto outs = run(all, kT0, 50'000'000, n, [&](int i, std::size_t c) { return x[static_cast<std::size_t>(i)][c]; });
+  ASSERT_GT(outs.size(), 100u);
+  int rejected = 0;
+  for (const auto& o : outs) rejected += (o.flags & kFlagRejectedInput) ? 1 : 0;
+  EXPECT_GT(rejected, 10);
+  for (std::size_t c = 0; c < C; ++c) {
+    LowPassConfig one = cfg;
+    one.channels = 1;
+    LowPassFilter f(d, one);
+    const auto o1 = run(f, kT0, 50'000'000, n, [&](int i, std::size_t) { return x[static_cast<std::size_t>(i)][c]; });
+    ASSERT_EQ(o1.size(), outs.size()) << c;
+    for (std::size_t k = 0; k < outs.size(); ++k) {
+      ASSERT_EQ(outs[k].t_ns, o1[k].t_ns) << c << " " << k;
+      ASSERT_EQ(outs[k].sup[c], o1[k].sup[0]) << "channel " << c << " output " << k;
+      const bool both_nan = std::isnan(outs[k].v[c]) && std::isnan(o1[k].v[0]);
+      ASSERT_TRUE(both_nan || std::memcmp(&outs[k].v[c], &o1[k].v[0], sizeof(double)) == 0)
+          << "channel " << c << " output " << k << ": " << outs[k].v[c] << " vs " << o1[k].v[0];
+    }
+  }
+  EXPECT_EQ(all.stats().nonfinite_values, 7u);
+}
