@@ -266,7 +266,11 @@ std::uint32_t LowPassFilter::window_flags() const {
 std::int64_t LowPassFilter::time_of(std::int64_t idx) const {
   if (idx < 0) return t0_ns_ + idx * dt_ns_;                     // before the segment: nominal
   if (idx >= n_) return t_last_ns_ + (idx - (n_ - 1)) * dt_ns_;  // after it: nominal
-  if (idx >= n_ - n_taps_) return t_[static_cast<std::size_t>(idx % n_taps_)];
+  if (idx >= n_ - n_taps_) {  // slot idx % N, from slot_ = n_ % N (idx is 1 … N samples back)
+    std::int64_t j = slot_ - (n_ - idx);
+    if (j < 0) j += n_taps_;
+    return t_[static_cast<std::size_t>(j)];
+  }
   assert(idx == n_ - 1 - n_taps_ && "time of a sample that has left the ring");
   return t_evicted_ns_;
 }
@@ -496,6 +500,7 @@ void LowPassFilter::end_segment() {
   if (n_ == 0) return;
   for (std::int64_t s = n_ - n_taps_ + 1; s <= n_ - 1; ++s) consider_window(s, true);
   n_ = 0;
+  slot_ = 0;
   std::fill(nonfinite_.begin(), nonfinite_.end(), 0);
 }
 
@@ -517,7 +522,7 @@ std::size_t LowPassFilter::push(std::int64_t t_ns, const double* values, std::ui
     }
   }
   const auto n = static_cast<std::size_t>(n_taps_);
-  const auto p = static_cast<std::size_t>(n_ % n_taps_);
+  const auto p = static_cast<std::size_t>(slot_);  // n_ % N
   if (n_ == 0) t0_ns_ = t_ns;
   if (n_ >= n_taps_) {  // slot p holds sample n_ − N, which leaves the window
     t_evicted_ns_ = t_[p];
@@ -558,6 +563,7 @@ std::size_t LowPassFilter::push(std::int64_t t_ns, const double* values, std::ui
   }
   t_last_ns_ = t_ns;
   ++n_;
+  if (++slot_ == n_taps_) slot_ = 0;
   consider_window(n_ - n_taps_, false);
   return ready_count_;
 }
@@ -571,6 +577,7 @@ std::size_t LowPassFilter::flush() {
 
 void LowPassFilter::reset() {
   n_ = 0;
+  slot_ = 0;
   std::fill(nonfinite_.begin(), nonfinite_.end(), 0);
   ready_head_ = ready_count_ = 0;
 }

@@ -841,8 +841,14 @@ struct Pipeline::Impl {
   // Checked against the direct evaluation on every epoch of a survey (engine_tide_grid_test).
   double tide_correction(std::int64_t t_ns, double lat, double lon, double depth) {
     if (!cfg.tide) return 0.0;
-    std::int64_t node = (t_ns / kTideStepNs) * kTideStepNs;  // floor, also before 1970
-    if (node > t_ns) node -= kTideStepNs;
+    std::int64_t node = tide_t0;
+    // (Within the last node's minute it is the same node: no division. The unsigned difference of t ≥ t0 is
+    // exact however far apart they are.)
+    if (tide_t0 == INT64_MIN || t_ns < tide_t0 ||
+        static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(tide_t0) >= static_cast<std::uint64_t>(kTideStepNs)) {
+      node = (t_ns / kTideStepNs) * kTideStepNs;  // floor, also before 1970
+      if (node > t_ns) node -= kTideStepNs;
+    }
     if (node != tide_t0) {
       tide_t0 = node;
       tide_v0 = models::longman_tide(node, lat, lon, -depth).correction_mps2();

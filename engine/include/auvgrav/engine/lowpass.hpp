@@ -248,6 +248,7 @@ class LowPassFilter {
   std::vector<double> values_;
   std::vector<std::size_t> nonfinite_;
   std::int64_t n_ = 0;             // samples in the current segment
+  std::int64_t slot_ = 0;          // n_ % N, kept as n_ moves (no 64-bit division per sample)
   std::int64_t t0_ns_ = 0;         // first sample time of the segment
   std::int64_t t_last_ns_ = 0;     // newest sample time
   std::int64_t t_evicted_ns_ = 0;  // time of sample n_ − 1 − N (left the ring at the last push)
