@@ -198,7 +198,8 @@ struct Pipeline::Impl {
     // Σ_j s_j² / n_nodes (30 % missing fixes: ≈ 1.4, σ ≈ 1.2×). See resample.
     double noise_q = 0;
   };
-  std::vector<GridSample> ring;  // sample j of the segment at ring[j % ring.size()]
+  std::vector<GridSample> ring;  // sample j of the segment at ring[j & ring_mask] (a power of two: no division)
+  std::size_t ring_mask = 0;
   std::int64_t seg_count = 0;    // grid samples pushed in this segment
   std::int64_t next_centre = 1;  // the next node to form (index in the segment)
   int vel_half = 1;              // K: half-width of the velocity slope window, grid steps
@@ -484,7 +485,7 @@ struct Pipeline::Impl {
 
   double grid_last_col = 0;  // column sum of the interpolation weights of grid_last (the last fix) so far
   void assign_noise_q(double col) {
-    if (seg_count > 0) ring[static_cast<std::size_t>((seg_count - 1) % static_cast<std::int64_t>(ring.size()))].noise_q += col * col;
+    if (seg_count > 0) ring[static_cast<std::size_t>(seg_count - 1) & ring_mask].noise_q += col * col;
   }
   void resample(const NavSample& s, bool gap) {
     if (gap || !grid_have) {
@@ -582,9 +583,12 @@ struct Pipeline::Impl {
                      : 1;
       lever_half = h > 0 ? std::max(1, static_cast<int>(std::llround(0.5 * kLeverSmoothing_s / h))) : 1;
       node_half = std::max(vel_half, lever_half);
-      ring.resize(static_cast<std::size_t>(2 * node_half + 2));
+      std::size_t cap = 4;
+      while (cap < static_cast<std::size_t>(2 * node_half + 2)) cap *= 2;
+      ring.resize(cap);
+      ring_mask = cap - 1;
     }
-    GridSample& g = ring[static_cast<std::size_t>(seg_count % static_cast<std::int64_t>(ring.size()))];
+    GridSample& g = ring[static_cast<std::size_t>(seg_count) & ring_mask];
     g.s = s;
     g.C = body_to_enu(s);
     g.L = g.C * lever;
@@ -636,7 +640,7 @@ struct Pipeline::Impl {
     slope_c = c;
     slope_w = w;
   }
-  const GridSample& at(std::int64_t j) const { return ring[static_cast<std::size_t>(j % static_cast<std::int64_t>(ring.size()))]; }
+  const GridSample& at(std::int64_t j) const { return ring[static_cast<std::size_t>(j) & ring_mask]; }  // j >= 0
 
   // The lever arm's acceleration is the second derivative of L = C l from the fixes' attitude. The
   // attitude's white noise δ makes that derivative noisy (≈ δ·|l|·√6/h² per node), and the node's own
@@ -659,7 +663,7 @@ struct Pipeline::Impl {
       const double m = wl, cbar = m * (m + 1.0) / 3.0;
       const double den = m * (m + 1.0) * (2.0 * m + 1.0) * (2.0 * m - 1.0) * (2.0 * m + 3.0) / 45.0;  // Σ (k² − c̄)²
       const std::size_t R = ring.size();
-      std::size_t j = static_cast<std::size_t>((ic - wl) % static_cast<std::int64_t>(R));
+      std::size_t j = static_cast<std::size_t>(ic - wl) & ring_mask;
       Vector3d num = Vector3d::Zero();
       for (int k = -wl; k <= wl; ++k) {
         num += (k * k - cbar) * ring[j].L;
