@@ -98,6 +98,13 @@ class Ring {
     buf_[(head_ + size_) & mask_] = v;
     ++size_;
   }
+  // push_back's new last element, left as it was for the caller to fill in place (no copy of a large T).
+  T& push_slot() {
+    if (full()) pop_front();
+    T& slot = buf_[(head_ + size_) & mask_];
+    ++size_;
+    return slot;
+  }
   void pop_front() {
     head_ = (head_ + 1) & mask_;
     --size_;
@@ -716,7 +723,8 @@ struct Pipeline::Impl {
     iir_up.step(step_s, up);
     for (int i = 0; i < 3; ++i) x[kU + i] = up[static_cast<std::size_t>(i)];
     last_node_t = c.t_ns;
-    NavNode node;
+    NavNode& node = nodes.push_slot();  // (nothing below throws: the node is written in place)
+    node = NavNode{};
     node.t_ns = c.t_ns;
     node.segment = segment;
     node.lat_deg = c.lat_deg;
@@ -742,7 +750,6 @@ struct Pipeline::Impl {
     up_hist[0] = up_hist[1];
     up_hist[1] = {x[kU], x[kU + 1], x[kU + 2]};
     up_hist_n = std::min(up_hist_n + 1, 2);
-    nodes.push_back(node);
   }
 
   // ---------------------------------------------------------------- triax
