@@ -42,6 +42,18 @@ Derivs central(double d_minus, double d_plus, double dt) {
           (d_plus - d_minus) / (dt * dt)};  // ÿ ≈ (y₂ − 2y₁ + y₀)/dt²
 }
 
+// ω_ie^n = ω_e (0, cos φ, sin φ): the Earth axis seen in ENU (Titterton & Weston 2004 §3.5.3, NED→ENU)
+Eigen::Vector3d earth_rate_from(double sin_lat, double cos_lat) {
+  return {0.0, kOmegaEarth_radps * cos_lat, kOmegaEarth_radps * sin_lat};
+}
+
+// ω_en^n = (−φ̇, λ̇ cos φ, λ̇ sin φ) with φ̇ = v_N/(R_M + h), λ̇ = v_E/((R_N + h) cos φ)
+// (Titterton & Weston 2004 §3.5.3 with ellipsoidal radii, §3.7.2; written in ENU)
+Eigen::Vector3d transport_rate_from(double tan_lat, const NormalGravity::Radii& r, double h_m, const Eigen::Vector3d& v_enu) {
+  return {-v_enu.y() / (r.meridian_m + h_m), v_enu.x() / (r.prime_vertical_m + h_m),
+          v_enu.x() * tan_lat / (r.prime_vertical_m + h_m)};
+}
+
 }  // namespace
 
 double eotvos_mps2(double lat_deg, double h_m, double v_east_mps, double v_north_mps) {
@@ -58,32 +70,24 @@ double eotvos_mps2(double lat_deg, double h_m, double v_east_mps, double v_north
 Eigen::Vector3d earth_rate_enu(double lat_deg) {
   check_lat(lat_deg);
   const double phi = rad_from_deg(lat_deg);
-  // ω_ie^n = ω_e (0, cos φ, sin φ): the Earth axis seen in ENU (Titterton & Weston 2004 §3.5.3, NED→ENU)
-  return {0.0, kOmegaEarth_radps * std::cos(phi), kOmegaEarth_radps * std::sin(phi)};
+  return earth_rate_from(std::sin(phi), std::cos(phi));
 }
 
 Eigen::Vector3d transport_rate_enu(double lat_deg, double h_m, const Eigen::Vector3d& v_enu) {
   const auto& field = NormalGravity::WGS84();
-  const double R_N = field.prime_vertical_radius_m(lat_deg);  // throws on a bad latitude
-  const double R_M = field.meridian_radius_m(lat_deg);
-  const double phi = rad_from_deg(lat_deg);
-  // ω_en^n = (−φ̇, λ̇ cos φ, λ̇ sin φ) with φ̇ = v_N/(R_M + h), λ̇ = v_E/((R_N + h) cos φ)
-  // (Titterton & Weston 2004 §3.5.3 with ellipsoidal radii, §3.7.2; written in ENU)
-  return {-v_enu.y() / (R_M + h_m), v_enu.x() / (R_N + h_m), v_enu.x() * std::tan(phi) / (R_N + h_m)};
+  const NormalGravity::Radii r{field.meridian_radius_m(lat_deg), field.prime_vertical_radius_m(lat_deg)};  // throw on a bad latitude
+  return transport_rate_from(std::tan(rad_from_deg(lat_deg)), r, h_m, v_enu);
 }
 
 Eigen::Vector3d coriolis_transport_enu(double lat_deg, double h_m, const Eigen::Vector3d& v_enu) {
-  // (2ω_ie + ω_en) × v (Jekeli 2001 eq. 4.88; Titterton & Weston 2004 §3.5.3): earth_rate_enu and
-  // transport_rate_enu written out with one sin φ for both and the radii (the engine calls this at every
-  // navigation node); the same expressions, so the same bits as composing the two (eotvos_test).
+  // (2ω_ie + ω_en) × v (Jekeli 2001 eq. 4.88; Titterton & Weston 2004 §3.5.3), with one sin φ for the Earth
+  // rate and both radii (the engine calls this at every navigation node): the same bits as composing
+  // earth_rate_enu and transport_rate_enu (eotvos_test).
   check_lat(lat_deg);
   const double phi = rad_from_deg(lat_deg);
-  const double s = std::sin(phi), c = std::cos(phi);
+  const double s = std::sin(phi);
   const auto r = NormalGravity::WGS84().radii_from_sin_lat(s);
-  const Eigen::Vector3d omega_ie(0.0, kOmegaEarth_radps * c, kOmegaEarth_radps * s);
-  const Eigen::Vector3d omega_en(-v_enu.y() / (r.meridian_m + h_m), v_enu.x() / (r.prime_vertical_m + h_m),
-                                 v_enu.x() * std::tan(phi) / (r.prime_vertical_m + h_m));
-  return (2.0 * omega_ie + omega_en).cross(v_enu);
+  return (2.0 * earth_rate_from(s, std::cos(phi)) + transport_rate_from(std::tan(phi), r, h_m, v_enu)).cross(v_enu);
 }
 
 Eigen::Vector3d kinematic_acceleration_enu(double lat_deg, double h_m, const Eigen::Vector3d& v_enu,

@@ -81,21 +81,17 @@ void NormalGravity::gravitation_ecef_mps2(double X_m, double Y_m, double Z_m, do
 
 double NormalGravity::meridian_radius_m(double lat_deg) const {
   check_lat(lat_deg);
-  const double s = std::sin(rad_from_deg(lat_deg));
-  const double w2 = 1.0 - impl_->e2 * s * s;
-  // R_M = a (1 − e²) / (1 − e² sin²φ)^{3/2} (Torge & Müller 2012 eq. 4.15)
-  return impl_->a * (1.0 - impl_->e2) / (w2 * std::sqrt(w2));
+  return radii_from_sin_lat(std::sin(rad_from_deg(lat_deg))).meridian_m;
 }
 
 double NormalGravity::prime_vertical_radius_m(double lat_deg) const {
   check_lat(lat_deg);
-  const double s = std::sin(rad_from_deg(lat_deg));
-  // R_N = a / (1 − e² sin²φ)^{1/2} (Torge & Müller 2012 eq. 4.15)
-  return impl_->a / std::sqrt(1.0 - impl_->e2 * s * s);
+  return radii_from_sin_lat(std::sin(rad_from_deg(lat_deg))).prime_vertical_m;
 }
 
 NormalGravity::Radii NormalGravity::radii_from_sin_lat(double s) const {
   const double w2 = 1.0 - impl_->e2 * s * s;
+  // R_M = a (1 − e²) / (1 − e² sin²φ)^{3/2}, R_N = a / (1 − e² sin²φ)^{1/2} (Torge & Müller 2012 eq. 4.15)
   return {impl_->a * (1.0 - impl_->e2) / (w2 * std::sqrt(w2)), impl_->a / std::sqrt(w2)};
 }
 
