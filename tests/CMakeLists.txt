@@ -180,6 +180,14 @@ auvgrav_stress(attitude_noise_0_05deg 94 navigation.pitch_roll_noise_deg=0.05)
 # 0.041° for a true 0.010 of each), sigma covered 99.9 % within 1σ; 70 % / 97 % with the fourth
 # differences' estimates beside the three-point ones (engine/src/pipeline.cpp, observe_noise).
 auvgrav_stress(nav_1hz 206 navigation.rate_hz=1)
+# The navigation's pitch/roll bias (0.01° in the scenario, one draw per mission) tilts the up direction as a
+# mount error does: in each turn (900 mGal of centripetal acceleration) it moved gravity by up to 0.43 mGal
+# on seed 325 at 20 Hz, and sigma, told the mount angles exactly, did not carry it (74 % / 89.5 % within
+# 1σ / 2σ, errors up to 9σ in the turns). noise.attitude_bias_deg now enters sigma with mount_sigma_deg
+# (engine/src/output_stage.cpp). A 20-Hz triax log (the scenario's is 1 Hz, where the sensor noise hid
+# it) and a bias five times the scenario's.
+auvgrav_stress(triax_20hz 325 sensor.log_rate_hz=20)
+auvgrav_stress(attitude_bias_0_05deg 338 navigation.pitch_roll_bias_deg=0.05)
 
 # The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
 add_subdirectory(report)

@@ -64,6 +64,8 @@ void EngineConfig::validate() const {
           calibration_flag_mps2);
   require(std::isfinite(attitude_noise_deg) && attitude_noise_deg >= 0 && attitude_noise_deg < 10, "attitude_noise_deg",
           "must be in [0, 10)", attitude_noise_deg);
+  require(std::isfinite(attitude_bias_deg) && attitude_bias_deg >= 0 && attitude_bias_deg <= 10, "attitude_bias_deg",
+          "must be in [0, 10]", attitude_bias_deg);
 }
 
 std::string to_string(MotionMode m) { return m == MotionMode::kSisg ? "sisg" : "risg"; }

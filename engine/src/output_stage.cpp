@@ -80,8 +80,10 @@ TrackPoint OutputStage::emit(const FilteredWindow& w) {
   // tie's), so the oscillating attitude averages out (it did not when |u_h| itself was averaged).
   const double leak_sigma = tilt_leak_sigma_mps2(cfg_, v[W::kUpX], v[W::kUpY], v[W::kUpH2]);
   const double model_sigma = v[W::kModelSigma];  // RISG's attitude-filter shortfall (0 in SISG)
-  // The mount angles' error is constant: through the window it is δ·(window's mean of u × a).
-  const double mount_sigma = rad_from_deg(cfg_.mount_sigma_deg) * std::hypot(v[W::kMountX], v[W::kMountY]);
+  // The mount angles' error is constant, and so is the navigation's pitch/roll bias, which tilts the up
+  // direction the same way: through the window it is δ·(window's mean of u × a), σ_δ of the two together.
+  const double mount_sigma = rad_from_deg(std::hypot(cfg_.mount_sigma_deg, cfg_.attitude_bias_deg)) *
+                             std::hypot(v[W::kMountX], v[W::kMountY]);
   // The navigation's attitude noise reaching g while the vehicle turns (EpochTerms::attitude_noise_var_mps2sq):
   // white per fix, so through the taps as the sensor noise is.
   const double attitude_sigma = std::sqrt(std::max(0.0, v[W::kAttNoiseVar]) * h2);

@@ -309,7 +309,7 @@ void add_bench(CLI::App& app, Context& ctx) {
       read_nav("binary_read_nav", bn, dir / "nav.bin");
     }
     io::ProcessConfig cfg;
-    io::fill_installation(cfg, sc.sensor);
+    io::fill_installation(cfg, sc);
     cfg.engine.validate();
     // 4. Engine alone, in memory.
     std::vector<engine::TrackPoint> points;

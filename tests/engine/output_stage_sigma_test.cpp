@@ -77,4 +77,33 @@ TEST(OutputStageSigma, AttitudeNoiseWhileTurningEntersThroughTheTaps) {
   EXPECT_NEAR(stage.emit(w).sigma_mps2 * 1e5, 2.0 * expected * 1e5, 1e-9);
 }
 
+// The navigation's pitch/roll bias is a constant tilt of the up direction, as a mount error is: with the
+// window's mean (u × a) at 900 mGal (1.5 m/s on a 250-m turn) a 0.01° bias moves gravity by up to 0.157
+// mGal. Sigma carries the two in quadrature, and the flag counts them both.
+TEST(OutputStageSigma, NavigationAttitudeBiasLeaksTurnsAsAMountErrorDoes) {
+  EngineConfig cfg;
+  cfg.sensor_white_mps2_per_rthz = 0;
+  cfg.mount_sigma_deg = 0;
+  cfg.attitude_bias_deg = 0;
+  FilteredWindow w;
+  w.weight = 1.0;
+  w.values[FilteredWindow::kCosH] = 1.0;
+  w.values[FilteredWindow::kMountX] = 0.0;
+  w.values[FilteredWindow::kMountY] = 1.5 * 1.5 / 250.0;  // m/s², the centripetal acceleration
+  const auto sigma_mgal = [&](const EngineConfig& c) { return OutputStage(c, OutputConstants{1e-3, 20.0, 0.0}).emit(w).sigma_mps2 * 1e5; };
+  EXPECT_EQ(sigma_mgal(cfg), 0.0);  // neither known error: nothing (the old scenario-run sigma in turns)
+  cfg.attitude_bias_deg = 0.01;
+  const double bias_only = sigma_mgal(cfg);
+  EXPECT_NEAR(bias_only, 0.01 * kPi / 180.0 * 900.0, 1e-9);
+  EXPECT_NEAR(bias_only, 0.157, 0.001);
+  cfg.mount_sigma_deg = 0.02;
+  EXPECT_NEAR(sigma_mgal(cfg), std::hypot(0.01, 0.02) * kPi / 180.0 * 900.0, 1e-9);
+  // Flag: 0.1° of bias alone at 900 mGal is 1.57 mGal, above the 1-mGal tilt-leak flag level.
+  cfg.mount_sigma_deg = 0;
+  cfg.attitude_bias_deg = 0.1;
+  EXPECT_NE(OutputStage(cfg, OutputConstants{1e-3, 20.0, 0.0}).emit(w).flags & auvgrav::engine::kFlagTiltLeak, 0u);
+  cfg.attitude_bias_deg = 0.05;  // 0.79 mGal: below it
+  EXPECT_EQ(OutputStage(cfg, OutputConstants{1e-3, 20.0, 0.0}).emit(w).flags & auvgrav::engine::kFlagTiltLeak, 0u);
+}
+
 }  // namespace

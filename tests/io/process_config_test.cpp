@@ -61,6 +61,8 @@ void expect_same(const ProcessConfig& a, const ProcessConfig& b) {
   EXPECT_EQ(x.emit_edges, y.emit_edges);
   EXPECT_EQ(x.sensor_white_mps2_per_rthz, y.sensor_white_mps2_per_rthz);
   EXPECT_EQ(x.velocity_noise_mps, y.velocity_noise_mps);
+  EXPECT_EQ(x.depth_noise_m, y.depth_noise_m);
+  EXPECT_EQ(x.attitude_bias_deg, y.attitude_bias_deg);
   EXPECT_EQ(x.horizontal_bias_mps2, y.horizontal_bias_mps2);
   EXPECT_EQ(x.tilt_leak_flag_mps2, y.tilt_leak_flag_mps2);
   EXPECT_EQ(x.calibration_flag_mps2, y.calibration_flag_mps2);
@@ -159,6 +161,7 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"noise.sensor_white_mps2_per_rthz", "3.5e-7"},
       {"noise.velocity_noise_mps", "0.02"},
       {"noise.depth_noise_m", "0.03"},
+      {"noise.attitude_bias_deg", "0.03"},
       {"noise.horizontal_bias_mps2", "5.0e-5"},
       {"noise.tilt_leak_flag_mps2", "2.0e-5"},
       {"noise.calibration_flag_mps2", "3.0e-5"},
@@ -323,6 +326,7 @@ noise:
   sensor_white_mps2_per_rthz: 3.5e-7
   velocity_noise_mps: 0.02
   depth_noise_m: 0.03
+  attitude_bias_deg: 0.03
   horizontal_bias_mps2: 5.0e-5
   tilt_leak_flag_mps2: 2.0e-5
   calibration_flag_mps2: 3.0e-5
@@ -389,6 +393,7 @@ calibration:
   EXPECT_FALSE(e.emit_edges);
   EXPECT_EQ(e.sensor_white_mps2_per_rthz, 3.5e-7);
   EXPECT_EQ(e.velocity_noise_mps, 0.02);
+  EXPECT_EQ(e.attitude_bias_deg, 0.03);
   EXPECT_EQ(e.horizontal_bias_mps2, 5.0e-5);
   EXPECT_EQ(e.tilt_leak_flag_mps2, 2.0e-5);
   EXPECT_EQ(e.calibration_flag_mps2, 3.0e-5);
@@ -498,7 +503,7 @@ std::vector<Refusal> refusals() {
       {"other unit", "filter:\n  length_min: 5  #<-\n", "filter.length_min",
        "did you mean length_s? units are part of the key name"},
       {"far-off key lists the known ones", "noise: {zzz: 1}  #<-\n", "noise.zzz",
-       "known keys: sensor_white_mps2_per_rthz, velocity_noise_mps, depth_noise_m, horizontal_bias_mps2, tilt_leak_flag_mps2, calibration_flag_mps2"},
+       "known keys: sensor_white_mps2_per_rthz, velocity_noise_mps, depth_noise_m, attitude_bias_deg, horizontal_bias_mps2, tilt_leak_flag_mps2, calibration_flag_mps2"},
       {"engine field name instead of the section", "mode: sisg\nfilter_length_s: 60  #<-\n", "filter_length_s",
        "filter: {length_s: ...}"},
       {"output interval at the top", "output_interval_s: 60  #<-\n", "output_interval_s",

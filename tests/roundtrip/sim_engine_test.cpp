@@ -69,6 +69,7 @@ engine::EngineConfig config_for(const Scenario& s) {
   }
   for (int i = 0; i < 3; ++i) c.lever_arm_m[i] = s.sensor.lever_arm_m[i];
   c.mount_sigma_deg = 0.0;  // the angles are the simulator's own
+  c.attitude_bias_deg = s.navigation.errors_enabled ? s.navigation.pitch_roll_bias_deg : 0.0;  // its stated σ
   return c;
 }
 

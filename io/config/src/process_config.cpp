@@ -174,6 +174,9 @@ const std::vector<PField>& fields() {
             "DVL white noise (1σ) until estimated from the data"),
         num("noise.depth_noise_m", "m", closed(0, 100), AG_REF(engine.depth_noise_m),
             "pressure-depth white noise (1σ) until estimated from the data"),
+        num("noise.attitude_bias_deg", "deg", closed(0, 10), AG_REF(engine.attitude_bias_deg),
+            "1σ of the navigation's pitch/roll bias (its stated attitude accuracy): tilts up as a mount error does, "
+            "enters sigma with mount_sigma_deg in quadrature"),
         num("noise.horizontal_bias_mps2", "m/s2", closed(0, 1), AG_REF(engine.horizontal_bias_mps2),
             "1σ of the X/Y biases: their leak at the tilt enters sigma"),
         num("noise.tilt_leak_flag_mps2", "m/s2", above(0, 1), AG_REF(engine.tilt_leak_flag_mps2),
@@ -445,6 +448,7 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
          &EngineConfig::sensor_white_mps2_per_rthz},
         {"velocity_noise_mps", &noise, "velocity_noise_mps", &EngineConfig::velocity_noise_mps},
         {"depth_noise_m", &noise, "depth_noise_m", &EngineConfig::depth_noise_m},
+        {"attitude_bias_deg", &noise, "attitude_bias_deg", &EngineConfig::attitude_bias_deg},
         {"horizontal_bias_mps2", &noise, "horizontal_bias_mps2", &EngineConfig::horizontal_bias_mps2},
         {"tilt_leak_flag_mps2", &noise, "tilt_leak_flag_mps2", &EngineConfig::tilt_leak_flag_mps2},
         {"calibration_flag_mps2", &noise, "calibration_flag_mps2", &EngineConfig::calibration_flag_mps2},

@@ -819,6 +819,9 @@ void write_resolved_scenario(const ScenarioFile& file, std::ostream& out) {
   std::vector<std::pair<std::string, std::string>> omit;
   if (!has_tie)
     omit.emplace_back("calibration.fit", "the plan has no tie leg, so its default (ties) would not load back");
+  // Unset, `scenario run` takes it from the navigation section (fill_installation); written, it would not.
+  omit.emplace_back("noise.attitude_bias_deg",
+                    "taken from navigation.pitch_roll_bias_deg (0 when navigation.errors_enabled is false)");
   write_process_keys(file.process, out, 2, installation_keys(), omit);
 }
 

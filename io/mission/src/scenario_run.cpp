@@ -33,7 +33,8 @@ bool ScenarioRunResult::all_pass() const {
   return std::all_of(metrics.begin(), metrics.end(), [](const MetricResult& m) { return m.pass; });
 }
 
-void fill_installation(ProcessConfig& c, const scenarios::Sensor& s) {
+void fill_installation(ProcessConfig& c, const scenarios::Scenario& sc) {
+  const scenarios::Sensor& s = sc.sensor;
   auto& e = c.engine;
   if (!c.was_set("mount_pitch_deg")) e.mount_pitch_deg = s.mount_enabled ? s.mount_pitch_deg : 0.0;
   if (!c.was_set("mount_roll_deg")) e.mount_roll_deg = s.mount_enabled ? s.mount_roll_deg : 0.0;
@@ -43,6 +44,9 @@ void fill_installation(ProcessConfig& c, const scenarios::Sensor& s) {
     for (int i = 0; i < 3; ++i) e.lever_arm_m[i] = s.lever_arm_m[i];
   if (!c.was_set("iir_corner_hz")) e.iir_corner_hz = s.iir_enabled ? s.iir_corner_hz : 0.0;
   if (!c.was_set("full_scale_g")) e.full_scale_g = s.full_scale_g;
+  // The navigation's stated pitch/roll accuracy: the simulator's own bias σ (its draw stays unknown).
+  const scenarios::Navigation& nv = sc.navigation;
+  if (!c.was_set("noise.attitude_bias_deg")) e.attitude_bias_deg = nv.errors_enabled ? nv.pitch_roll_bias_deg : 0.0;
 }
 
 namespace {
@@ -94,7 +98,7 @@ drift::CalibrationModel prior_calibration(const std::string& path, const std::st
   if (opt.status) opt.status("prior scenario " + sf.scenario.name + ": simulate");
   simulate_to(sf, (fs::path(out_dir) / "sim").string());
   ProcessConfig cfg = sf.process;
-  fill_installation(cfg, sf.scenario.sensor);
+  fill_installation(cfg, sf.scenario);
   if (!opt.tumble_file.empty())
     apply_tumble_calibration(cfg.engine, read_tumble_calibration(opt.tumble_file), opt.tumble_change_mps2);
   if (opt.status) opt.status("prior scenario " + sf.scenario.name + ": fit");
@@ -217,7 +221,7 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
   res.settling_change_since_bench_mgal = sim.stats.settling_change_mgal;
 
   ProcessConfig cfg = sf.process;
-  fill_installation(cfg, sf.scenario.sensor);
+  fill_installation(cfg, sf.scenario);
   if (!opt.tumble_file.empty())
     apply_tumble_calibration(cfg.engine, read_tumble_calibration(opt.tumble_file), opt.tumble_change_mps2);
   res.mode = engine::to_string(cfg.engine.mode);
@@ -282,7 +286,7 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
       const ScenarioFile nf = load_scenario_file(path, noise_only.overrides);
       simulate_to(nf, (fs::path(floor_dir) / "sim").string());
       ProcessConfig fcfg = nf.process;
-      fill_installation(fcfg, nf.scenario.sensor);
+      fill_installation(fcfg, nf.scenario);
       std::optional<drift::CalibrationModel> fprior;
       if (!fcfg.calibration.prior_scenario.empty())
         fprior = prior_calibration(fcfg.calibration.prior_scenario, (fs::path(floor_dir) / "prior").string(), opt);

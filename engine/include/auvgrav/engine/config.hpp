@@ -111,6 +111,12 @@ struct EngineConfig {
   /// Pitch/roll white noise per fix (1σ, deg) until the navigation's own is estimated (NoiseEstimates):
   /// it enters sigma through the attitude's motion (EpochTerms::attitude_noise_var_mps2sq).
   double attitude_noise_deg = 0.01;
+  /// 1σ of the navigation's pitch and roll error that stays over the mission (its bias: the INS's stated
+  /// attitude accuracy), deg. It tilts the up direction as a mount error does, so it moves SISG's gravity
+  /// by δ·(u × a)/|u|² in turns and accelerations and enters sigma with mount_sigma_deg in quadrature
+  /// (σ_δ² = mount_sigma_deg² + attitude_bias_deg²; kFlagTiltLeak alike). Its white part is
+  /// attitude_noise_deg. Unlike the noise, it cannot be estimated from the data. 0.01: a survey-grade INS.
+  double attitude_bias_deg = 0.01;
   /// Outputs whose calibration σ (the drift/thermal model's covariance at that time) exceeds this are
   /// flagged kFlagCalibrationUncertain.
   double calibration_flag_mps2 = 1.0e-5;

@@ -5,12 +5,13 @@
 /// scenario file — the same keys in both places (documented in the README, "Processing configuration").
 ///
 ///   mode: sisg | risg
-///   mount_pitch_deg, mount_roll_deg, mount_yaw_deg, lever_arm_m: [x, y, z]   (sensor → body, seed appendix)
+///   mount_pitch_deg, mount_roll_deg, mount_yaw_deg, mount_sigma_deg, lever_arm_m: [x, y, z]   (sensor → body, seed appendix)
 ///   iir_corner_hz, full_scale_g
 ///   nav_time_offset_s, estimate_time_offset, max_time_offset_s, max_nav_gap_s, max_triax_gap_s
 ///   water_density_kgm3, geoid_height_m, tide
 ///   filter: {kind: blackman | boxcar, length_s, mode: zero_phase | causal, output_interval_s, emit_edges}
-///   noise: {sensor_white_mps2_per_rthz, velocity_noise_mps, horizontal_bias_mps2, tilt_leak_flag_mps2}
+///   noise: {sensor_white_mps2_per_rthz, velocity_noise_mps, depth_noise_m, attitude_bias_deg, horizontal_bias_mps2,
+///          tilt_leak_flag_mps2, calibration_flag_mps2}
 ///   calibration: {fit: none | ties | static | ties+static, prior_file, prior_scenario, drift_rate, thermal,
 ///                 thermal_rate, settling, average_s, tie_margin_s,
 ///                 static: {detect, block_s, min_duration_s, max_speed_mps, max_depth_range_m,

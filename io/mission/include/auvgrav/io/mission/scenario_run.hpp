@@ -87,7 +87,8 @@ const std::vector<std::pair<std::string, std::string>>& budget_sources();
 ScenarioBudgetResult run_scenario_budget(const std::string& scenario_path, const std::string& out_dir,
                                          const ScenarioRunOptions& options = {});
 
-/// Fills the installation keys of `config` from the scenario's sensor where the config does not set them.
-void fill_installation(ProcessConfig& config, const scenarios::Sensor& sensor);
+/// Fills the installation keys of `config` from the scenario's sensor, and noise.attitude_bias_deg from its
+/// navigation's pitch_roll_bias_deg (0 without navigation errors), where the config does not set them.
+void fill_installation(ProcessConfig& config, const scenarios::Scenario& scenario);
 
 }  // namespace auvgrav::io
