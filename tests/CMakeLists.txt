@@ -188,6 +188,10 @@ auvgrav_stress(nav_1hz 206 navigation.rate_hz=1)
 # it) and a bias five times the scenario's.
 auvgrav_stress(triax_20hz 325 sensor.log_rate_hz=20)
 auvgrav_stress(attitude_bias_0_05deg 338 navigation.pitch_roll_bias_deg=0.05)
+# Navigation at 1 Hz under a 10-Hz triax log: sigma's depth-noise gain sampled the IIR model's response
+# without the interpolation's ramp before the impulse's node and was 7.3× too large (27.7 for 3.76
+# mGal/m): 97.9 % within 1σ, over the survey's 0.92 (engine/src/pipeline.cpp, compute_depth_noise_gain).
+auvgrav_stress(nav_1hz_triax_10hz 407 navigation.rate_hz=1 sensor.log_rate_hz=10)
 
 # The HTML QC report and `auvgrav psd` (io/report): unit tests, and the browser test (headless Chromium).
 add_subdirectory(report)

@@ -421,6 +421,11 @@ struct Pipeline::Impl {
   // vertical accelerations −[1, −2, 1]/h² at three nodes; the sensor-IIR model's response to them is
   // sampled at the triax epochs (linear between nodes) and weighed by the output taps. Summing the
   // squared responses over every node position the taps can see gives the variance gain.
+  // The linear interpolation starts one node before the impulse, from 0 to y[0]: an epoch between the
+  // node before and the impulse's node sees part of it. Sampled without that ramp, the response no longer
+  // sums to the second difference's zero when the triax samples fall between nodes (triax faster than
+  // the navigation), and the gain was 7.3× too large for 1-Hz navigation under a 10-Hz log (27.7 against
+  // 3.76 mGal/m; measured with and without the simulator's depth noise: 3.8 mGal/m; engine_depth_noise_gain_test).
   double depth_gain = 0;
   void compute_depth_noise_gain(const LowPassDesign& design, double dt_s) {
     depth_gain = 0;
@@ -439,7 +444,8 @@ struct Pipeline::Impl {
     }
     const auto response = [&](double tau_s) {  // at tau_s after the first node of the impulse response
       const double u = tau_s / h;
-      if (u < 0 || u >= static_cast<double>(settle)) return 0.0;
+      if (u <= -1.0 || u >= static_cast<double>(settle)) return 0.0;
+      if (u < 0) return (1.0 + u) * y[0];  // between the node before the impulse (0) and its node
       const auto i = static_cast<std::size_t>(u);
       const double w = u - static_cast<double>(i);
       return y[i] + w * (y[i + 1] - y[i]);
@@ -447,9 +453,11 @@ struct Pipeline::Impl {
     const auto& taps = design.taps();
     const double span = static_cast<double>(taps.size()) * dt_s;
     double sum = 0;
-    for (double t_n = -static_cast<double>(settle) * h; t_n <= span; t_n += h) {
+    for (int n = -settle;; ++n) {
+      const double t_n = static_cast<double>(n) * h;  // the impulse's node, from the first tap
+      if (t_n > span + h) break;
       double c = 0;
-      const auto j0 = static_cast<std::size_t>(std::max(0.0, std::ceil(t_n / dt_s)));
+      const auto j0 = static_cast<std::size_t>(std::max(0.0, std::ceil((t_n - h) / dt_s)));
       for (std::size_t j = j0; j < taps.size(); ++j) {
         const double tau = static_cast<double>(j) * dt_s - t_n;
         if (tau >= static_cast<double>(settle) * h) break;

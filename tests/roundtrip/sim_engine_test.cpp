@@ -424,6 +424,55 @@ TEST(RoundTrip, DroppedAndJitteredNavFixesLeaveTheTrack) {
 // the remaining fixes' depth noise reaches the second differences with more weight each, and the
 // output error grows (≈ 1.2× at 30 % missing). The depth-noise variance carried per grid node
 // (GridSample::noise_q) must raise sigma by the same factor, and sigma must still match the error.
+// The depth-noise term of sigma when the triax samples fall between the navigation's nodes: 1-Hz fixes
+// under a 10-Hz log. Its gain (pipeline.cpp, compute_depth_noise_gain) sampled the IIR model's response
+// to a depth impulse without the interpolation's ramp from the node before it, so the response no longer
+// summed to the second difference's zero, and sigma's depth term was 7.3× the error it stands for (on
+// the survey at these rates: 98 % within 1σ). Measured here: the same mission with and without the depth
+// noise (its own random stream: the rest is the same), the tracks' difference against the term.
+TEST(RoundTrip, DepthNoiseSigmaWithTheTriaxFasterThanTheNavigation) {
+  Scenario s = quiet();
+  s.motion = Motion{};
+  s.navigation.errors_enabled = true;
+  auto& nv = s.navigation;
+  nv.position_drift_fraction = 0, nv.fix_interval_s = 0, nv.fix_sigma_m = 0;
+  nv.velocity_noise_mps = nv.velocity_bias_mps = 0;
+  nv.heading_noise_deg = nv.heading_bias_deg = nv.pitch_roll_noise_deg = nv.pitch_roll_bias_deg = 0;
+  nv.rate_hz = 1.0;
+  s.sensor.log_rate_hz = 10.0;
+  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 6 * 3600.0)};
+  Scenario s0 = s;
+  nv.depth_noise_m = 0.05;
+  s0.navigation.depth_noise_m = 0.0;
+  auto cfg = config_for(s);
+  cfg.filter_length_s = 300;
+  cfg.sensor_white_mps2_per_rthz = 0;
+  cfg.velocity_noise_mps = 0;
+  cfg.depth_noise_m = 0.05;
+  const auto r = run_irregular(s, cfg, 0, 0), r0 = run_irregular(s0, cfg, 0, 0);
+  ASSERT_EQ(r.size(), r0.size());
+  std::size_t n = 0;
+  double ss = 0, s2 = 0, s02 = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    ASSERT_EQ(r[i].t_ns, r0[i].t_ns);
+    if ((r[i].flags & (engine::kFlagFilterEdge | engine::kFlagNavGap)) != 0) continue;
+    ss += std::pow(mgal_from_mps2(r[i].anomaly_mps2 - r0[i].anomaly_mps2), 2);
+    s2 += std::pow(mgal_from_mps2(r[i].sigma_mps2), 2);
+    s02 += std::pow(mgal_from_mps2(r0[i].sigma_mps2), 2);  // the other terms (the tilt leak), the same in both
+    ++n;
+  }
+  ASSERT_GT(n, 2000u);
+  const double e = std::sqrt(ss / static_cast<double>(n)), term = std::sqrt(std::max(0.0, (s2 - s02) / static_cast<double>(n)));
+  std::printf("1-Hz nav, 10-Hz triax, 5 cm depth noise: its error %.4f mGal, its sigma term %.4f mGal\n", e, term);
+  // The gain is 3.76 mGal/m at these rates (0.19 mGal for 5 cm, the depth noise estimated from the fixes);
+  // it was 27.7 (1.38 mGal).
+  EXPECT_GT(term, 0.15);
+  EXPECT_LT(term, 0.23);
+  // About 72 independent filter windows over 6 h: ±20 % covers the scatter of an RMS from them.
+  EXPECT_GT(e / term, 0.8);
+  EXPECT_LT(e / term, 1.25);
+}
+
 TEST(RoundTrip, DepthNoiseSigmaFollowsMissingFixes) {
   Scenario s = quiet();
   s.motion = Motion{};

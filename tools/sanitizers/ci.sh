@@ -22,8 +22,8 @@
 #                  multi_day_4_7d (the same survey, 4.7 days long: the most expensive test), dvl_noise_5x,
 #                  roll_10deg, pitch_5deg, attitude_noise_0_05deg (roll_5deg takes their path: the
 #                  turning up vector's IIR model, the lever arm's fit, the clock-offset check),
-#                  triax_20hz, attitude_bias_0_05deg (the survey's own path with other rates and draws;
-#                  the attitude bias's sigma term runs in every survey run);
+#                  triax_20hz, attitude_bias_0_05deg, nav_1hz_triax_10hz (the survey's own path with
+#                  other rates and draws; nav_1hz is kept);
 #   scenario_ensemble_coverage: 16 short surveys of the kept code paths (a statistical check of sigma over
 #                  seeds, ~3 min in Release, ~25 min under the sanitizers).
 # The whole scenario label under the sanitizers: `tools/test.sh --sanitize -L scenario`.
@@ -34,6 +34,6 @@ cd "$(dirname "$0")/../.."
 left_out='^scenario_(bench_calibration_seed[23]|survey_lawnmower_seed[0-9]+|transit_eotvos_seed2|seafloor_rests_seed2'
 left_out+='|demo_live_seed1|stress_(nav_dropout_1pct|nav_jitter_20ms|nav_dropout_jitter|end_tie_lost_no_drift_rate'
 left_out+='|end_tie_lost_b1_changed|unseen_seed|multi_day_4_7d|dvl_noise_5x|roll_10deg|pitch_5deg'
-left_out+='|attitude_noise_0_05deg|triax_20hz|attitude_bias_0_05deg)_seed[0-9]+)$'
+left_out+='|attitude_noise_0_05deg|triax_20hz|attitude_bias_0_05deg|nav_1hz_triax_10hz)_seed[0-9]+)$'
 left_out+='|^scenario_ensemble_coverage$'
 exec bash tools/test.sh --sanitize -L '^(unit|dds|fuzz|scenario)$' -E "$left_out" "$@"
