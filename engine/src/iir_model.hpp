@@ -90,14 +90,69 @@ template <int N>
 class IirModel5Quadratic {
  public:
   using Vec = std::array<double, N>;
-  explicit IirModel5Quadratic(double corner_hz)
-      : tau_(corner_hz > 0 ? 1.0 / (2.0 * 3.14159265358979323846 * corner_hz) : 0.0) {}
+  /// max_step_per_tau: the longest step taken whole, in τ (kMaxStepPerTau; infinity: never substep).
+  explicit IirModel5Quadratic(double corner_hz, double max_step_per_tau = kMaxStepPerTau)
+      : tau_(corner_hz > 0 ? 1.0 / (2.0 * 3.14159265358979323846 * corner_hz) : 0.0), max_step_(max_step_per_tau * tau_) {}
 
   bool enabled() const { return tau_ > 0; }
-  void reset() { samples_ = 0; }
+  void reset() {
+    samples_ = 0;
+    nodes_ = 0;
+  }
 
+  /// Filters x (arrived h seconds after the previous input) in place. A step longer than kMaxStepPerTau·τ
+  /// (navigation slower than about 8 Hz at the default corner) is taken as k equal substeps, the input
+  /// between the nodes the quadratic through the last three (linear after a reset): the sections' own
+  /// second-order hold is then exact enough at their inputs' curvature. At 1-Hz navigation one step per
+  /// node left the modelled shortening of a rolling up vector off by a fraction of a percent, and SISG's
+  /// u·f/|u|² turned that into a bias that grows as h⁴ (0.17 mGal for the survey's 1° pitch and 0.5° roll
+  /// at 0.02–0.1 Hz; tests/engine/iir_model_test.cpp).
+  static constexpr double kMaxStepPerTau = 0.125;
   void step(double h, Vec& x) {
     if (!enabled()) return;
+    const int k = samples_ == 0 || !(h > max_step_) ? 1 : static_cast<int>(std::ceil(h / max_step_));
+    if (k <= 1) {
+      remember_node(h, x);
+      step_once(h, x);
+      return;
+    }
+    // The fine inputs at s = j·h/k on the quadratic through (−hn, n₋₁), (0, n₀), (h, x).
+    const Vec x_node = x;
+    const double hf = h / k, hn = node_h_;
+    const bool quad = nodes_ >= 2 && hn > 0;
+    Vec xin;
+    for (int j = 1; j <= k; ++j) {
+      if (j == k) {
+        xin = x_node;
+      } else {
+        const double t = hf * j;
+        for (int i = 0; i < N; ++i) {
+          const double x0 = node_prev_[i], xh = x_node[i];
+          if (quad) {
+            const double xm = node_prev2_[i];
+            // Lagrange through −hn, 0, h.
+            const double lm = t * (t - h) / (hn * (hn + h)), l0 = (t + hn) * (t - h) / (-hn * h),
+                         lh = (t + hn) * t / ((h + hn) * h);
+            xin[i] = lm * xm + l0 * x0 + lh * xh;
+          } else {
+            xin[i] = x0 + (xh - x0) * (t / h);
+          }
+        }
+      }
+      step_once(hf, xin);
+    }
+    remember_node(h, x_node);
+    x = xin;
+  }
+
+ private:
+  void remember_node(double h, const Vec& x) {
+    node_prev2_ = node_prev_;
+    node_prev_ = x;
+    node_h_ = nodes_ > 0 ? h : 0.0;
+    nodes_ = std::min(nodes_ + 1, 2);
+  }
+  void step_once(double h, Vec& x) {
     if (samples_ == 0) {
       for (auto& st : y_) st = x;
       for (auto& st : x_prev_) st = x;
@@ -141,9 +196,11 @@ class IirModel5Quadratic {
     h_prev_ = h;
   }
 
- private:
-  double tau_;
+  double tau_, max_step_;
   int samples_ = 0;
+  int nodes_ = 0;
+  double node_h_ = 0;  // the interval from node_prev2_ to node_prev_
+  Vec node_prev_{}, node_prev2_{};
   double h_prev_ = 0, h_ = -1.0, h_prev_used_ = -1.0;
   double a_ = 0, c1_ = 0, c2_ = 0, w0_ = 0, wh_ = 0, wm_ = 0;
   std::array<Vec, 5> y_{}, x_prev_{}, x_prev2_{};

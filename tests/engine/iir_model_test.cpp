@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <random>
 
@@ -161,6 +162,57 @@ TEST(IirModelQuadratic, RotatingUpVectorKeepsItsLength) {
   EXPECT_LT(worst_q, 8.5e-8);   // O(φ³)
   EXPECT_GT(worst_lin, 1e-6);   // the chord's shortening, which SISG turned into gravity (≈ g·5φ²/12)
   std::printf("length error: second-order hold %.3g, first-order hold %.3g\n", worst_q, worst_lin);
+}
+
+// Navigation at 1 Hz: pitch θ(t) = 1° sin(2π·0.1 t), u = (0, sin θ, cos θ) at the nodes. The IIR shortens
+// the rolling vector by about 6e-5 (the effect SISG models); taken in one step per node (ωh = 0.63), the
+// second-order hold's error in each section left the modelled length off by 3.9e-7 on average, a bias
+// of g·3.9e-7 = 0.38 mGal (a 6-h cruise at 1-Hz navigation with the survey's motion: +0.17 mGal). Substeps
+// of ≤ τ/8, the input on the quadratic through the last three nodes, leave the input quadratic's own
+// error (a one-sided cubic through four nodes overshoots: worse, of the other sign).
+TEST(IirModelQuadratic, CoarseNodesAreSubstepped) {
+  const double corner_hz = 0.16, h = 1.0;
+  const double pi = 3.14159265358979323846, amp = 1.0 * pi / 180.0;
+  const auto u_of_t = [&](double t) {
+    const double th = amp * std::sin(2 * pi * 0.1 * t);
+    return std::array<double, 3>{0.0, std::sin(th), std::cos(th)};
+  };
+  auvgrav::engine::IirModel5Quadratic<3> sub(corner_hz), whole(corner_hz, std::numeric_limits<double>::infinity());
+  const auto len = [](const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
+  // The reference: the first-order-hold cascade at 1e-4 s, run alongside.
+  auvgrav::engine::IirModel5<3> fine(corner_hz);
+  std::array<double, 3> xf{};
+  double sum_sub = 0, sum_whole = 0, sum_short = 0;
+  int n = 0;
+  for (int k = 0; k <= 200; ++k) {
+    auto xs = u_of_t(k * h), xw = xs;
+    sub.step(h, xs);
+    whole.step(h, xw);
+    if (k == 0) {
+      xf = u_of_t(0);
+      fine.step(1e-4, xf);
+    } else {
+      for (int j = 1; j <= 10000; ++j) {
+        xf = u_of_t((k - 1) * h + j * 1e-4);
+        fine.step(1e-4, xf);
+      }
+    }
+    if (k >= 50) {  // after the start's transient (50 τ)
+      sum_sub += len(xs) - len(xf);
+      sum_whole += len(xw) - len(xf);
+      sum_short += 1.0 - len(xf);
+      ++n;
+    }
+  }
+  const double mean_sub = sum_sub / n, mean_whole = sum_whole / n, shortening = sum_short / n;
+  std::printf("1-Hz nodes: mean shortening %.3g; its error substepped %.3g, in one step %.3g\n", shortening,
+              mean_sub, mean_whole);
+  EXPECT_GT(shortening, 4e-5);  // the effect being modelled: (θ²/4)(1 − |H|²) ≈ 6e-5
+  EXPECT_LT(shortening, 8e-5);
+  // Measured: −6.8e-8 substepped (0.067 mGal of g), −3.9e-7 in one step (0.38 mGal).
+  EXPECT_LT(std::abs(mean_sub), 0.25 * std::abs(mean_whole));  // at least 4× better than one step
+  EXPECT_LT(std::abs(mean_sub) * 9.80665e5, 0.1);             // mGal of g
+  EXPECT_GT(std::abs(mean_whole) * 9.80665e5, 0.2);           // what one step per node cost
 }
 
 }  // namespace
