@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 namespace auvgrav::engine {
 
@@ -101,13 +102,13 @@ class IirModel5Quadratic {
   }
 
   /// Filters x (arrived h seconds after the previous input) in place. A step longer than kMaxStepPerTau·τ
-  /// (navigation slower than about 8 Hz at the default corner) is taken as k equal substeps, the input
-  /// between the nodes the quadratic through the last three (linear after a reset): the sections' own
-  /// second-order hold is then exact enough at their inputs' curvature. At 1-Hz navigation one step per
-  /// node left the modelled shortening of a rolling up vector off by a fraction of a percent, and SISG's
-  /// u·f/|u|² turned that into a bias that grows as h⁴ (0.17 mGal for the survey's 1° pitch and 0.5° roll
-  /// at 0.02–0.1 Hz; tests/engine/iir_model_test.cpp).
-  static constexpr double kMaxStepPerTau = 0.125;
+  /// (navigation slower than about 2 Hz at the default corner) is taken as k equal substeps, the input
+  /// between the nodes the quadratic through the last three (linear after a reset). At 1-Hz navigation
+  /// one step per node left the modelled shortening of a rolling up vector off by a fraction of a percent,
+  /// and SISG's u·f/|u|² turned that into a bias that grows as h⁴ (+0.17 mGal for the survey's 1° pitch
+  /// and 0.5° roll at 0.02–0.1 Hz; +0.022 now). Finer substeps (τ/8, τ/25) gain nothing more: what is
+  /// left is the input quadratic's own error (tests/engine/iir_model_test.cpp).
+  static constexpr double kMaxStepPerTau = 0.5;
   void step(double h, Vec& x) {
     if (!enabled()) return;
     const int k = samples_ == 0 || !(h > max_step_) ? 1 : static_cast<int>(std::ceil(h / max_step_));
@@ -116,31 +117,34 @@ class IirModel5Quadratic {
       step_once(h, x);
       return;
     }
-    // The fine inputs at s = j·h/k on the quadratic through (−hn, n₋₁), (0, n₀), (h, x).
-    const Vec x_node = x;
-    const double hf = h / k, hn = node_h_;
-    const bool quad = nodes_ >= 2 && hn > 0;
-    Vec xin;
-    for (int j = 1; j <= k; ++j) {
-      if (j == k) {
-        xin = x_node;
-      } else {
-        const double t = hf * j;
-        for (int i = 0; i < N; ++i) {
-          const double x0 = node_prev_[i], xh = x_node[i];
-          if (quad) {
-            const double xm = node_prev2_[i];
-            // Lagrange through −hn, 0, h.
-            const double lm = t * (t - h) / (hn * (hn + h)), l0 = (t + hn) * (t - h) / (-hn * h),
-                         lh = (t + hn) * t / ((h + hn) * h);
-            xin[i] = lm * xm + l0 * x0 + lh * xh;
-          } else {
-            xin[i] = x0 + (xh - x0) * (t / h);
-          }
+    // The fine inputs at s = j·h/k on the quadratic through (−hn, n₋₁), (0, n₀), (h, x) (Lagrange weights,
+    // kept while the steps stay the same), or on the line after a reset.
+    const double hn = nodes_ >= 2 ? node_h_ : 0.0;
+    if (k != sub_k_ || h != sub_h_ || hn != sub_hn_) {
+      sub_k_ = k;
+      sub_h_ = h;
+      sub_hn_ = hn;
+      sub_w_.assign(static_cast<std::size_t>(k), {0.0, 0.0, 0.0});
+      for (int j = 1; j < k; ++j) {
+        const double t = h * j / k;
+        auto& w = sub_w_[static_cast<std::size_t>(j)];
+        if (hn > 0) {
+          w = {t * (t - h) / (hn * (hn + h)), (t + hn) * (t - h) / (-hn * h), (t + hn) * t / ((h + hn) * h)};
+        } else {
+          w = {0.0, 1.0 - t / h, t / h};
         }
       }
+    }
+    const Vec x_node = x;
+    const double hf = h / k;
+    Vec xin;
+    for (int j = 1; j < k; ++j) {
+      const auto& w = sub_w_[static_cast<std::size_t>(j)];
+      for (int i = 0; i < N; ++i) xin[i] = w[0] * node_prev2_[i] + w[1] * node_prev_[i] + w[2] * x_node[i];
       step_once(hf, xin);
     }
+    xin = x_node;
+    step_once(hf, xin);
     remember_node(h, x_node);
     x = xin;
   }
@@ -201,6 +205,9 @@ class IirModel5Quadratic {
   int nodes_ = 0;
   double node_h_ = 0;  // the interval from node_prev2_ to node_prev_
   Vec node_prev_{}, node_prev2_{};
+  int sub_k_ = 0;
+  double sub_h_ = 0, sub_hn_ = 0;
+  std::vector<std::array<double, 3>> sub_w_;  // per substep j: the weights of n₋₁, n₀, x
   double h_prev_ = 0, h_ = -1.0, h_prev_used_ = -1.0;
   double a_ = 0, c1_ = 0, c2_ = 0, w0_ = 0, wh_ = 0, wm_ = 0;
   std::array<Vec, 5> y_{}, x_prev_{}, x_prev2_{};

@@ -168,8 +168,9 @@ TEST(IirModelQuadratic, RotatingUpVectorKeepsItsLength) {
 // the rolling vector by about 6e-5 (the effect SISG models); taken in one step per node (ωh = 0.63), the
 // second-order hold's error in each section left the modelled length off by 3.9e-7 on average, a bias
 // of g·3.9e-7 = 0.38 mGal (a 6-h cruise at 1-Hz navigation with the survey's motion: +0.17 mGal). Substeps
-// of ≤ τ/8, the input on the quadratic through the last three nodes, leave the input quadratic's own
-// error (a one-sided cubic through four nodes overshoots: worse, of the other sign).
+// of ≤ τ/2, the input on the quadratic through the last three nodes, leave the input quadratic's own
+// error (finer substeps gain nothing; a one-sided cubic through four nodes overshoots: worse, of the
+// other sign).
 TEST(IirModelQuadratic, CoarseNodesAreSubstepped) {
   const double corner_hz = 0.16, h = 1.0;
   const double pi = 3.14159265358979323846, amp = 1.0 * pi / 180.0;
@@ -209,7 +210,7 @@ TEST(IirModelQuadratic, CoarseNodesAreSubstepped) {
               mean_sub, mean_whole);
   EXPECT_GT(shortening, 4e-5);  // the effect being modelled: (θ²/4)(1 − |H|²) ≈ 6e-5
   EXPECT_LT(shortening, 8e-5);
-  // Measured: −6.8e-8 substepped (0.067 mGal of g), −3.9e-7 in one step (0.38 mGal).
+  // Measured: −6.4e-8 substepped (0.063 mGal of g), −3.9e-7 in one step (0.38 mGal).
   EXPECT_LT(std::abs(mean_sub), 0.25 * std::abs(mean_whole));  // at least 4× better than one step
   EXPECT_LT(std::abs(mean_sub) * 9.80665e5, 0.1);             // mGal of g
   EXPECT_GT(std::abs(mean_whole) * 9.80665e5, 0.2);           // what one step per node cost
