@@ -297,6 +297,9 @@ void add_process(CLI::App& app, Context& ctx) {
     }
     for (const auto& w : s.calibration.warnings()) std::cerr << "auvgrav process: calibration: " << w << "\n";
     for (const auto& w : s.warnings) std::cerr << "auvgrav process: warning: " << w << "\n";
+    // The run's own warnings in --json too, after the calibration's (warning_2, warning_3, …): the count
+    // below has always included them.
+    for (const auto& w : s.warnings) r.add("warning", w);
     r.add("warnings", static_cast<double>(s.warnings.size() + s.calibration.warnings().size()));
     if (!s.static_periods.empty()) {
       int used = 0;

@@ -74,6 +74,33 @@ TEST(CliProcess, WritesTrackFilesAndSummary) {
   EXPECT_GE(e["rms_error_mgal"].get<double>(), 0.0);
 }
 
+// The sensor's IIR configured away (iir_corner_hz: 0) under a 1-Hz log of 10-Hz navigation: each triax
+// sample reads the depth's unsmoothed second difference, whose noise no output filter removes (aliased).
+// Sigma says so (thousands of mGal); the summary must also say why, with what to check. With the
+// sensor's own corner, no such warning.
+TEST(CliProcess, DepthNoiseThatSwampsTheTrackIsNamedWithItsCause) {
+  const auto& m = mission();
+  const auto run = [&](const std::string& extra, const std::string& name) {
+    std::ofstream(m.dir / (name + ".yaml")) << kInstallation << extra
+                                            << "calibration: {fit: ties, drift_rate: false, thermal: false}\n";
+    return run_cli({"process", "--triax", m.f("triax.csv"), "--nav", m.f("nav.csv"), "--ties", m.f("ties.csv"),
+                    "--config", (m.dir / (name + ".yaml")).string(), "--out", (m.dir / name).string(), "--json"});
+  };
+  const auto has_depth_warning = [](const nlohmann::json& j) {
+    for (const auto& [k, v] : j.items())
+      if (k.rfind("warning", 0) == 0 && v.is_string() && v.get<std::string>().find("pressure depth's noise") != std::string::npos)
+        return true;
+    return false;
+  };
+  const auto bad = run("iir_corner_hz: 0\n", "no_iir");
+  ASSERT_EQ(bad.exit_code, 0) << bad.err;  // a track whose sigma is honest: flagged and warned, not refused
+  EXPECT_TRUE(has_depth_warning(bad.json())) << bad.out;
+  EXPECT_NE(bad.err.find("Check iir_corner_hz against the sensor's own IIR"), std::string::npos) << bad.err;  // stderr too
+  const auto good = run("", "own_iir");
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_FALSE(has_depth_warning(good.json())) << good.out;
+}
+
 TEST(CliProcess, BadLinesAreCountedAndTheRunContinues) {
   const auto& m = mission();
   // Copy triax.csv with three damaged lines.

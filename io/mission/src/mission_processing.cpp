@@ -180,6 +180,9 @@ std::vector<drift::CalibrationObservation> TieObservationCollector::finish() {
 
 namespace {
 
+/// The depth noise's own term of sigma above which `process` warns (mission_processing, the summary).
+constexpr double kDepthNoiseWarning_mps2 = 1e-5;  // 1 mGal
+
 std::int64_t ns_from_s(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 /// 1.4826·MAD / √2 of successive differences (the tie collector's bin scatter).
@@ -1143,6 +1146,25 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     };
     if (sum.noise.depth_estimated) disagree("pressure depth", sum.noise.depth_noise_m, ec.depth_noise_m, "m");
     if (sum.noise.velocity_estimated) disagree("DVL velocity", sum.noise.velocity_noise_mps, ec.velocity_noise_mps, "m/s");
+    // The depth noise's term of sigma on its own above 1 mGal: the track is honest but of little use, and
+    // the cause is usually the chain's configuration, not the data. The vertical acceleration is the
+    // depth's second difference over the navigation's step; only the sensor's IIR (modelled at
+    // iir_corner_hz) smooths it before triax samples read it, and samples further apart than the step
+    // take its noise in unsmoothed (aliased below the output filter's band).
+    const double depth_term_mps2 = sum.noise.depth_noise_m * sum.noise.depth_noise_gain_mps2_per_m;
+    if (depth_term_mps2 > kDepthNoiseWarning_mps2 && pipeline.filter_taps() > 0) {
+      const double dt_triax = pipeline.filter_length_s() / static_cast<double>(pipeline.filter_taps());
+      char buf[700];
+      std::snprintf(buf, sizeof buf,
+                    "the pressure depth's noise (%.3g m per fix%s) reaches every output at %.3g mGal through the "
+                    "vertical acceleration (its second difference over %.3g s, the sensor IIR modelled at %.3g Hz%s, "
+                    "triax samples %.3g s apart, the filter): sigma carries it. Check iir_corner_hz against the "
+                    "sensor's own IIR, or log the triax at least as fast as the navigation",
+                    sum.noise.depth_noise_m, sum.noise.depth_estimated ? ", estimated" : ", configured",
+                    mgal_from_mps2(depth_term_mps2), seconds_from_ns(sum.noise.nav_grid_step_ns), ec.iir_corner_hz,
+                    ec.iir_corner_hz > 0 ? "" : ": not modelled", dt_triax);
+      sum.warnings.push_back(buf);
+    }
     if (sum.noise.nav_irregular_steps > 0) {
       sum.warnings.push_back(std::to_string(sum.noise.nav_irregular_steps) +
                              " navigation intervals are more than 25 % off the grid step of " +
