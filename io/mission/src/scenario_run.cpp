@@ -46,7 +46,8 @@ void fill_installation(ProcessConfig& c, const scenarios::Scenario& sc) {
   if (!c.was_set("full_scale_g")) e.full_scale_g = s.full_scale_g;
   // The navigation's stated pitch/roll accuracy: the simulator's own bias σ (its draw stays unknown).
   const scenarios::Navigation& nv = sc.navigation;
-  if (!c.was_set("noise.attitude_bias_deg")) e.attitude_bias_deg = nv.errors_enabled ? nv.pitch_roll_bias_deg : 0.0;
+  if (!c.was_set("noise.attitude_bias_deg"))
+    e.attitude_bias_deg = nv.errors_enabled ? std::abs(nv.pitch_roll_bias_deg) : 0.0;  // a signed σ (simulator)
 }
 
 namespace {
