@@ -378,18 +378,25 @@ double rms_error_mgal(const std::vector<engine::TrackPoint>& t, std::size_t* n_o
   return n ? std::sqrt(ss / static_cast<double>(n)) : INFINITY;
 }
 
-}  // namespace
-
-TEST(RoundTrip, DroppedAndJitteredNavFixesLeaveTheTrack) {
+// A cruise at 200 m with the scenario's motion whose only error is the pressure depth's white noise.
+Scenario depth_noise_only_cruise(double duration_s, double depth_noise_m) {
   Scenario s = quiet();
   s.motion = Motion{};
-  s.sensor.lever_arm_m[1] = 0.5;
-  s.navigation.errors_enabled = true;  // only the pressure depth's noise: the term that leaked
+  s.navigation.errors_enabled = true;
   auto& nv = s.navigation;
   nv.position_drift_fraction = 0, nv.fix_interval_s = 0, nv.fix_sigma_m = 0;
   nv.velocity_noise_mps = nv.velocity_bias_mps = 0;
   nv.heading_noise_deg = nv.heading_bias_deg = nv.pitch_roll_noise_deg = nv.pitch_roll_bias_deg = 0;
-  nv.depth_noise_m = 0.01;
+  nv.depth_noise_m = depth_noise_m;
+  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, duration_s)};
+  return s;
+}
+
+}  // namespace
+
+TEST(RoundTrip, DroppedAndJitteredNavFixesLeaveTheTrack) {
+  Scenario s = depth_noise_only_cruise(3600, 0.01);  // only the pressure depth's noise: the term that leaked
+  s.sensor.lever_arm_m[1] = 0.5;
   s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 3600), leg(Leg::Kind::kCruise, 90, 1.5, 200, 1800)};
   auto cfg = config_for(s);
   cfg.filter_length_s = 300;
@@ -420,10 +427,6 @@ TEST(RoundTrip, DroppedAndJitteredNavFixesLeaveTheTrack) {
   }
 }
 
-// Sigma follows the interpolation: a missing fix's grid node is interpolated from its neighbours, so
-// the remaining fixes' depth noise reaches the second differences with more weight each, and the
-// output error grows (≈ 1.2× at 30 % missing). The depth-noise variance carried per grid node
-// (GridSample::noise_q) must raise sigma by the same factor, and sigma must still match the error.
 // The depth-noise term of sigma when the triax samples fall between the navigation's nodes: 1-Hz fixes
 // under a 10-Hz log. Its gain (pipeline.cpp, compute_depth_noise_gain) sampled the IIR model's response
 // to a depth impulse without the interpolation's ramp from the node before it, so the response no longer
@@ -431,18 +434,10 @@ TEST(RoundTrip, DroppedAndJitteredNavFixesLeaveTheTrack) {
 // the survey at these rates: 98 % within 1σ). Measured here: the same mission with and without the depth
 // noise (its own random stream: the rest is the same), the tracks' difference against the term.
 TEST(RoundTrip, DepthNoiseSigmaWithTheTriaxFasterThanTheNavigation) {
-  Scenario s = quiet();
-  s.motion = Motion{};
-  s.navigation.errors_enabled = true;
-  auto& nv = s.navigation;
-  nv.position_drift_fraction = 0, nv.fix_interval_s = 0, nv.fix_sigma_m = 0;
-  nv.velocity_noise_mps = nv.velocity_bias_mps = 0;
-  nv.heading_noise_deg = nv.heading_bias_deg = nv.pitch_roll_noise_deg = nv.pitch_roll_bias_deg = 0;
-  nv.rate_hz = 1.0;
+  Scenario s = depth_noise_only_cruise(6 * 3600.0, 0.05);
+  s.navigation.rate_hz = 1.0;
   s.sensor.log_rate_hz = 10.0;
-  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 6 * 3600.0)};
   Scenario s0 = s;
-  nv.depth_noise_m = 0.05;
   s0.navigation.depth_noise_m = 0.0;
   auto cfg = config_for(s);
   cfg.filter_length_s = 300;
@@ -473,16 +468,12 @@ TEST(RoundTrip, DepthNoiseSigmaWithTheTriaxFasterThanTheNavigation) {
   EXPECT_LT(e / term, 1.25);
 }
 
+// Sigma follows the interpolation: a missing fix's grid node is interpolated from its neighbours, so
+// the remaining fixes' depth noise reaches the second differences with more weight each, and the
+// output error grows (≈ 1.2× at 30 % missing). The depth-noise variance carried per grid node
+// (GridSample::noise_q) must raise sigma by the same factor, and sigma must still match the error.
 TEST(RoundTrip, DepthNoiseSigmaFollowsMissingFixes) {
-  Scenario s = quiet();
-  s.motion = Motion{};
-  s.navigation.errors_enabled = true;
-  auto& nv = s.navigation;
-  nv.position_drift_fraction = 0, nv.fix_interval_s = 0, nv.fix_sigma_m = 0;
-  nv.velocity_noise_mps = nv.velocity_bias_mps = 0;
-  nv.heading_noise_deg = nv.heading_bias_deg = nv.pitch_roll_noise_deg = nv.pitch_roll_bias_deg = 0;
-  nv.depth_noise_m = 0.02;
-  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 3 * 3600.0)};
+  const Scenario s = depth_noise_only_cruise(3 * 3600.0, 0.02);
   auto cfg = config_for(s);
   cfg.filter_length_s = 300;
   cfg.sensor_white_mps2_per_rthz = 0;  // sigma = the depth-noise term alone
