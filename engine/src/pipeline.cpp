@@ -425,7 +425,8 @@ struct Pipeline::Impl {
   // node before and the impulse's node sees part of it. Sampled without that ramp, the response no longer
   // sums to the second difference's zero when the triax samples fall between nodes (triax faster than
   // the navigation), and the gain was 7.3× too large for 1-Hz navigation under a 10-Hz log (27.7 against
-  // 3.76 mGal/m; measured with and without the simulator's depth noise: 3.8 mGal/m; engine_depth_noise_gain_test).
+  // 3.76 mGal/m; measured with and without the simulator's depth noise: 3.8 mGal/m; tests/roundtrip/
+  // sim_engine_test.cpp, DepthNoiseSigmaWithTheTriaxFasterThanTheNavigation).
   double depth_gain = 0;
   void compute_depth_noise_gain(const LowPassDesign& design, double dt_s) {
     depth_gain = 0;
