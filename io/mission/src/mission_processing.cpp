@@ -180,9 +180,6 @@ std::vector<drift::CalibrationObservation> TieObservationCollector::finish() {
 
 namespace {
 
-/// The depth noise's own term of sigma above which `process` warns (mission_processing, the summary).
-constexpr double kDepthNoiseWarning_mps2 = 1e-5;  // 1 mGal
-
 std::int64_t ns_from_s(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 /// 1.4826·MAD / √2 of successive differences (the tie collector's bin scatter).
@@ -1151,6 +1148,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
     // depth's second difference over the navigation's step; only the sensor's IIR (modelled at
     // iir_corner_hz) smooths it before triax samples read it, and samples further apart than the step
     // take its noise in unsmoothed (aliased below the output filter's band).
+    constexpr double kDepthNoiseWarning_mps2 = 1e-5;  // 1 mGal
     const double depth_term_mps2 = sum.noise.depth_noise_m * sum.noise.depth_noise_gain_mps2_per_m;
     if (depth_term_mps2 > kDepthNoiseWarning_mps2 && pipeline.filter_taps() > 0) {
       const double dt_triax = pipeline.filter_length_s() / static_cast<double>(pipeline.filter_taps());
