@@ -60,11 +60,16 @@ struct SimOutcome {
   scenarios::SimulationStats stats;
 };
 
-SimOutcome simulate_to(const ScenarioFile& sf, const std::string& dir) {
+// `record`, when given, is what the resolved file says instead of `sf` (the same scenario, with its prior
+// named as the run simulated it).
+// Where a mission's resolved file (DIR/sim/scenario.resolved.yaml) finds its prior's (DIR/prior/sim/…).
+constexpr const char* kPriorRecord = "../prior/sim/scenario.resolved.yaml";
+
+SimOutcome simulate_to(const ScenarioFile& sf, const std::string& dir, const ScenarioFile* record = nullptr) {
   fs::create_directories(dir);
   {
     std::ofstream f(fs::path(dir) / "scenario.resolved.yaml");
-    write_resolved_scenario(sf, f);
+    write_resolved_scenario(record ? *record : sf, f);
   }
   scenarios::Simulator sim(sf.scenario);
   MissionCsvWriter writer(dir);
@@ -87,13 +92,14 @@ MissionInputs inputs_of(const std::string& dir) {
   return in;
 }
 
-// The calibration a prior scenario yields: simulate it and fit its ties (no track written).
-// The prior scenario is the same instrument: `--set sensor.…` overrides apply to it too (so that an
-// error budget that switches a sensor error off switches it off on the bench as well).
+// The calibration a prior scenario yields: simulate it (into out_dir/sim, with its own resolved file)
+// and fit its ties (no track written). The prior scenario is the same instrument: `--set sensor.…` and
+// `--seed` overrides apply to it too (so that an error budget that switches a sensor error off switches it
+// off on the bench as well). `overrides` are the run's.
 drift::CalibrationModel prior_calibration(const std::string& path, const std::string& out_dir,
-                                          const ScenarioRunOptions& opt) {
+                                          const ScenarioRunOptions& opt, const std::vector<std::string>& overrides) {
   std::vector<std::string> sensor_overrides;
-  for (const auto& o : opt.overrides)
+  for (const auto& o : overrides)
     if (o.rfind("sensor.", 0) == 0 || o.rfind("seed=", 0) == 0) sensor_overrides.push_back(o);
   const ScenarioFile sf = load_scenario_file(path, sensor_overrides);
   if (opt.status) opt.status("prior scenario " + sf.scenario.name + ": simulate");
@@ -212,9 +218,19 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
   const std::string sim_dir = (fs::path(out_dir) / "sim").string();
   const std::string track_dir = (fs::path(out_dir) / "track").string();
 
+  bool need_track = opt.force_track;
+  for (const auto& e : sf.scenario.expect)
+    if (e.metric != "tilt_error_rad" && e.metric != "gravity_vector_change_mgal") need_track = true;
+  // The prior scenario as this run simulates it (with the run's seed and sensor overrides) is recorded
+  // in DIR/prior/sim/scenario.resolved.yaml; the mission's resolved file names that one, relative to its
+  // own folder, so that running the resolved file repeats the run exactly.
+  const bool prior_run = need_track && !sf.process.calibration.prior_scenario.empty();
+  ScenarioFile record = sf;
+  if (prior_run) record.process.calibration.prior_scenario = kPriorRecord;
+
   if (opt.status) opt.status("simulate " + sf.scenario.name);
   double t = now_s();
-  const SimOutcome sim = simulate_to(sf, sim_dir);
+  const SimOutcome sim = simulate_to(sf, sim_dir, &record);
   res.simulate_s = now_s() - t;
   res.triax_samples = static_cast<std::uint64_t>(sim.stats.triax_samples);
   res.clipped_samples = static_cast<std::uint64_t>(sim.stats.clipped_samples);
@@ -226,15 +242,13 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
   if (!opt.tumble_file.empty())
     apply_tumble_calibration(cfg.engine, read_tumble_calibration(opt.tumble_file), opt.tumble_change_mps2);
   res.mode = engine::to_string(cfg.engine.mode);
-  bool need_track = opt.force_track;
-  for (const auto& e : sf.scenario.expect)
-    if (e.metric != "tilt_error_rad" && e.metric != "gravity_vector_change_mgal") need_track = true;
 
   std::optional<EvaluationResult> ev;
   if (need_track) {
     std::optional<drift::CalibrationModel> prior;
-    if (!cfg.calibration.prior_scenario.empty()) {
-      prior = prior_calibration(cfg.calibration.prior_scenario, (fs::path(out_dir) / "prior").string(), opt);
+    if (prior_run) {
+      prior = prior_calibration(cfg.calibration.prior_scenario, (fs::path(out_dir) / "prior").string(), opt,
+                                opt.overrides);
     } else if (!cfg.calibration.prior_file.empty()) {
       prior = read_calibration(cfg.calibration.prior_file);
     }
@@ -290,7 +304,8 @@ ScenarioRunResult run_scenario(const std::string& path, const std::string& out_d
       fill_installation(fcfg, nf.scenario);
       std::optional<drift::CalibrationModel> fprior;
       if (!fcfg.calibration.prior_scenario.empty())
-        fprior = prior_calibration(fcfg.calibration.prior_scenario, (fs::path(floor_dir) / "prior").string(), opt);
+        fprior = prior_calibration(fcfg.calibration.prior_scenario, (fs::path(floor_dir) / "prior").string(), opt,
+                                   noise_only.overrides);  // the floor's bench has the floor's errors: noise only
       process_mission(fcfg, inputs_of((fs::path(floor_dir) / "sim").string()), fprior,
                       (fs::path(floor_dir) / "track").string());
       TrackFilterSpec spec;
