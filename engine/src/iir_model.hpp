@@ -14,6 +14,16 @@
 
 namespace auvgrav::engine {
 
+/// How long the model needs after it is primed, in τ. Primed, the model takes the input as constant
+/// since forever, while the sensor's own IIR remembers the motion before the navigation began (or
+/// before a gap): the state differs by δ, up to the acceleration itself (surface heave at a dock: a
+/// tenth of g). With every section off by δ, the output is off by δ·e^{−t/τ}·Σ_{k<5} (t/τ)^k/k!, whose
+/// integral is 5τδ, so a 60-s boxcar over the first seconds errs by up to δ·5τ/60 (hundreds of mGal at a
+/// dock). What is left after 20 τ (20 s at 0.16 Hz) integrates to 2.1e-5 τδ: 0.03 mGal through a 60-s
+/// filter for δ = 1 m/s². Epochs within it are flagged filter edge (pipeline.cpp), as the output
+/// filter's own unsupported windows are.
+inline constexpr double kIirWarmupTau = 20.0;
+
 template <int N>
 class IirModel5 {
  public:

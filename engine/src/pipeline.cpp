@@ -74,6 +74,7 @@ struct NavNode {
   double attitude_noise_rad = 0;  // NoiseEstimates::attitude_noise_rad when the node was formed
   double turn2 = 0;               // |ū × d²ū/dt²|² of the IIR's up vector here, 1/s⁴ (make_node)
   double up_len = 0;              // |ū| (the length the epochs between nodes interpolate)
+  bool iir_warming = false;       // within kIirWarmupTau·τ of the IIR model's priming (iir_model.hpp)
 };
 
 // Fixed-capacity ring buffer (no allocation after construction); the capacity is a power of two so that
@@ -217,11 +218,13 @@ struct Pipeline::Impl {
   std::int64_t segment = 0;
   bool restart_chain = true;
   std::int64_t last_node_t = 0;
+  std::int64_t chain_start_t = 0;  // the node that primed the IIR model (this segment's first)
   IirModel5<kNavChannels> iir;
   IirModel5Quadratic<3> iir_up;  // the u channels (kU): second-order hold
   std::array<std::array<double, 3>, 2> up_hist{};  // the IIR's up vector at the last two nodes
   int up_hist_n = 0;
   std::int64_t iir_delay_ns;
+  std::int64_t iir_warmup_ns;  // kIirWarmupTau·τ
   Ring<NavNode> nodes{8192};
 
   // Triax.
@@ -265,7 +268,8 @@ struct Pipeline::Impl {
         fs_limit(c.full_scale_g * kStandardGravity_mps2),
         iir(c.iir_corner_hz),
         iir_up(c.iir_corner_hz),
-        iir_delay_ns(static_cast<std::int64_t>(std::llround(iir.delay_s() * 1e9))) {
+        iir_delay_ns(static_cast<std::int64_t>(std::llround(iir.delay_s() * 1e9))),
+        iir_warmup_ns(static_cast<std::int64_t>(std::llround(iir.delay_s() / 5.0 * kIirWarmupTau * 1e9))) {
     R_mount_T = models::alignment_matrix(rad_from_deg(c.mount_pitch_deg), rad_from_deg(c.mount_roll_deg),
                                          rad_from_deg(c.mount_yaw_deg))
                     .transpose();
@@ -724,6 +728,7 @@ struct Pipeline::Impl {
       up_hist_n = 0;
       ++segment;
       restart_chain = false;
+      chain_start_t = c.t_ns;
     }
     // The up direction turns with the attitude: its sections follow the arc, not the chord (iir_model.hpp).
     std::array<double, 3> up{x[kU], x[kU + 1], x[kU + 2]};
@@ -748,6 +753,7 @@ struct Pipeline::Impl {
     node.velocity_noise_mps = velocity_noise_mps();
     node.attitude_noise_rad = attitude_noise_rad();
     node.up_len = std::sqrt(x[kU] * x[kU] + x[kU + 1] * x[kU + 1] + x[kU + 2] * x[kU + 2]);
+    node.iir_warming = iir.enabled() && c.t_ns - chain_start_t < iir_warmup_ns;
     // The IIR's up vector's turn (its second difference over the last three nodes, backward by one node:
     // the filtered vector is smooth, the fixes' white noise hardly reaches it).
     if (up_hist_n >= 2 && step_s > 0) {
@@ -986,7 +992,8 @@ struct Pipeline::Impl {
     } else {
       pending_flags |= kFlagNoCalibration;
     }
-    e.flags = pending_flags | calib_flags;
+    // The IIR model still warming up (primed on this segment's first node): not the sensor's state yet.
+    e.flags = pending_flags | calib_flags | (a.iir_warming ? kFlagFilterEdge : 0u);
     pending_flags = 0;
     ++counters.triax_used;
     if (tap) tap(e);

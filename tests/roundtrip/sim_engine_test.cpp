@@ -506,3 +506,44 @@ TEST(RoundTrip, DepthNoiseSigmaFollowsMissingFixes) {
   EXPECT_GT(e30 / s30, 0.75);
   EXPECT_LT(e30 / s30, 1.3);
 }
+
+// The IIR model is primed on the first navigation node as if the input had been constant for ever; the
+// sensor's own IIR remembers the motion before it (here the simulator's, primed on the specific force at
+// its start). At a dock at the surface, heave and attitude motion make the two differ by up to a tenth
+// of g, and the difference decays over about 15 τ: a 60-s boxcar that reaches into it erred by hundreds
+// of mGal, unflagged (−222 mGal at σ 1 mGal on the CLI tests' short survey). Epochs within 20 τ of the
+// priming are now flagged filter edge (iir_model.hpp kIirWarmupTau), and no more than those.
+TEST(RoundTrip, TheIirModelsWarmUpIsFlaggedAsAnEdge) {
+  Scenario s = quiet();
+  s.motion = Motion{};  // heave ±0.3 m, pitch ±1°, roll ±0.5° at 0.02–0.1 Hz, heading wander
+  s.trajectory.legs = {leg(Leg::Kind::kStatic, 0, 0, 0, 1200)};
+  engine::EngineConfig cfg = config_for(s);
+  cfg.filter_kind = engine::FilterKind::kBoxcar;
+  cfg.filter_length_s = 60;
+  cfg.output_interval_s = 5;
+  cfg.emit_edges = true;
+  const auto r = run(s, cfg);
+  ASSERT_GT(r.track.size(), 200u);
+  const std::int64_t t0 = r.truth.front().t_ns;
+  const double tau_s = 1.0 / (2.0 * M_PI * s.sensor.iir_corner_hz);
+  double worst_unflagged = 0, worst_warm = 0;
+  for (const auto& p : r.track) {
+    const double err = std::abs(mgal_from_mps2(p.anomaly_mps2));  // no bodies: the truth is 0
+    // The IIR delay restamps the epochs 5τ early; the window reaches half the filter back from the output.
+    const double window_start_s = seconds_from_ns(p.t_ns - t0) + 5 * tau_s - cfg.filter_length_s / 2;
+    const bool edge = (p.flags & engine::kFlagFilterEdge) != 0;
+    // A complete window is flagged exactly when it starts within the warm-up (20 τ = 19.9 s; ±1.5 s
+    // for the 1-Hz log's epochs and the navigation's first node).
+    if (window_start_s > 0.5 && window_start_s < 1200 - cfg.filter_length_s - 1 &&
+        std::abs(window_start_s - 20 * tau_s) > 1.5) {
+      EXPECT_EQ(edge, window_start_s < 20 * tau_s) << window_start_s;
+    }
+    if (!edge) worst_unflagged = std::max(worst_unflagged, err);
+    if (edge && window_start_s > -1.0) worst_warm = std::max(worst_warm, err);  // complete, in the warm-up
+  }
+  // mGal. What the round trip leaves at the dock: 0.1–0.3 mGal of heave through the 60-s boxcar at the
+  // 1-Hz log. The complete windows in the warm-up err by up to 6.8 mGal here (quiet navigation, no lever
+  // arm); with the short survey's errors on, by 222.
+  EXPECT_LT(worst_unflagged, 0.5);
+  EXPECT_GT(worst_warm, 2.0);
+}

@@ -14,7 +14,9 @@ namespace auvgrav::engine {
 enum TrackFlag : std::uint32_t {
   kFlagNavGap = 1u << 0,        ///< navigation missing/interpolated over a gap longer than allowed
   kFlagClipped = 1u << 1,       ///< a triax sample in the window was clipped
-  kFlagFilterEdge = 1u << 2,    ///< within one filter length of a data edge or gap (filter not fully supported)
+  /// within one filter length of a data edge or gap (filter not fully supported), or the window holds an
+  /// epoch of the sensor-IIR model's warm-up after a navigation (re)start (kIirWarmupTau, iir_model.hpp)
+  kFlagFilterEdge = 1u << 2,
   kFlagTurn = 1u << 3,          ///< vehicle turning (|heading rate| above threshold)
   kFlagStatic = 1u << 4,        ///< vehicle static (tie or bench)
   kFlagRejectedInput = 1u << 5, ///< some input samples in the window were rejected
