@@ -131,6 +131,10 @@ void add_live(CLI::App& app, Context& ctx) {
     std::signal(SIGTERM, on_signal);
     const io::OnboardSummary s = node.run(g_stop);
     report_live(ctx.report, s);
+    for (const auto& w : s.warnings) {
+      std::fprintf(stderr, "auvgrav live: warning: %s\n", w.c_str());
+      ctx.report.add("warning", w);
+    }
     for (const auto* l : {&s.triax_loss, &s.nav_loss}) {
       if (l->missing_fraction > *max_lost) {
         std::fprintf(stderr,

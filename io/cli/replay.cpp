@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "cli/onboard_args.hpp"
 
+#include <cstdio>
 #include <memory>
 
 namespace auvgrav::cli {
@@ -29,6 +30,10 @@ void add_replay(CLI::App& app, Context& ctx) {
     ctx.report.add("outputs", static_cast<double>(s.outputs));
     ctx.report.add("elapsed_s", s.elapsed_s, "s");
     ctx.report.add("input_samples_per_s", s.elapsed_s > 0 ? static_cast<double>(s.inputs) / s.elapsed_s : 0.0);
+    for (const auto& w : s.warnings) {
+      std::fprintf(stderr, "auvgrav replay: warning: %s\n", w.c_str());
+      ctx.report.add("warning", w);
+    }
   });
 }
 

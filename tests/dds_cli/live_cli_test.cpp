@@ -169,6 +169,21 @@ TEST_F(LiveRun, EveryPublishedSampleIsReceivedAndRecordedAndReplayIsIdentical) {
   EXPECT_EQ(r.json()["inputs"].get<std::uint64_t>(), n_triax + n_nav);
   EXPECT_EQ(slurp((*dir_) / "replay/anomaly.csv"), slurp((*dir_) / "live/anomaly.csv"))
       << "replay differs from live";
+  // The navigation's warnings reach the onboard path's summary as `process`'s do (they came from
+  // `process` only): the sensor's IIR not modelled under the 1-Hz triax log lets the 10-Hz depth's second
+  // differences in unsmoothed.
+  const std::string no_iir = (*dir_) / "no_iir.yaml";
+  std::ofstream(no_iir) << "iir_corner_hz: 0\n";
+  const auto w = run_cli({"replay", "--record", rec, "--config", no_iir, "--out", (*dir_) / "replay_no_iir", "--json"});
+  ASSERT_EQ(w.exit_code, 0) << w.err;  // a track whose sigma carries it: warned, not refused
+  EXPECT_NE(w.err.find("auvgrav replay: warning: the pressure depth's noise"), std::string::npos) << w.err;
+  EXPECT_NE(w.json()["warning"].get<std::string>().find("Check iir_corner_hz"), std::string::npos) << w.out;
+  const auto no_iir_summary = nlohmann::json::parse(slurp((*dir_) / "replay_no_iir/summary.json"));
+  ASSERT_EQ(no_iir_summary["warnings"].size(), 1u) << no_iir_summary["warnings"];
+  EXPECT_NE(no_iir_summary["warnings"][0].get<std::string>().find("pressure depth's noise"), std::string::npos);
+  // With the sensor's IIR modelled (the recording's own run), nothing to say.
+  EXPECT_EQ(nlohmann::json::parse(slurp((*dir_) / "live/summary.json"))["warnings"].size(), 0u);
+  EXPECT_EQ(l.count("warning"), 0u) << live_.out;
   // Both write anomaly.nc: replay in its one pass, live at its stop from the whole anomaly.csv. ncdump -h,
   // xarray and netCDF4 (Debian's python3) read every variable equal to the folder's anomaly.csv
   // (tests/tools/field_tools_test.py), so the two NetCDF files hold the same values.

@@ -1132,44 +1132,7 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
   writers.close();
   sum.counters = counters;
   sum.noise = pipeline.noise_estimates();
-  {
-    // The navigation noise the sigma uses is the data's; say when it disagrees with the configuration.
-    const auto disagree = [&](const char* what, double est, double cfg, const char* unit) {
-      if (!(cfg > 0) || (est <= 2.0 * cfg && est >= 0.5 * cfg)) return;
-      char buf[300];
-      std::snprintf(buf, sizeof buf, "the %s noise in the data is %.3g %s, the configuration says %.3g %s: sigma uses the data's",
-                    what, est, unit, cfg, unit);
-      sum.warnings.push_back(buf);
-    };
-    if (sum.noise.depth_estimated) disagree("pressure depth", sum.noise.depth_noise_m, ec.depth_noise_m, "m");
-    if (sum.noise.velocity_estimated) disagree("DVL velocity", sum.noise.velocity_noise_mps, ec.velocity_noise_mps, "m/s");
-    // The depth noise's term of sigma on its own above 1 mGal: the track is honest but of little use, and
-    // the cause is usually the chain's configuration, not the data. The vertical acceleration is the
-    // depth's second difference over the navigation's step; only the sensor's IIR (modelled at
-    // iir_corner_hz) smooths it before triax samples read it, and samples further apart than the step
-    // take its noise in unsmoothed (aliased below the output filter's band).
-    constexpr double kDepthNoiseWarning_mps2 = 1e-5;  // 1 mGal
-    const double depth_term_mps2 = sum.noise.depth_noise_m * sum.noise.depth_noise_gain_mps2_per_m;
-    if (depth_term_mps2 > kDepthNoiseWarning_mps2 && pipeline.filter_taps() > 0) {
-      const double dt_triax = pipeline.filter_length_s() / static_cast<double>(pipeline.filter_taps());
-      char buf[700];
-      std::snprintf(buf, sizeof buf,
-                    "the pressure depth's noise (%.3g m per fix%s) reaches every output at %.3g mGal through the "
-                    "vertical acceleration (its second difference over %.3g s, the sensor IIR modelled at %.3g Hz%s, "
-                    "triax samples %.3g s apart, the filter): sigma carries it. Check iir_corner_hz against the "
-                    "sensor's own IIR, or log the triax at least as fast as the navigation",
-                    sum.noise.depth_noise_m, sum.noise.depth_estimated ? ", estimated" : ", configured",
-                    mgal_from_mps2(depth_term_mps2), seconds_from_ns(sum.noise.nav_grid_step_ns), ec.iir_corner_hz,
-                    ec.iir_corner_hz > 0 ? "" : ": not modelled", dt_triax);
-      sum.warnings.push_back(buf);
-    }
-    if (sum.noise.nav_irregular_steps > 0) {
-      sum.warnings.push_back(std::to_string(sum.noise.nav_irregular_steps) +
-                             " navigation intervals are more than 25 % off the grid step of " +
-                             std::to_string(seconds_from_ns(sum.noise.nav_grid_step_ns)) +
-                             " s (dropped fixes or jitter): the fixes were put on the uniform grid");
-    }
-  }
+  for (std::string& w : navigation_warnings(sum.noise, ec, pipeline)) sum.warnings.push_back(std::move(w));
   sum.triax_reader = triax_ahead ? triax_ahead->stats() : triax->stats();
   sum.nav_reader = cached ? nav_cache.cache.stats : nav->stats();
   sum.outputs = writers.points();
@@ -1271,6 +1234,48 @@ nlohmann::ordered_json static_period_json(const StaticPeriodUse& u) {
 }
 
 }  // namespace
+
+std::vector<std::string> navigation_warnings(const engine::NoiseEstimates& noise, const engine::EngineConfig& config,
+                                             const engine::Pipeline& pipeline) {
+  std::vector<std::string> out;
+  // The navigation noise the sigma uses is the data's; say when it disagrees with the configuration.
+  const auto disagree = [&](const char* what, double est, double cfg, const char* unit) {
+    if (!(cfg > 0) || (est <= 2.0 * cfg && est >= 0.5 * cfg)) return;
+    char buf[300];
+    std::snprintf(buf, sizeof buf, "the %s noise in the data is %.3g %s, the configuration says %.3g %s: sigma uses the data's",
+                  what, est, unit, cfg, unit);
+    out.push_back(buf);
+  };
+  if (noise.depth_estimated) disagree("pressure depth", noise.depth_noise_m, config.depth_noise_m, "m");
+  if (noise.velocity_estimated) disagree("DVL velocity", noise.velocity_noise_mps, config.velocity_noise_mps, "m/s");
+  // The depth noise's term of sigma on its own above 1 mGal: the track is honest but of little use, and
+  // the cause is usually the chain's configuration, not the data. The vertical acceleration is the
+  // depth's second difference over the navigation's step; only the sensor's IIR (modelled at
+  // iir_corner_hz) smooths it before triax samples read it, and samples further apart than the step
+  // take its noise in unsmoothed (aliased below the output filter's band).
+  constexpr double kDepthNoiseWarning_mps2 = 1e-5;  // 1 mGal
+  const double depth_term_mps2 = noise.depth_noise_m * noise.depth_noise_gain_mps2_per_m;
+  if (depth_term_mps2 > kDepthNoiseWarning_mps2 && pipeline.filter_taps() > 0) {
+    const double dt_triax = pipeline.filter_length_s() / static_cast<double>(pipeline.filter_taps());
+    char buf[700];
+    std::snprintf(buf, sizeof buf,
+                  "the pressure depth's noise (%.3g m per fix%s) reaches every output at %.3g mGal through the "
+                  "vertical acceleration (its second difference over %.3g s, the sensor IIR modelled at %.3g Hz%s, "
+                  "triax samples %.3g s apart, the filter): sigma carries it. Check iir_corner_hz against the "
+                  "sensor's own IIR, or log the triax at least as fast as the navigation",
+                  noise.depth_noise_m, noise.depth_estimated ? ", estimated" : ", configured",
+                  mgal_from_mps2(depth_term_mps2), seconds_from_ns(noise.nav_grid_step_ns), config.iir_corner_hz,
+                  config.iir_corner_hz > 0 ? "" : ": not modelled", dt_triax);
+    out.push_back(buf);
+  }
+  if (noise.nav_irregular_steps > 0) {
+    out.push_back(std::to_string(noise.nav_irregular_steps) +
+                  " navigation intervals are more than 25 % off the grid step of " +
+                  std::to_string(seconds_from_ns(noise.nav_grid_step_ns)) +
+                  " s (dropped fixes or jitter): the fixes were put on the uniform grid");
+  }
+  return out;
+}
 
 void write_summary_json(const ProcessSummary& s, const std::string& path) {
   nlohmann::ordered_json j;

@@ -210,8 +210,10 @@ std::string calibration_source(const drift::CalibrationModel& cal, const LiveTie
                         : "given calibration file, extrapolated (provisional: no tie used)";
 }
 
-void write_live_summary(const ProcessConfig& cfg, const drift::CalibrationModel& cal, const engine::Pipeline& p,
-                        std::uint64_t outputs, double elapsed, const std::string& out, const std::string& source) {
+// summary.json of a live or replay run; returns its warnings (the navigation's, as `process` gives them).
+std::vector<std::string> write_live_summary(const ProcessConfig& cfg, const drift::CalibrationModel& cal,
+                                            const engine::Pipeline& p, std::uint64_t outputs, double elapsed,
+                                            const std::string& out, const std::string& source) {
   ProcessSummary s;
   s.config = cfg;
   s.counters = p.counters();
@@ -223,7 +225,10 @@ void write_live_summary(const ProcessConfig& cfg, const drift::CalibrationModel&
   s.elapsed_s = elapsed;
   s.samples_per_s = elapsed > 0 ? static_cast<double>(s.counters.triax_in) / elapsed : 0;
   s.out_dir = out;
+  s.noise = p.noise_estimates();
+  s.warnings = navigation_warnings(s.noise, cfg.engine, p);
   write_summary_json(s, (std::filesystem::path(out) / "summary.json").string());
+  return s.warnings;
 }
 
 const char* transport_name(DdsConfig::Transport t) {
@@ -918,8 +923,8 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   }
   onboard::write_atomically(ckpt_path, checkpoint_text(true, last_tracks, seq_outputs), o.sync_full);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_live_summary(o.process, tie ? tie->current() : o.calibration, pl, outputs, elapsed, o.out_dir,
-                     calibration_source(o.calibration, tie.get()));
+  std::vector<std::string> warnings = write_live_summary(o.process, tie ? tie->current() : o.calibration, pl, outputs,
+                                                         elapsed, o.out_dir, calibration_source(o.calibration, tie.get()));
   if (tie) onboard::add_summary_field(o.out_dir, "tie_calibration", tie_summary(o, *tie));
   {  // anomaly.nc from the finished anomaly.csv (live's files are continued across restarts; a NetCDF is not)
     auto nc = netcdf_track_options(o.process, tie ? tie->current() : o.calibration,
@@ -934,6 +939,7 @@ OnboardSummary OnboardNode::Impl::run(const StopToken& stop) {
   OnboardSummary s;
   s.out_dir = o.out_dir;
   s.recording_dir = rec_dir;
+  s.warnings = std::move(warnings);
   s.triax = in_sub.triax_stats();
   s.nav = in_sub.nav_stats();
   s.counters = pl.counters();
@@ -1192,11 +1198,12 @@ ReplaySummary replay_recording(const OnboardConfig& config, const std::string& r
   }
   writers.commit();
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_live_summary(cfg, tie ? tie->current() : cal, pipeline, outputs, elapsed, config.out_dir,
-                     calibration_source(cal, tie.get()));
+  std::vector<std::string> warnings = write_live_summary(cfg, tie ? tie->current() : cal, pipeline, outputs, elapsed,
+                                                         config.out_dir, calibration_source(cal, tie.get()));
   if (tie) onboard::add_summary_field(config.out_dir, "tie_calibration", tie_summary(config, *tie));
   ReplaySummary s;
   s.out_dir = config.out_dir;
+  s.warnings = std::move(warnings);
   s.inputs = n_in;
   s.outputs = outputs;
   s.elapsed_s = elapsed;

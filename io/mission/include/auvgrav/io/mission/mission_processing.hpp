@@ -306,6 +306,13 @@ ProcessSummary process_mission(const ProcessConfig& config, const MissionInputs&
                                const std::optional<drift::CalibrationModel>& prior, const std::string& out_dir,
                                const PassProgress& progress = {});
 
+/// What the navigation says about the chain, after a run (`process`, and `live` / `replay` at the stop):
+/// the noise in the data against the configuration's, the pressure depth's noise when its term of sigma
+/// alone exceeds 1 mGal (with the chain's step, IIR corner and triax interval, and what to check), and
+/// fixes off the uniform grid. Empty when there is nothing to say.
+std::vector<std::string> navigation_warnings(const engine::NoiseEstimates& noise, const engine::EngineConfig& config,
+                                             const engine::Pipeline& pipeline);
+
 void write_summary_json(const ProcessSummary& summary, const std::string& path);
 void write_summary_text(const ProcessSummary& summary, std::ostream& out);
 

@@ -214,6 +214,9 @@ struct OnboardSummary {
   std::uint64_t checkpoints_superseded = 0;
   std::optional<ResumeSummary> resume;
   std::shared_ptr<const LiveTieCalibration> ties;  ///< null without ties_file
+  /// The navigation's warnings at the stop, as `process` gives them (io/mission navigation_warnings);
+  /// also in summary.json.
+  std::vector<std::string> warnings;
 };
 
 /// What the latency figures mean (summary.json "latency_note").
@@ -252,6 +255,7 @@ struct ReplaySummary {
   std::uint64_t inputs = 0, outputs = 0;
   double elapsed_s = 0;
   std::shared_ptr<const LiveTieCalibration> ties;  ///< null without ties_file
+  std::vector<std::string> warnings;  ///< as OnboardSummary's
 };
 
 /// Re-runs the node's causal path on a recording (`auvgrav replay`): the inputs in recorded order through the
