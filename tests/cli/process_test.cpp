@@ -101,6 +101,40 @@ TEST(CliProcess, DepthNoiseThatSwampsTheTrackIsNamedWithItsCause) {
   EXPECT_FALSE(has_depth_warning(good.json())) << good.out;
 }
 
+// A 10-s navigation gap in the dock tie: the engine's IIR model restarts after it and warms up for 20 τ,
+// its motion correction not yet the sensor's (heave at the surface). The tie's averages leave those epochs
+// out; they had put b0 at −0.9 ± 181.8 mGal (14.9 ± 0.16 without the gap).
+TEST(CliProcess, ANavigationGapInTheTieLeavesItsLevel) {
+  const auto& m = mission();
+  {
+    std::ifstream in(m.f("nav.csv"));
+    std::ofstream out(m.dir / "nav_tie_gap.csv");
+    std::string line;
+    int dropped = 0;
+    while (std::getline(in, line)) {
+      const std::string hms = line.size() > 19 ? line.substr(11, 8) : "";
+      if (hms >= "00:05:00" && hms < "00:05:10") {
+        ++dropped;
+        continue;
+      }
+      out << line << "\n";
+    }
+    ASSERT_EQ(dropped, 100);  // 10 s of 10-Hz fixes, inside the 00:00–00:15 dock tie
+  }
+  std::ofstream(m.dir / "tie_gap.yaml") << kInstallation << "calibration: {fit: ties, drift_rate: false, thermal: false}\n"
+                                        << "filter: {kind: boxcar, length_s: 60, output_interval_s: 10}\n";
+  const auto run = [&](const std::string& nav, const std::string& out) {
+    auto r = run_cli({"process", "--triax", m.f("triax.csv"), "--nav", nav, "--ties", m.f("ties.csv"), "--config",
+                      (m.dir / "tie_gap.yaml").string(), "--out", (m.dir / out).string(), "--json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.json();
+  };
+  const auto whole = run(m.f("nav.csv"), "tie_whole"), gap = run((m.dir / "nav_tie_gap.csv").string(), "tie_gap");
+  EXPECT_NEAR(gap["b0_mgal"].get<double>(), whole["b0_mgal"].get<double>(), 0.3);  // mGal
+  EXPECT_LT(gap["b0_sigma_mgal"].get<double>(), 2 * whole["b0_sigma_mgal"].get<double>());
+  EXPECT_GT(gap["b0_sigma_mgal"].get<double>(), 0.9 * whole["b0_sigma_mgal"].get<double>());  // fewer bins, not more
+}
+
 TEST(CliProcess, BadLinesAreCountedAndTheRunContinues) {
   const auto& m = mission();
   // Copy triax.csv with three damaged lines.

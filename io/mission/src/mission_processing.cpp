@@ -78,7 +78,11 @@ TieObservationCollector::TieObservationCollector(std::vector<GravityTie> ties, c
             [](const GravityTie& a, const GravityTie& b) { return a.t_start_ns < b.t_start_ns; });
 }
 
+// Epochs of the IIR model's warm-up (EpochTerms::iir_model_warming_up) are not calibration data: a tie or
+// rest that holds some is averaged without them (the collector's filter restarts across the hole). A
+// 10-s navigation gap in the CLI tests' dock tie had put b0 at −0.9 ± 181.8 mGal instead of 14.9 ± 0.16.
 void TieObservationCollector::on_epoch(const engine::EpochTerms& e) {
+  if (e.iir_model_warming_up()) return;
   // Only epochs within one filter length of a tie window need filtering.
   const std::int64_t reach = static_cast<std::int64_t>(length_s_ * 1e9);
   bool near = false;
@@ -254,6 +258,7 @@ StaticObservationCollector::StaticObservationCollector(const CalibrationPlan& pl
 
 void StaticObservationCollector::on_epoch(const engine::EpochTerms& e) {
   detector_.on_epoch(e);
+  if (e.iir_model_warming_up()) return;
   lp_.push(e.t_ns, e.gravity_at_sensor_mps2() + e.free_water_mps2 - e.gamma_surface_mps2, e.temp_degC,
            e.dtemp_dt_Kps, [this](std::int64_t t, double u, double temp, double dtemp) { on_filtered(t, u, temp, dtemp); });
 }

@@ -70,10 +70,11 @@ std::optional<std::size_t> LiveTieCalibration::on_epoch(const engine::EpochTerms
   std::optional<std::size_t> changed;
   if (rest_detector_) {
     rest_detector_->on_epoch(e);
-    rest_lp_->push(e.t_ns, e.gravity_at_sensor_mps2() + e.free_water_mps2 - e.gamma_surface_mps2, e.temp_degC,
-                   e.dtemp_dt_Kps, [this](std::int64_t t, double u, double temp, double dtemp) {
-                     rest_filtered(t, u, temp, dtemp);
-                   });
+    if (!e.iir_model_warming_up())  // not calibration data (mission_processing.cpp, the collectors)
+      rest_lp_->push(e.t_ns, e.gravity_at_sensor_mps2() + e.free_water_mps2 - e.gamma_surface_mps2, e.temp_degC,
+                     e.dtemp_dt_Kps, [this](std::int64_t t, double u, double temp, double dtemp) {
+                       rest_filtered(t, u, temp, dtemp);
+                     });
     const auto& det = rest_detector_->detected();
     while (rests_seen_ < det.size()) close_rest(det[rests_seen_++], e.t_ns);
     // Bins older than the detector's open candidate (less one filter length) can belong to no later rest.

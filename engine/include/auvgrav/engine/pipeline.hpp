@@ -101,6 +101,10 @@ struct EpochTerms {
   /// SISG only (0 in RISG, which does not project on the navigation's up vector).
   double attitude_noise_var_mps2sq = 0;
   std::uint32_t flags = 0;
+  /// On an epoch, kFlagFilterEdge means the engine's model of the sensor's IIR is still warming up after
+  /// the navigation started or restarted (src/iir_model.hpp, kIirWarmupTau): the motion correction is not
+  /// yet the sensor's (by up to a tenth of g at a surface dock). Not calibration data.
+  bool iir_model_warming_up() const { return (flags & kFlagFilterEdge) != 0; }
   /// Gravity at the sensor after motion, Eötvös and tide, before the sensor-error model:
   /// the quantity a tie compares with its station value.
   double gravity_at_sensor_mps2() const { return g_obs_mps2 + eotvos_mps2 + tide_mps2; }
