@@ -9,19 +9,40 @@
 
 namespace auvgrav::engine {
 
-TimeOffsetEstimate estimate_time_offset(const std::vector<TriaxSample>& triax, const std::vector<NavSample>& nav,
+namespace {
+// The samples whose time is after every one before them: duplicated and out-of-order stamps dropped, as
+// the pipeline drops them (Reject::kNavDuplicate, …). Kept, a duplicated fix had made the IIR model below
+// skip a step without its time (1 % of the fixes twice: 0.173 s estimated for a true 0, which the check of
+// the configured offset then applied).
+template <typename S>
+std::vector<S> increasing(const std::vector<S>& in) {
+  std::vector<S> out;
+  out.reserve(in.size());
+  for (const S& s : in)
+    if (out.empty() || s.t_ns > out.back().t_ns) out.push_back(s);
+  return out;
+}
+}  // namespace
+
+TimeOffsetEstimate estimate_time_offset(const std::vector<TriaxSample>& triax_in, const std::vector<NavSample>& nav_in,
                                         double max_offset_s, double iir_corner_hz) {
   TimeOffsetEstimate r;
-  if (triax.size() < 100 || nav.size() < 100) {
+  if (triax_in.size() < 100 || nav_in.size() < 100) {
     r.message = "too few samples (need >= 100 triax and nav)";
     return r;
   }
   // The mean triax interval sets the 120-s window below; a file whose last time is not after its first
   // (reversed, or all one time) has none, and 60 / dt_mean would not fit a size_t (UB; UBSan found it on a
   // reversed triax file, tests/cli/process_checks_test.cpp).
-  const double span_s = seconds_from_ns(triax.back().t_ns - triax.front().t_ns);
+  const double span_s = seconds_from_ns(triax_in.back().t_ns - triax_in.front().t_ns);
   if (!(span_s > 0) || !std::isfinite(span_s)) {
     r.message = "the triax times do not increase (the last is not after the first)";
+    return r;
+  }
+  const std::vector<TriaxSample> triax = increasing(triax_in);
+  const std::vector<NavSample> nav = increasing(nav_in);
+  if (triax.size() < 100 || nav.size() < 100) {
+    r.message = "too few samples in increasing time (need >= 100 triax and nav)";
     return r;
   }
   // Predicted change of V at nav epochs: the vertical acceleration a_U = −d̈ (3-point, uneven grid)
@@ -54,7 +75,7 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<TriaxSample>& triax, c
   // Measured: V minus its 120-s running mean (the vertical specific force dominates V).
   const std::size_t n = triax.size();
   std::vector<double> tt(n), fm(n);
-  const double dt_mean = span_s / static_cast<double>(n - 1);
+  const double dt_mean = seconds_from_ns(triax.back().t_ns - triax.front().t_ns) / static_cast<double>(n - 1);
   const std::size_t half = std::max<std::size_t>(1, static_cast<std::size_t>(60.0 / dt_mean));
   std::vector<double> prefix(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + triax[i].v_mps2;

@@ -284,7 +284,8 @@ TEST(RoundTrip, AttitudeNoiseOnTheLeverArm) {
 // with the scenario's motion (roll amplitude roll_deg), nav clock offset_s ahead, 1 cm depth noise, DVL
 // and sensor noise included.
 namespace {
-engine::TimeOffsetEstimate offset_on_cruise(double offset_s, double roll_deg) {
+// duplicate_every > 0: every so many fixes is logged twice (a logger's repeated line).
+engine::TimeOffsetEstimate offset_on_cruise(double offset_s, double roll_deg, int duplicate_every = 0) {
   Scenario s = quiet();
   s.motion = Motion{};
   s.motion.roll.amplitude = roll_deg;
@@ -297,9 +298,14 @@ engine::TimeOffsetEstimate offset_on_cruise(double offset_s, double roll_deg) {
     std::vector<TriaxSample> t;
     std::vector<NavSample> n;
     void on_triax(const TriaxSample& x, const TruthSample&) override { t.push_back(x); }
-    void on_nav(const NavSample& x) override { n.push_back(x); }
+    int every = 0;
+    void on_nav(const NavSample& x) override {
+      n.push_back(x);
+      if (every > 0 && n.size() % static_cast<std::size_t>(every) == 0) n.push_back(x);
+    }
     void on_tie(const GravityTie&) override {}
   } k;
+  k.every = duplicate_every;
   Simulator(s).run(k);
   return engine::estimate_time_offset(k.t, k.n, 2.0, 0.16);
 }
@@ -310,6 +316,20 @@ TEST(RoundTrip, TimeOffsetEstimate) {
   const auto est = offset_on_cruise(0.35, Motion{}.roll.amplitude);
   EXPECT_TRUE(est.reliable) << est.message;
   EXPECT_NEAR(est.offset_s, 0.35, 0.05) << "correlation " << est.correlation;
+}
+
+// Every 37th fix logged twice: the duplicates are dropped, as the pipeline drops them. Kept, each had made
+// the estimator's IIR model skip a step without its time: here 0.111 s off, and 0.173 s for a true 0 on
+// the survey with 1 % of its fixes twice at random (seed 9101), which `process` then applied although
+// estimate_time_offset was off (its check of the configured offset takes a reliable estimate): 0.174 mGal
+// RMS and max 1.29 mGal against 0.163 and 0.77.
+TEST(RoundTrip, TimeOffsetEstimateWithDuplicatedFixes) {
+  for (const double offset_s : {0.0, 0.35}) {
+    const auto est = offset_on_cruise(offset_s, Motion{}.roll.amplitude, 37);
+    EXPECT_TRUE(est.reliable) << est.message;
+    EXPECT_NEAR(est.offset_s, offset_s, 0.015) << "correlation " << est.correlation;  // 0.111 s off before
+    EXPECT_GT(est.correlation, 0.95);  // 0.999 as without the duplicates (0.450 before)
+  }
 }
 
 // The same under a 10° roll (0.02–0.1 Hz) with the heave: the IIR shortens the turning sensor's up vector,
