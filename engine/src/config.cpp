@@ -27,6 +27,8 @@ void EngineConfig::validate() const {
           iir_corner_hz);
   require(std::isfinite(full_scale_g) && full_scale_g > 0.5 && full_scale_g <= 10, "full_scale_g", "must be in (0.5, 10]",
           full_scale_g);
+  require(std::isfinite(outlier_sigma) && (outlier_sigma == 0 || (outlier_sigma >= 3 && outlier_sigma <= 1e6)),
+          "outlier_sigma", "must be 0 (off) or in [3, 1e6]", outlier_sigma);
   // Times are int64 ns (±9.2e9 s): the upper bounds keep every seconds → ns conversion, and its sum with a
   // time stamp of this era, inside that range (config.hpp).
   finite(nav_time_offset_s, "nav_time_offset_s");

@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -32,6 +33,7 @@ const char* to_string(Reject r) {
     case Reject::kNavOutOfRange: return "nav_out_of_range";
     case Reject::kNavTimeBackwards: return "nav_time_backwards";
     case Reject::kNavDuplicate: return "nav_duplicate";
+    case Reject::kTriaxOutlier: return "triax_outlier";
     case Reject::kCount: break;
   }
   return "?";
@@ -841,6 +843,52 @@ struct Pipeline::Impl {
   bool nav_skipping = false;
   bool in_windows(std::int64_t t) { return window_cursor.inside(windows, t); }
 
+  // Outliers (EngineConfig::outlier_sigma). r is the epoch's motion-corrected gravity less the normal
+  // field (its anomaly before the sensor-error model): it moves with the geology and with the
+  // navigation's noise through the IIR model (tens of mGal at the epochs for 1 cm of depth noise at
+  // 10 Hz, correlated over a few seconds), not by a tenth of g from one epoch to the next as a corrupted
+  // sample or a navigation glitch makes it. The reference is the first epoch of each whole second of the
+  // segment's last kOutlierWindow seconds after the IIR model's warm-up (rejected ones too, so that a
+  // lasting change takes the median over instead of being rejected for ever). Spread over minutes they
+  // see the correlated noise's whole spread (a minute's worth, about a dozen independent values, had put
+  // the limit low enough for 5 cm of depth noise at 1-Hz navigation to cross it), and the reference at an
+  // epoch depends only on the seconds before it. The median and the limit are refreshed every
+  // kOutlierRefresh seconds (two nth_element on ≤ 300 values: about 0.3 µs a second), and tested from
+  // kOutlierMinimum seconds of reference on.
+  static constexpr int kOutlierWindow = 300, kOutlierMinimum = 60, kOutlierRefresh = 10;
+  std::array<double, kOutlierWindow> outlier_ring{}, outlier_scratch{};
+  int outlier_n = 0, outlier_pos = 0, outlier_since = 0;
+  double outlier_median = 0, outlier_limit = 0;
+  std::int64_t outlier_segment = -1, outlier_last_sec = INT64_MIN;
+
+  bool is_outlier(std::int64_t node_segment, std::int64_t t_ns, double r) {
+    if (node_segment != outlier_segment) {
+      outlier_segment = node_segment;
+      outlier_n = outlier_pos = outlier_since = 0;
+      outlier_last_sec = INT64_MIN;
+    }
+    const bool out = outlier_n >= kOutlierMinimum && !(std::abs(r - outlier_median) <= outlier_limit);
+    std::int64_t sec = t_ns / kNsPerSecond;
+    if (t_ns < 0 && sec * kNsPerSecond != t_ns) --sec;  // floor
+    if (sec == outlier_last_sec) return out;
+    outlier_last_sec = sec;
+    outlier_ring[static_cast<std::size_t>(outlier_pos)] = r;
+    outlier_pos = (outlier_pos + 1) % kOutlierWindow;
+    outlier_n = std::min(outlier_n + 1, kOutlierWindow);
+    if (++outlier_since < kOutlierRefresh && outlier_n != kOutlierMinimum) return out;
+    outlier_since = 0;
+    const auto n = static_cast<std::size_t>(outlier_n);
+    std::copy_n(outlier_ring.begin(), n, outlier_scratch.begin());
+    const auto mid = outlier_scratch.begin() + static_cast<std::ptrdiff_t>(n / 2);
+    const auto end = outlier_scratch.begin() + static_cast<std::ptrdiff_t>(n);
+    std::nth_element(outlier_scratch.begin(), mid, end);
+    outlier_median = *mid;
+    for (std::size_t i = 0; i < n; ++i) outlier_scratch[i] = std::abs(outlier_scratch[i] - outlier_median);
+    std::nth_element(outlier_scratch.begin(), mid, end);
+    outlier_limit = std::max(cfg.outlier_sigma * 1.4826 * *mid, EngineConfig::kOutlierFloor_mps2);
+    return out;
+  }
+
   void reject_triax(Reject r) {
     ++counters.rejected[static_cast<int>(r)];
     pending_flags |= kFlagRejectedInput;
@@ -981,6 +1029,11 @@ struct Pipeline::Impl {
     e.gamma_surface_mps2 = ch[kGammaCh];
     e.free_water_mps2 = ch[kFwCh];
     e.tide_mps2 = tide_correction(t_epoch, lat, lon, depth);
+    if (cfg.outlier_sigma > 0 && !a.iir_warming &&
+        is_outlier(a.segment, s.t_ns, e.g_obs_mps2 + e.eotvos_mps2 + e.free_water_mps2 - e.gamma_surface_mps2 + e.tide_mps2)) {
+      reject_triax(Reject::kTriaxOutlier);
+      return;
+    }
     e.temp_degC = s.temp_degC;
     e.dtemp_dt_Kps = dtemp_dt_Kps;
     double cal_sigma = 0.0;

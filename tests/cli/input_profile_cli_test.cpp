@@ -172,7 +172,10 @@ TEST(CliInputProfile, ShippedProfilesGiveTheNativeAnomaly) {
   ASSERT_EQ(r.exit_code, 0) << r.err;  // read without complaint: the switch is the profile's to state
   const Table w = read_csv(dir / "wrong" / "anomaly.csv");
   ASSERT_FALSE(w.rows.empty());
-  EXPECT_GT(std::fabs(std::stod(w.rows[w.rows.size() / 2][an]) - std::stod(a.rows[a.rows.size() / 2][an])), 1000.0);
+  // (The tie's b0 takes the level; the motion terms, projected on the wrong axis, stay: hundreds of mGal,
+  // and the epochs where they swing furthest are rejected as outliers.)
+  EXPECT_GT(std::fabs(std::stod(w.rows[w.rows.size() / 2][an]) - std::stod(a.rows[a.rows.size() / 2][an])), 300.0);
+  EXPECT_GT(r.json()["rejected"].get<double>(), 10.0) << r.out;
 
   // `convert` takes the same profiles and columns: the AUVGRAV1 files it writes give process exactly the
   // samples the profiled read gave (the same anomaly.csv, every field as text), and it says which profile.

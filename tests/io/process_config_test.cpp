@@ -63,6 +63,7 @@ void expect_same(const ProcessConfig& a, const ProcessConfig& b) {
   EXPECT_EQ(x.velocity_noise_mps, y.velocity_noise_mps);
   EXPECT_EQ(x.depth_noise_m, y.depth_noise_m);
   EXPECT_EQ(x.attitude_bias_deg, y.attitude_bias_deg);
+  EXPECT_EQ(x.outlier_sigma, y.outlier_sigma);
   EXPECT_EQ(x.horizontal_bias_mps2, y.horizontal_bias_mps2);
   EXPECT_EQ(x.tilt_leak_flag_mps2, y.tilt_leak_flag_mps2);
   EXPECT_EQ(x.calibration_flag_mps2, y.calibration_flag_mps2);
@@ -144,6 +145,7 @@ const std::vector<std::pair<std::string, std::string>>& non_default_values() {
       {"lever_arm_m", "[0.1, -0.2, 0.3]"},
       {"iir_corner_hz", "0"},
       {"full_scale_g", "2"},
+      {"outlier_sigma", "12"},
       {"nav_time_offset_s", "-0.35"},
       {"estimate_time_offset", "true"},
       {"max_time_offset_s", "3"},
@@ -312,6 +314,7 @@ mount_sigma_deg: 0.05
 lever_arm_m: [0.1, -0.2, 0.3]
 iir_corner_hz: 0
 full_scale_g: 2
+outlier_sigma: 12
 nav_time_offset_s: -0.35
 estimate_time_offset: true
 max_time_offset_s: 3
@@ -394,6 +397,7 @@ calibration:
   EXPECT_EQ(e.sensor_white_mps2_per_rthz, 3.5e-7);
   EXPECT_EQ(e.velocity_noise_mps, 0.02);
   EXPECT_EQ(e.attitude_bias_deg, 0.03);
+  EXPECT_EQ(e.outlier_sigma, 12.0);
   EXPECT_EQ(e.horizontal_bias_mps2, 5.0e-5);
   EXPECT_EQ(e.tilt_leak_flag_mps2, 2.0e-5);
   EXPECT_EQ(e.calibration_flag_mps2, 3.0e-5);
@@ -535,6 +539,7 @@ std::vector<Refusal> refusals() {
       {"output interval negative", "filter: {output_interval_s: -10}  #<-\n", "filter.output_interval_s",
        "must be in [0.01, 1e6] s, got -10"},
       {"full scale too large", "full_scale_g: 20  #<-\n", "full_scale_g", "must be in (0.5, 10] g, got 20"},
+      {"outlier test too tight", "outlier_sigma: 2  #<-\n", "outlier_sigma", "must be 0 (off) or in [3, 1e6]"},
       {"water density", "water_density_kgm3: 800  #<-\n", "water_density_kgm3", "must be in [900, 1100] kg/m3, got 800"},
       {"geoid height", "geoid_height_m: -250  #<-\n", "geoid_height_m", "must be in [-200, 200] m, got -250"},
       {"iir corner negative", "iir_corner_hz: -0.1  #<-\n", "iir_corner_hz", "must be >= 0"},

@@ -567,3 +567,89 @@ TEST(RoundTrip, TheIirModelsWarmUpIsFlaggedAsAnEdge) {
   EXPECT_LT(worst_unflagged, 0.5);
   EXPECT_GT(worst_warm, 2.0);
 }
+
+// Absurd values inside the full scale: two triax samples with +1 m/s² on Z (a logger's corrupted
+// sample) and two pressure depths 5 m off (a navigation glitch). Without the outlier test they reach the
+// track unflagged (hundreds of mGal at a 1-Hz log for the samples, mGal for the depths); with it the
+// epochs are rejected (counted, their outputs flagged rejected input), every unflagged output is the
+// clean run's to a fraction of its sigma, and the clean run rejects nothing.
+namespace {
+struct GlitchFeed : SimulationSink {
+  engine::Pipeline* p = nullptr;
+  bool glitch = false;
+  std::size_t n_triax = 0, n_nav = 0;
+  void on_triax(const TriaxSample& x, const TruthSample&) override {
+    TriaxSample y = x;
+    if (glitch && (n_triax == 3000 || n_triax == 7000)) {
+      y.az_mps2 += 1.0;
+      y.v_mps2 += 1.0;
+    }
+    ++n_triax;
+    p->push_triax(y);
+  }
+  void on_nav(const NavSample& x) override {
+    NavSample y = x;
+    if (glitch && (n_nav == 50000 || n_nav == 90000)) y.depth_m += 5.0;
+    ++n_nav;
+    p->push_nav(y);
+  }
+  void on_tie(const GravityTie&) override {}
+};
+}  // namespace
+
+TEST(RoundTrip, CorruptedSamplesAndNavigationGlitchesAreRejectedAsOutliers) {
+  Scenario s = quiet();
+  s.motion = Motion{};
+  s.navigation.errors_enabled = true;  // the default navigation noise and biases
+  s.sensor.noise_enabled = true;
+  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 3 * 3600), leg(Leg::Kind::kCruise, 90, 1.5, 200, 1800)};
+  const auto run = [&](bool glitch, double outlier_sigma, engine::RunCounters* counters) {
+    engine::EngineConfig cfg = config_for(s);
+    cfg.filter_length_s = 300;
+    cfg.outlier_sigma = outlier_sigma;
+    std::vector<engine::TrackPoint> track;
+    engine::Pipeline p(cfg, drift::CalibrationModel::none(), [&](const engine::TrackPoint& t) { track.push_back(t); });
+    GlitchFeed f;
+    f.p = &p;
+    f.glitch = glitch;
+    Simulator(s).run(f);
+    p.finish();
+    if (counters) *counters = p.counters();
+    return track;
+  };
+  engine::RunCounters clean_c, glitch_c, off_c;
+  const auto clean = run(false, 8.0, &clean_c), caught = run(true, 8.0, &glitch_c), missed = run(true, 0.0, &off_c);
+  EXPECT_EQ(clean_c.count(engine::Reject::kTriaxOutlier), 0);
+  EXPECT_EQ(off_c.count(engine::Reject::kTriaxOutlier), 0);
+  EXPECT_GE(glitch_c.count(engine::Reject::kTriaxOutlier), 4);  // both samples, and each depth's epochs
+  EXPECT_LE(glitch_c.count(engine::Reject::kTriaxOutlier), 40);
+  ASSERT_EQ(missed.size(), clean.size());
+  double worst_caught = 0, worst_missed = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    ASSERT_EQ(missed[i].t_ns, clean[i].t_ns);
+    if ((clean[i].flags & engine::kFlagFilterEdge) == 0)
+      worst_missed = std::max(worst_missed, std::abs(mgal_from_mps2(missed[i].anomaly_mps2 - clean[i].anomaly_mps2)));
+  }
+  // The rejected epochs leave a hole in the output filter's samples (a window that lost one spans a
+  // second more; a hole longer than max_triax_gap_s restarts it, with edge outputs around it): the
+  // caught run's outputs are compared with the clean run's nearest, at most 5 s away (8 m along track).
+  std::size_t flagged = 0, compared = 0, j = 0;
+  for (const auto& c : caught) {
+    const bool rejected_in_window = (c.flags & engine::kFlagRejectedInput) != 0;
+    flagged += rejected_in_window ? 1 : 0;
+    if ((c.flags & engine::kFlagFilterEdge) != 0) continue;
+    // A flagged window may still hold the tails of a glitch below the limit (a depth 5 m off reaches
+    // the epochs through the IIR model for about 15 s: 7.9 mGal in the flagged outputs here).
+    if (rejected_in_window) continue;
+    while (j + 1 < clean.size() && std::llabs(clean[j + 1].t_ns - c.t_ns) <= std::llabs(clean[j].t_ns - c.t_ns)) ++j;
+    if (std::llabs(clean[j].t_ns - c.t_ns) > 5 * kNsPerSecond || (clean[j].flags & engine::kFlagFilterEdge) != 0) continue;
+    worst_caught = std::max(worst_caught, std::abs(mgal_from_mps2(c.anomaly_mps2 - clean[j].anomaly_mps2)));
+    ++compared;
+  }
+  EXPECT_GT(compared, clean.size() * 8 / 10);
+  std::printf("outliers: %lld rejected; worst change of an unflagged output %.4f mGal caught, %.1f mGal not (%zu flagged)\n",
+              static_cast<long long>(glitch_c.count(engine::Reject::kTriaxOutlier)), worst_caught, worst_missed, flagged);
+  EXPECT_GT(worst_missed, 50.0);   // mGal: what they do unchecked
+  EXPECT_LT(worst_caught, 0.01);   // mGal: the unflagged outputs are the clean run's
+  EXPECT_GT(flagged, 40u);         // the windows that held them (30 outputs each)
+}

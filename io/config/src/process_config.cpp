@@ -144,6 +144,9 @@ const std::vector<PField>& fields() {
             "the electronics' 5-stage IIR corner (IA = 13); 0 = not modelled"),
         num("full_scale_g", "g", above(0.5, 10), AG_REF(engine.full_scale_g),
             "samples beyond this (or flagged) are rejected as clipped"),
+        num("outlier_sigma", "", closed(0, 1e6), AG_REF(engine.outlier_sigma),
+            "triax epochs whose anomaly is this many robust σ off the last minute's median (and at least 100 mGal) "
+            "are rejected as outliers (counted, outputs flagged rejected input); 0 = off, else >= 3"),
         num("nav_time_offset_s", "s", closed(-EngineConfig::kMaxClockOffset_s, EngineConfig::kMaxClockOffset_s),
             AG_REF(engine.nav_time_offset_s), "nav clock − triax clock"),
         flag("estimate_time_offset", AG_REF(engine.estimate_time_offset),
@@ -435,6 +438,7 @@ ProcessConfig read_process_config(const Ctx& ctx, const YAML::Node& node, const 
         {"lever_arm_m", &top, "lever_arm_m", nullptr},
         {"iir_corner_hz", &top, "iir_corner_hz", &EngineConfig::iir_corner_hz},
         {"full_scale_g", &top, "full_scale_g", &EngineConfig::full_scale_g},
+        {"outlier_sigma", &top, "outlier_sigma", &EngineConfig::outlier_sigma},
         {"nav_time_offset_s", &top, "nav_time_offset_s", &EngineConfig::nav_time_offset_s},
         {"max_time_offset_s", &top, "max_time_offset_s", &EngineConfig::max_time_offset_s},
         {"max_nav_gap_s", &top, "max_nav_gap_s", &EngineConfig::max_nav_gap_s},

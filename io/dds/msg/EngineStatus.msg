@@ -3,13 +3,13 @@
 # rejected[i] counts input samples rejected for reason i:
 #   0 triax non-finite, 1 triax out of range, 2 triax clipped, 3 triax time backwards,
 #   4 triax duplicate, 5 triax without navigation, 6 nav non-finite, 7 nav out of range,
-#   8 nav time backwards, 9 nav duplicate.
+#   8 nav time backwards, 9 nav duplicate, 10 triax outlier.
 int64 t_ns                      # UTC, ns since 1970-01-01, when the status was formed
 int64 triax_in
 int64 triax_used
 int64 nav_in
 int64 nav_used
-int64[10] rejected
+int64[11] rejected
 int64 triax_gaps
 int64 nav_gaps
 int64 outputs

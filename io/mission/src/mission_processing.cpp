@@ -540,8 +540,9 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
   engine::Pipeline pipeline(ec, drift::CalibrationModel::none(), {},
                             [&](const engine::EpochTerms& e) { collector.on_epoch(e); });
   // Light pass: the collector only needs the epochs (sensor time − the IIR delay) near the tie windows;
-  // the pipeline processes the triax epochs of [tie start − one output-filter length − 180 s, tie end +
-  // one filter length + 60 s] only (the tie margin is not subtracted; 180 s ≥ the 60 s dT/dt history).
+  // the pipeline processes the triax epochs of [tie start − one output-filter length − 300 s, tie end +
+  // one filter length + 60 s] only (the tie margin is not subtracted; 300 s ≥ the outlier test's 5-minute
+  // reference and the 60 s dT/dt history).
   // The navigation is fed in full (the IIR chain, the first fix), so these epochs are bit for bit those
   // of a full run (for triax times that increase into each window). The triax reader passes over the
   // lines outside the windows after parsing their time only (csv_reader.hpp; pass 2 reads, validates
@@ -553,7 +554,7 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
     const auto reach_ns = static_cast<std::int64_t>(std::ceil(std::max(0.0, ec.filter_length_s) * 1e9));
     std::vector<std::pair<std::int64_t, std::int64_t>> windows;
     for (const auto& t : rep.ties) {
-      windows.emplace_back(t.t_start_ns - reach_ns + delay_ns - 180 * kNsPerSecond,
+      windows.emplace_back(t.t_start_ns - reach_ns + delay_ns - 300 * kNsPerSecond,
                            t.t_end_ns + reach_ns + delay_ns + 60 * kNsPerSecond);
     }
     triax_windows = windows;

@@ -53,6 +53,7 @@ enum class Reject : int {
   kNavOutOfRange,
   kNavTimeBackwards,
   kNavDuplicate,
+  kTriaxOutlier,  ///< motion-corrected gravity far off its neighbours' (EngineConfig::outlier_sigma)
   kCount
 };
 const char* to_string(Reject r);
@@ -149,8 +150,9 @@ class Pipeline {
   /// segment of its own. The sensor-IIR model's memory of the fixes skipped is below 1e-40 of them, so
   /// the epochs inside the windows are those of a full run to rounding (the running sums of the velocity
   /// smoothing start afresh: tests/roundtrip/light_pass_test.cpp bounds the difference), provided each
-  /// window starts at least 60 s (the dT/dt history) before the first epoch wanted. Call before the
-  /// first sample.
+  /// window starts at least 300 s before the first epoch wanted (the outlier test's reference,
+  /// EngineConfig::outlier_sigma, is the 5 minutes before an epoch; the dT/dt history the 60 s before
+  /// it). Call before the first sample.
   /// Empty (the default): every epoch.
   void restrict_to_windows(std::vector<std::pair<std::int64_t, std::int64_t>> sensor_windows);
 

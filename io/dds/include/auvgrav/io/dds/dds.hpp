@@ -107,7 +107,7 @@ inline constexpr int kInputHistoryDepth = 1000;       ///< triax, nav: KEEP_ALL 
 inline constexpr int kInputBacklogDepth = 1000;       ///< triax, nav writers: default TRANSIENT_LOCAL history
 inline constexpr int kGravityHistoryDepth = 100;      ///< gravity: KEEP_LAST depth
 inline constexpr int kStatusHistoryDepth = 1;         ///< status: KEEP_LAST depth (TRANSIENT_LOCAL)
-inline constexpr int kRejectReasons = 10;             ///< EngineStatusMsg::rejected size (= engine::Reject::kCount)
+inline constexpr int kRejectReasons = 11;             ///< EngineStatusMsg::rejected size (= engine::Reject::kCount)
 inline constexpr std::size_t kHealthMaxLength = 128;  ///< EngineStatus.health is a string<128> on the wire
 inline constexpr std::size_t kSourceNameMaxLength = 64;  ///< SourceStatus.source_name is a string<64>
 inline constexpr int kSourceStatusReaderDepth = 64;      ///< source_status reader: KEEP_LAST depth
