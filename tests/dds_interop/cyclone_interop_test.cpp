@@ -456,8 +456,8 @@ TEST_F(CycloneInterop, CycloneReceivedStatusMessagesThatLivePublished) {
   }
   std::size_t found = 0;
   for (const auto& f : peer_->status) {
-    // t_ns, 4 counters, rejected[10], 4 counters, 5 doubles, 2 publisher counts, health (may hold blanks).
-    ASSERT_GE(f.size(), 27u);
+    // t_ns, 4 counters, rejected[11], 4 counters, 5 doubles, 2 publisher counts, health (may hold blanks).
+    ASSERT_GE(f.size(), 28u);
     auvgrav::io::EngineStatusMsg s;
     std::size_t k = 0;
     s.t_ns = std::stoll(f[k++]);

@@ -17,7 +17,7 @@
  *   N t_ns lat_deg lon_deg depth_m v_east_mps v_north_mps v_up_mps heading_deg pitch_deg roll_deg quality
  * OUTPUT lines:
  *   G <the 19 GravityOutput fields in IDL order>
- *   S <the EngineStatus fields in IDL order, rejected[] as 10 numbers, health last (rest of the line)>
+ *   S <the EngineStatus fields in IDL order, rejected[] as 11 numbers, health last (rest of the line)>
  *   E pub|sub <topic> <type name> reliable|best_effort volatile|transient_local|transient|persistent
  *   P <triax published> <nav published>
  * Exit codes: 0 done; 1 usage or I/O error; 2 not matched in time; 3 a write failed; 4 not acknowledged
@@ -94,7 +94,7 @@ static void drain(dds_entity_t gravity_rd, dds_entity_t status_rd) {
       const auvgrav_msgs_msg_dds__EngineStatus_* s = buf[i];
       fprintf(g_out, "S %" PRId64 " %lld %lld %lld %lld", s->t_ns, (long long)s->triax_in, (long long)s->triax_used,
               (long long)s->nav_in, (long long)s->nav_used);
-      for (int k = 0; k < 10; ++k) fprintf(g_out, " %lld", (long long)s->rejected[k]);
+      for (size_t k = 0; k < sizeof s->rejected / sizeof s->rejected[0]; ++k) fprintf(g_out, " %lld", (long long)s->rejected[k]);
       fprintf(g_out, " %lld %lld %lld %lld %a %a %a %a %a %" PRIu32 " %" PRIu32 " %s\n", (long long)s->triax_gaps,
               (long long)s->nav_gaps, (long long)s->outputs, (long long)s->outputs_flagged, s->lag_s, s->drift_b0_mps2,
               s->drift_b1_mps2_per_day, s->thermal_c_mps2_per_k, s->thermal_d_mps2_per_kps, s->triax_publishers,
