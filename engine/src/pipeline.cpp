@@ -853,18 +853,18 @@ struct Pipeline::Impl {
   // see the correlated noise's whole spread (a minute's worth, about a dozen independent values, had put
   // the limit low enough for 5 cm of depth noise at 1-Hz navigation to cross it), and the reference at an
   // epoch depends only on the seconds before it. The median and the limit are refreshed every
-  // kOutlierRefresh seconds (two nth_element on ≤ 300 values: about 0.3 µs a second), and tested from
+  // kOutlierRefresh seconds (two nth_element on ≤ 300 values: about 3 µs each time), and tested from
   // kOutlierMinimum seconds of reference on.
   static constexpr int kOutlierWindow = 300, kOutlierMinimum = 60, kOutlierRefresh = 10;
   std::array<double, kOutlierWindow> outlier_ring{}, outlier_scratch{};
-  int outlier_n = 0, outlier_pos = 0, outlier_since = 0;
+  int outlier_n = 0, outlier_pos = 0;
   double outlier_median = 0, outlier_limit = 0;
   std::int64_t outlier_segment = -1, outlier_last_sec = INT64_MIN;
 
   bool is_outlier(std::int64_t node_segment, std::int64_t t_ns, double r) {
     if (node_segment != outlier_segment) {
       outlier_segment = node_segment;
-      outlier_n = outlier_pos = outlier_since = 0;
+      outlier_n = outlier_pos = 0;
       outlier_last_sec = INT64_MIN;
     }
     const bool out = outlier_n >= kOutlierMinimum && !(std::abs(r - outlier_median) <= outlier_limit);
@@ -875,8 +875,9 @@ struct Pipeline::Impl {
     outlier_ring[static_cast<std::size_t>(outlier_pos)] = r;
     outlier_pos = (outlier_pos + 1) % kOutlierWindow;
     outlier_n = std::min(outlier_n + 1, kOutlierWindow);
-    if (++outlier_since < kOutlierRefresh && outlier_n != kOutlierMinimum) return out;
-    outlier_since = 0;
+    // Refreshed on whole multiples of kOutlierRefresh seconds (not counted from the segment's start), so
+    // that a light pass refreshes when a full run does.
+    if (sec % kOutlierRefresh != 0 && outlier_n != kOutlierMinimum) return out;
     const auto n = static_cast<std::size_t>(outlier_n);
     std::copy_n(outlier_ring.begin(), n, outlier_scratch.begin());
     const auto mid = outlier_scratch.begin() + static_cast<std::ptrdiff_t>(n / 2);
