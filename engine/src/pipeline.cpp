@@ -855,11 +855,11 @@ struct Pipeline::Impl {
   // epoch depends only on the seconds before it. The median and the limit are refreshed every
   // kOutlierRefresh seconds (two nth_element on ≤ 300 values: about 3 µs each time), and tested from
   // kOutlierMinimum seconds of reference on.
-  static constexpr int kOutlierWindow = 300, kOutlierMinimum = 60, kOutlierRefresh = 10;
+  static constexpr int kOutlierWindow = 300, kOutlierMinimum = 60, kOutlierRefresh = 30;
   std::array<double, kOutlierWindow> outlier_ring{}, outlier_scratch{};
   int outlier_n = 0, outlier_pos = 0;
   double outlier_median = 0, outlier_limit = 0;
-  std::int64_t outlier_segment = -1, outlier_last_sec = INT64_MIN;
+  std::int64_t outlier_segment = -1, outlier_last_sec = INT64_MIN, outlier_sec_start = 0;
 
   bool is_outlier(std::int64_t node_segment, std::int64_t t_ns, double r) {
     if (node_segment != outlier_segment) {
@@ -868,10 +868,13 @@ struct Pipeline::Impl {
       outlier_last_sec = INT64_MIN;
     }
     const bool out = outlier_n >= kOutlierMinimum && !(std::abs(r - outlier_median) <= outlier_limit);
+    // (Within the second of the last reference value: nothing more to do, and no division.)
+    if (outlier_last_sec != INT64_MIN && t_ns >= outlier_sec_start && t_ns - outlier_sec_start < kNsPerSecond) return out;
     std::int64_t sec = t_ns / kNsPerSecond;
     if (t_ns < 0 && sec * kNsPerSecond != t_ns) --sec;  // floor
     if (sec == outlier_last_sec) return out;
     outlier_last_sec = sec;
+    outlier_sec_start = sec * kNsPerSecond;
     outlier_ring[static_cast<std::size_t>(outlier_pos)] = r;
     outlier_pos = (outlier_pos + 1) % kOutlierWindow;
     outlier_n = std::min(outlier_n + 1, kOutlierWindow);
