@@ -239,6 +239,7 @@ struct Pipeline::Impl {
   };
   Ring<QueuedTriax> queue{1 << 15};
   std::int64_t last_triax_t = INT64_MIN;
+  TriaxSample last_triax;  // the last accepted sample (an exact repeat of it is not flagged)
   std::uint32_t pending_flags = 0;
   // The temperatures of the last 60 s and the one before them (dT/dt). The ring starts at 4 096 (68 Hz
   // for 60 s) and doubles when a faster logger fills it, up to kMaxTemps (17 kHz); at 100 Hz it had cut
@@ -803,11 +804,21 @@ struct Pipeline::Impl {
       return;
     }
     if (last_triax_t != INT64_MIN && s.t_ns <= last_triax_t) {
-      reject_triax(s.t_ns == last_triax_t ? Reject::kTriaxDuplicate : Reject::kTriaxTimeBackwards);
+      // A line logged twice (the same stamp and the same values) loses nothing: counted, but its outputs
+      // are not flagged. Flagged, 1 % of the survey's lines twice had flagged 8 315 of its 8 700 outputs
+      // and left the in-mission horizontal-bias estimate too few to use (0.26 mGal RMS instead of 0.16).
+      const bool same = s.t_ns == last_triax_t && s.ax_mps2 == last_triax.ax_mps2 && s.ay_mps2 == last_triax.ay_mps2 &&
+                        s.az_mps2 == last_triax.az_mps2 && s.v_mps2 == last_triax.v_mps2 &&
+                        s.temp_degC == last_triax.temp_degC && s.status == last_triax.status;
+      if (same)
+        ++counters.rejected[static_cast<int>(Reject::kTriaxDuplicate)];
+      else
+        reject_triax(s.t_ns == last_triax_t ? Reject::kTriaxDuplicate : Reject::kTriaxTimeBackwards);
       return;
     }
     if (last_triax_t != INT64_MIN && seconds_from_ns(s.t_ns - last_triax_t) > cfg.max_triax_gap_s) ++counters.triax_gaps;
     last_triax_t = s.t_ns;
+    last_triax = s;
     // Temperature history for dT/dt (causal, over ~60 s).
     if (temps.full() && temps.capacity() < kMaxTemps && seconds_from_ns(s.t_ns - temps[1].first) < 60.0) temps.grow();
     temps.push_back({s.t_ns, s.temp_degC});

@@ -653,3 +653,57 @@ TEST(RoundTrip, CorruptedSamplesAndNavigationGlitchesAreRejectedAsOutliers) {
   EXPECT_LT(worst_caught, 0.01);   // mGal: the unflagged outputs are the clean run's
   EXPECT_GT(flagged, 40u);         // the windows that held them (30 outputs each)
 }
+
+// A triax line logged twice loses nothing: counted as a duplicate, its outputs not flagged, the track the
+// same bit for bit. A second line at the same stamp with other values is a conflict: counted, and the
+// outputs that held it flagged rejected input. (Every duplicate flagged had flagged 8 315 of the survey's
+// 8 700 outputs at 1 % of its lines twice, and left its horizontal-bias estimate "20 effective residuals
+// for 16 nuisance parameters": not applied, 0.26 mGal RMS instead of 0.16.)
+TEST(RoundTrip, ATriaxLineLoggedTwiceIsCountedNotFlagged) {
+  Scenario s = quiet();
+  s.motion = Motion{};
+  s.sensor.noise_enabled = true;
+  s.trajectory.legs = {leg(Leg::Kind::kCruise, 0, 1.5, 200, 2 * 3600)};
+  struct Repeat : SimulationSink {
+    engine::Pipeline* p = nullptr;
+    int mode = 0;  // 0: as simulated; 1: every 100th line twice; 2: … twice, the second with another Z
+    std::size_t n = 0;
+    void on_triax(const TriaxSample& x, const TruthSample&) override {
+      p->push_triax(x);
+      if (mode > 0 && ++n % 100 == 0) {
+        TriaxSample y = x;
+        if (mode == 2) y.az_mps2 += 1e-6;
+        p->push_triax(y);
+      }
+    }
+    void on_nav(const NavSample& x) override { p->push_nav(x); }
+    void on_tie(const GravityTie&) override {}
+  };
+  const auto run = [&](int mode, engine::RunCounters& c) {
+    std::vector<engine::TrackPoint> track;
+    engine::Pipeline p(config_for(s), drift::CalibrationModel::none(), [&](const engine::TrackPoint& t) { track.push_back(t); });
+    Repeat f;
+    f.p = &p;
+    f.mode = mode;
+    Simulator(s).run(f);
+    p.finish();
+    c = p.counters();
+    return track;
+  };
+  engine::RunCounters c0, c1, c2;
+  const auto t0 = run(0, c0), t1 = run(1, c1), t2 = run(2, c2);
+  EXPECT_EQ(c0.count(engine::Reject::kTriaxDuplicate), 0);
+  EXPECT_EQ(c1.count(engine::Reject::kTriaxDuplicate), 72);  // 7 200 lines, every 100th twice
+  EXPECT_EQ(c2.count(engine::Reject::kTriaxDuplicate), 72);
+  EXPECT_EQ(c1.triax_used, c0.triax_used);
+  ASSERT_EQ(t1.size(), t0.size());
+  ASSERT_EQ(t2.size(), t0.size());
+  std::size_t flagged2 = 0;
+  for (std::size_t i = 0; i < t0.size(); ++i) {
+    EXPECT_EQ(t1[i].flags, t0[i].flags) << i;
+    EXPECT_EQ(t1[i].anomaly_mps2, t0[i].anomaly_mps2) << i;
+    EXPECT_EQ(t2[i].anomaly_mps2, t0[i].anomaly_mps2) << i;  // the first of the two is kept
+    flagged2 += (t2[i].flags & engine::kFlagRejectedInput) != 0 ? 1 : 0;
+  }
+  EXPECT_GT(flagged2, t0.size() / 2);  // a duplicate every 100 s: nearly every 120-s window holds one
+}
