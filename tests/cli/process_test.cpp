@@ -135,6 +135,34 @@ TEST(CliProcess, ANavigationGapInTheTieLeavesItsLevel) {
   EXPECT_GT(gap["b0_sigma_mgal"].get<double>(), 0.9 * whole["b0_sigma_mgal"].get<double>());  // fewer bins, not more
 }
 
+// A tie the data do not reach (here a day before the mission) is named in the warnings, and the
+// calibration's t0 is the mission's start, not the first tie bin: the settling runs from the power-on.
+// (With the start tie lost, t0 had sat at the end tie, and the model held no settling, with no
+// uncertainty, over the whole mission before it.)
+TEST(CliProcess, ATieOutsideTheDataIsNamedAndT0IsTheMissionStart) {
+  const auto& m = mission();
+  {
+    std::ifstream in(m.f("ties.csv"));
+    std::ofstream out(m.dir / "ties_outside.csv");
+    std::string header, line;
+    std::getline(in, header);
+    out << header << "\n";
+    out << "2026-02-28T00:00:00Z,2026-02-28T00:30:00Z,36.8,-122,0.2,979888.3,0.02\n";
+    while (std::getline(in, line)) out << line << "\n";
+  }
+  std::ofstream(m.dir / "tie_out.yaml") << kInstallation << "calibration: {fit: ties, drift_rate: false, thermal: false}\n";
+  const auto r = run_cli({"process", "--triax", m.f("triax.csv"), "--nav", m.f("nav.csv"), "--ties",
+                          (m.dir / "ties_outside.csv").string(), "--config", (m.dir / "tie_out.yaml").string(), "--out",
+                          (m.dir / "tie_out").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("the tie 2026-02-28T00:00:00.000000000Z – 2026-02-28T00:30:00.000000000Z gave no observations"),
+            std::string::npos)
+      << r.err;
+  std::ifstream cal(m.dir / "tie_out" / "calibration.json");
+  const auto j = nlohmann::json::parse(cal);
+  EXPECT_EQ(j["t0"].get<std::string>(), "2026-03-01T00:00:00.000000000Z");  // the first fix (before: 00:04:04)
+}
+
 TEST(CliProcess, BadLinesAreCountedAndTheRunContinues) {
   const auto& m = mission();
   // Copy triax.csv with three damaged lines.

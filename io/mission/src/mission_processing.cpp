@@ -423,6 +423,20 @@ engine::EngineConfig engine_config(const ProcessConfig& c, const std::optional<e
   return e;
 }
 
+// The drift's and the settling's t0: the mission's start (its first navigation fix, on the triax clock),
+// not the first observation. The settling runs from the power-on, and a mission whose first tie is lost
+// (outside the data) had its t0 at the end tie: the model then held no settling, with no uncertainty, for
+// the whole mission before it (calibration.cpp: "the settling starts at t0"), and sigma missed the drawn
+// settling (1.3 mGal at the start of the survey, σ 0.3: 34 % within 1σ). From the start, b0 carries the
+// settling prior's uncertainty there, and those outputs are flagged calibration uncertain.
+std::int64_t mission_t0(const TimeSpan& nav, double nav_time_offset_s,
+                        const std::vector<drift::CalibrationObservation>& observations) {
+  std::int64_t t0 = std::numeric_limits<std::int64_t>::max();
+  for (const auto& o : observations) t0 = std::min(t0, o.t_ns);
+  if (nav.samples > 0) t0 = std::min(t0, nav.min_ns - ns_from_s(nav_time_offset_s));
+  return observations.empty() && nav.samples == 0 ? std::numeric_limits<std::int64_t>::min() : t0;
+}
+
 drift::FitOptions fit_options(const CalibrationPlan& plan, const std::optional<drift::CalibrationModel>& prior) {
   drift::FitOptions o;
   o.drift_rate = plan.drift_rate;
@@ -563,15 +577,20 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
   auto triax = open_mission_triax(inputs);
   if (!triax_windows.empty()) triax->restrict_to_windows(std::move(triax_windows));
   auto nav = open_mission_nav(inputs);
+  TimeSpan nav_span;  // (the tie pass reads every fix: its first is the mission's start)
   if (nav_cache) {
     nav_cache->written = false;
     CachingNavSource caching(*nav, nav_cache->path);
-    feed_pipeline(pipeline, *triax, caching, ec.nav_time_offset_s, progress);
+    SpanNavSource spanned(caching);
+    feed_pipeline(pipeline, *triax, spanned, ec.nav_time_offset_s, progress);
+    nav_span = spanned.span();
     caching.close();
     nav_cache->stats = nav->stats();
     nav_cache->written = true;
   } else {
-    feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
+    SpanNavSource spanned(*nav);
+    feed_pipeline(pipeline, *triax, spanned, ec.nav_time_offset_s, progress);
+    nav_span = spanned.span();
   }
   rep.counters = pipeline.counters();
   rep.observations = collector.finish();
@@ -581,6 +600,7 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
                              "' (check the tie times against the data, and calibration.tie_margin_s)");
   }
   drift::FitOptions opts = fit_options(config.calibration, prior);
+  opts.t0_ns = mission_t0(nav_span, ec.nav_time_offset_s, rep.observations);
   std::ostringstream used;
   used << rep.observations.size() << " bins of " << config.calibration.average_s << " s in " << rep.ties.size()
        << " tie window(s) of " << inputs.ties;
@@ -606,6 +626,16 @@ FitReport fit_from_ties(const ProcessConfig& config, const MissionInputs& inputs
     c.covariance(ib0, ib0) += tie_var;
     c.warnings.push_back("b0 variance includes the tie values' own uncertainty (" +
                          std::to_string(mgal_from_mps2(std::sqrt(tie_var))) + " mGal)");
+  }
+  // A tie the data do not reach is named: the fit rests on the others (a lost start tie leaves b0 and the
+  // settling to be extrapolated back from the end, flagged calibration uncertain where σ > 1 mGal).
+  for (std::size_t i = 0; i < collector.ties().size(); ++i) {
+    if (collector.epochs_per_tie()[i] > 0) continue;
+    const GravityTie& t = collector.ties()[i];
+    c.warnings.push_back("the tie " + models::format_iso8601_utc_ns(t.t_start_ns) + " – " +
+                         models::format_iso8601_utc_ns(t.t_end_ns) +
+                         " gave no observations (no processed epoch inside it less calibration.tie_margin_s: outside "
+                         "the data or in a gap): the calibration rests on the other ties");
   }
   rep.model = drift::CalibrationModel(c);
   return rep;
@@ -754,7 +784,8 @@ FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inpu
   });
   auto triax = open_mission_triax(inputs);
   auto nav = open_mission_nav(inputs);
-  feed_pipeline(pipeline, *triax, *nav, ec.nav_time_offset_s, progress);
+  SpanNavSource spanned(*nav);
+  feed_pipeline(pipeline, *triax, spanned, ec.nav_time_offset_s, progress);
   rep.counters = pipeline.counters();
   std::vector<drift::CalibrationObservation> so = stat.finish(rep.static_periods, rep.static_groups);
   if (so.empty()) {
@@ -772,6 +803,7 @@ FitReport fit_from_static(const ProcessConfig& config, const MissionInputs& inpu
   const std::size_t n_tie_bins = rep.observations.size();
   rep.observations.insert(rep.observations.end(), so.begin(), so.end());
   drift::FitOptions opts = fit_options(config.calibration, prior);
+  opts.t0_ns = mission_t0(spanned.span(), ec.nav_time_offset_s, rep.observations);
   std::ostringstream used;
   int n_used = 0;
   for (const auto& p : rep.static_periods) n_used += p.bins > 0 ? 1 : 0;
