@@ -1,5 +1,6 @@
 // `auvgrav process`, `fit` and `evaluate` end to end on a short simulated mission (tests/data/scenarios).
 #include "run_cli.hpp"
+#include "../support/files.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include <vector>
 
 using auvgrav::test::run_cli;
+using auvgrav::test::slurp;
 namespace fs = std::filesystem;
 
 namespace {
@@ -519,22 +521,13 @@ TEST(CliScenario, BudgetSwitchesSourcesOffInTurn) {
   EXPECT_NEAR(r.json()["budget_drift_diff_rms_mgal"].get<double>(), 0.0, 1e-9);
 }
 
-namespace {
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-}  // namespace
-
 // A resolved scenario file repeats its run, prior included: `--seed` and `--set sensor.…` reach the prior
 // (bench) scenario, so the mission's resolved file names the prior as the run simulated it
 // (DIR/prior/sim/scenario.resolved.yaml). Before, it named the bench file, whose own seed and sensor the
 // rerun's prior then had: another bench fit, another track.
 TEST(CliScenario, ResolvedFileRepeatsTheRunWithItsPrior) {
   const auto& m = mission();
-  const std::string base = file_text(kScenario);
+  const std::string base = slurp(kScenario);
   const fs::path d = m.dir / "resolved_prior";
   fs::create_directories(d);
   std::ofstream(d / "bench.yaml") << base;  // the same instrument on the same dock: its own seed 7
@@ -547,28 +540,28 @@ TEST(CliScenario, ResolvedFileRepeatsTheRunWithItsPrior) {
   auto r = run_cli({"scenario", "run", (d / "survey.yaml").string(), "--seed", "11", "--set", "sensor.log_rate_hz=2",
                     "--out", a.string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  const std::string resolved = file_text(a / "sim" / "scenario.resolved.yaml");
+  const std::string resolved = slurp(a / "sim" / "scenario.resolved.yaml");
   EXPECT_NE(resolved.find("\n    prior_scenario: \"../prior/sim/scenario.resolved.yaml\"\n"), std::string::npos) << resolved;
-  const std::string prior_resolved = file_text(a / "prior" / "sim" / "scenario.resolved.yaml");
+  const std::string prior_resolved = slurp(a / "prior" / "sim" / "scenario.resolved.yaml");
   EXPECT_NE(prior_resolved.find("\nseed: 11\n"), std::string::npos) << prior_resolved;
   EXPECT_NE(prior_resolved.find("\n  log_rate_hz: 2\n"), std::string::npos) << prior_resolved;
   // The floor's bench has the floor's error sources: only the noise.
-  const std::string floor_prior = file_text(a / "noise_floor" / "prior" / "sim" / "scenario.resolved.yaml");
+  const std::string floor_prior = slurp(a / "noise_floor" / "prior" / "sim" / "scenario.resolved.yaml");
   EXPECT_NE(floor_prior.find("\n  bias_enabled: false\n"), std::string::npos) << floor_prior;
   EXPECT_NE(floor_prior.find("\n  noise_enabled: true\n"), std::string::npos) << floor_prior;
 
   r = run_cli({"scenario", "run", (a / "sim" / "scenario.resolved.yaml").string(), "--out", b.string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   // The same fit; its data_used names its own folder.
-  std::string cal_a = file_text(a / "prior" / "calibration.json");
+  std::string cal_a = slurp(a / "prior" / "calibration.json");
   const std::string from = (a / "prior" / "sim").string(), to = (b / "prior" / "sim").string();
   ASSERT_NE(cal_a.find(from), std::string::npos);
   cal_a.replace(cal_a.find(from), from.size(), to);
-  EXPECT_EQ(file_text(b / "prior" / "calibration.json"), cal_a);
-  const std::string track_a = file_text(a / "track" / "anomaly.csv");
+  EXPECT_EQ(slurp(b / "prior" / "calibration.json"), cal_a);
+  const std::string track_a = slurp(a / "track" / "anomaly.csv");
   EXPECT_GT(track_a.size(), 1000u);
-  EXPECT_EQ(file_text(b / "track" / "anomaly.csv"), track_a);
-  EXPECT_EQ(file_text(b / "prior" / "sim" / "scenario.resolved.yaml"), prior_resolved);
+  EXPECT_EQ(slurp(b / "track" / "anomaly.csv"), track_a);
+  EXPECT_EQ(slurp(b / "prior" / "sim" / "scenario.resolved.yaml"), prior_resolved);
 }
 
 // ------------------------------------------------------------------------------------------------
