@@ -879,11 +879,13 @@ struct Pipeline::Impl {
       outlier_last_sec = INT64_MIN;
     }
     const bool out = outlier_n >= kOutlierMinimum && !(std::abs(r - outlier_median) <= outlier_limit);
-    // (Within the second of the last reference value: nothing more to do, and no division.)
-    if (outlier_last_sec != INT64_MIN && t_ns >= outlier_sec_start && t_ns - outlier_sec_start < kNsPerSecond) return out;
+    // (Within the second of the last reference value: nothing more to do, and no division. The unsigned
+    // difference of t ≥ start is exact however far apart they are.)
+    if (outlier_last_sec != INT64_MIN && t_ns >= outlier_sec_start &&
+        static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(outlier_sec_start) < static_cast<std::uint64_t>(kNsPerSecond))
+      return out;
     std::int64_t sec = t_ns / kNsPerSecond;
     if (t_ns < 0 && sec * kNsPerSecond != t_ns) --sec;  // floor
-    if (sec == outlier_last_sec) return out;
     outlier_last_sec = sec;
     outlier_sec_start = sec * kNsPerSecond;
     outlier_ring[static_cast<std::size_t>(outlier_pos)] = r;

@@ -145,7 +145,7 @@ const std::vector<PField>& fields() {
         num("full_scale_g", "g", above(0.5, 10), AG_REF(engine.full_scale_g),
             "samples beyond this (or flagged) are rejected as clipped"),
         num("outlier_sigma", "", closed(0, 1e6), AG_REF(engine.outlier_sigma),
-            "triax epochs whose anomaly is this many robust σ off the last minute's median (and at least 100 mGal) "
+            "triax epochs whose anomaly is this many robust σ off the last 5 minutes' median (and at least 100 mGal) "
             "are rejected as outliers (counted, outputs flagged rejected input); 0 = off, else >= 3"),
         num("nav_time_offset_s", "s", closed(-EngineConfig::kMaxClockOffset_s, EngineConfig::kMaxClockOffset_s),
             AG_REF(engine.nav_time_offset_s), "nav clock − triax clock"),

@@ -36,10 +36,10 @@ struct EngineConfig {
   double iir_corner_hz = 0.16;              ///< the electronics' 5-stage IIR (IA = 13); 0 = not modelled
   double full_scale_g = 3.0;                ///< samples beyond this (or flagged) are rejected as clipped
   /// A triax epoch whose motion-corrected gravity (its anomaly before the sensor-error model) departs from
-  /// the median of the last minute's (one epoch a second) by more than outlier_sigma robust σ (1.4826·MAD
+  /// the median of the last 5 minutes' (one epoch a second) by more than outlier_sigma robust σ (1.4826·MAD
   /// of those, and at least kOutlierFloor_mps2) is rejected as an outlier (counted, its outputs flagged
   /// rejected input): a logger's corrupted sample or a navigation glitch, not gravity. Tested once the
-  /// navigation segment has a minute after the IIR model's warm-up. 0 = keep every epoch.
+  /// navigation segment has a minute of them after the IIR model's warm-up. 0 = keep every epoch.
   double outlier_sigma = 8.0;
   /// 100 mGal: never rejected closer than this. A smaller spike on one epoch moves a 300-s filter's output
   /// at a 1-Hz log by under 0.7 mGal; the model's own fast errors (an unmeasured mount in turns: about 6
